@@ -1,0 +1,17 @@
+//! `pddl`: the tplan front end.
+//!
+//! - [`ast`]: the syntax tree (PDDL 1.2 - 3.1 + timed initial fluents), spans on every node;
+//! - [`parse`]: text to AST for domains, problems and plan files;
+//! - [`check`]: name resolution, arity and type checks, requirement warnings;
+//! - [`print`]: AST back to canonical PDDL (parse ∘ print is the identity on ASTs);
+//! - [`render`]: diagnostics as rustc-style snippets.
+
+pub mod ast;
+pub mod diagnostic;
+pub mod parse;
+pub mod span;
+pub mod symbol;
+
+pub use diagnostic::{Diagnostic, Diagnostics, Label, Severity};
+pub use span::{FileId, SourceFile, SourceMap, Span};
+pub use symbol::Symbol;

@@ -1,0 +1,264 @@
+//! The ground temporal task: what the grounder produces and the search reads.
+//!
+//! Facts and numeric variables are dense ids. A durative action is kept whole
+//! (start and end snap parts, invariant, duration bounds, continuous effects);
+//! an instantaneous action uses only its `start_*` fields. Timed initial
+//! literals and fluents are a sorted [`Timeline`]. Static facts and static
+//! numeric functions are folded away by the grounder, so every number that
+//! does not change over the plan is a constant in a [`LinExpr`].
+
+pub use pddl::ast::{AssignOp, CompOp, Optimization};
+
+/// A ground atom (propositional fact).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FactId(pub u32);
+
+/// A ground numeric fluent that some action or timed event changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct VarId(pub u32);
+
+/// Index into [`Task::actions`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ActionId(pub u32);
+
+impl FactId {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl VarId {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl ActionId {
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// `constant + duration * ?duration + Σ coef * var`.
+/// `duration` is non-zero only inside durative actions' effects and conditions.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct LinExpr {
+    pub constant: f64,
+    pub duration: f64,
+    /// Sorted by variable, no duplicates, no zero coefficients.
+    pub terms: Vec<(VarId, f64)>,
+}
+
+impl LinExpr {
+    pub fn constant(c: f64) -> LinExpr {
+        LinExpr {
+            constant: c,
+            ..LinExpr::default()
+        }
+    }
+
+    pub fn var(v: VarId) -> LinExpr {
+        LinExpr {
+            terms: vec![(v, 1.0)],
+            ..LinExpr::default()
+        }
+    }
+
+    /// True when the value depends on neither variables nor `?duration`.
+    pub fn is_constant(&self) -> bool {
+        self.terms.is_empty() && self.duration == 0.0
+    }
+
+    /// Value given variable values and the action's duration (0 outside
+    /// durative actions). `None` when a variable it reads is undefined.
+    pub fn eval(&self, values: &[Option<f64>], duration: f64) -> Option<f64> {
+        let mut sum = self.constant + self.duration * duration;
+        for &(v, c) in &self.terms {
+            sum += c * values[v.index()]?;
+        }
+        Some(sum)
+    }
+}
+
+/// `expr op 0`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NumCond {
+    pub expr: LinExpr,
+    pub op: CompOp,
+}
+
+/// A ground condition in negation normal form, for what a conjunction of
+/// literals and numeric comparisons cannot say (disjunctions left after
+/// quantifier expansion, e.g. from `imply`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Formula {
+    True,
+    False,
+    Fact(FactId),
+    NotFact(FactId),
+    Num(NumCond),
+    And(Vec<Formula>),
+    Or(Vec<Formula>),
+}
+
+/// A conjunction: every positive fact, no negative fact, every numeric
+/// condition, and every complex formula must hold.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Condition {
+    pub pos: Vec<FactId>,
+    pub neg: Vec<FactId>,
+    pub num: Vec<NumCond>,
+    pub complex: Vec<Formula>,
+}
+
+impl Condition {
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty() && self.neg.is_empty() && self.num.is_empty() && self.complex.is_empty()
+    }
+}
+
+/// `var op= expr` (`Assign`, `Increase`, `Decrease`, `ScaleUp`, `ScaleDown`),
+/// `expr` read in the state before the happening.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NumEffect {
+    pub var: VarId,
+    pub op: AssignOp,
+    pub expr: LinExpr,
+}
+
+/// Effects applied only where `cond` holds in the state before the happening.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ConditionalEffect {
+    pub cond: Condition,
+    pub add: Vec<FactId>,
+    pub del: Vec<FactId>,
+    pub num: Vec<NumEffect>,
+}
+
+/// The effects of one snap action or timed event. Deletes are applied before
+/// adds (a fact both deleted and added ends true), as in PDDL 2.1.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Effects {
+    pub add: Vec<FactId>,
+    pub del: Vec<FactId>,
+    pub num: Vec<NumEffect>,
+    pub conditional: Vec<ConditionalEffect>,
+}
+
+impl Effects {
+    pub fn is_empty(&self) -> bool {
+        self.add.is_empty() && self.del.is_empty() && self.num.is_empty() && self.conditional.is_empty()
+    }
+}
+
+/// `d(var)/dt = rate` while the action runs (decrease is a negated rate).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContinuousEffect {
+    pub var: VarId,
+    pub rate: LinExpr,
+}
+
+/// Bounds on `?duration`, read in the state where the action starts:
+/// `duration >= e` for every `e` in `min`, `<= e` for every `e` in `max`
+/// (an equality puts the same expression in both; `<` and `>` are read as
+/// `<=` and `>=`, as VAL reads them).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct DurationBounds {
+    pub min: Vec<LinExpr>,
+    pub max: Vec<LinExpr>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundAction {
+    /// Schema name as written in the domain.
+    pub schema: String,
+    /// Argument object names as written in the problem/domain.
+    pub args: Vec<String>,
+    pub durative: bool,
+    /// Precondition (instantaneous) or `at start` condition (durative).
+    pub start_cond: Condition,
+    /// Effects (instantaneous) or `at start` effects (durative).
+    pub start_eff: Effects,
+    /// `over all` condition (durative only).
+    pub inv: Condition,
+    /// `at end` condition (durative only).
+    pub end_cond: Condition,
+    /// `at end` effects (durative only).
+    pub end_eff: Effects,
+    pub duration: DurationBounds,
+    pub continuous: Vec<ContinuousEffect>,
+}
+
+impl GroundAction {
+    /// `(schema arg1 arg2)`, the form a plan file uses.
+    pub fn display_name(&self) -> String {
+        if self.args.is_empty() {
+            format!("({})", self.schema)
+        } else {
+            format!("({} {})", self.schema, self.args.join(" "))
+        }
+    }
+}
+
+/// What happens at one instant of the timeline (all TILs and TIFs of that time).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimedEvent {
+    pub time: f64,
+    pub effects: Effects,
+}
+
+/// Timed initial literals and fluents, one event per distinct time, sorted by time.
+pub type Timeline = Vec<TimedEvent>;
+
+/// A derived-predicate rule: `head` holds when `body` does.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axiom {
+    pub head: FactId,
+    pub body: Condition,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fact {
+    /// `(pred arg1 arg2)`.
+    pub name: String,
+    /// Set by axioms only, never by actions or timed events.
+    pub derived: bool,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct NumVar {
+    /// `(func arg1 arg2)`.
+    pub name: String,
+    /// Initial value; `None` when `:init` does not define it.
+    pub init: Option<f64>,
+}
+
+/// `direction (total_time * total-time + expr)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metric {
+    pub direction: Optimization,
+    pub total_time: f64,
+    pub expr: LinExpr,
+}
+
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Task {
+    pub domain_name: String,
+    pub problem_name: String,
+    pub facts: Vec<Fact>,
+    pub vars: Vec<NumVar>,
+    /// Facts true initially (sorted).
+    pub init: Vec<FactId>,
+    pub actions: Vec<GroundAction>,
+    pub timeline: Timeline,
+    /// Axioms grouped by stratum; a stratum reads only lower strata negatively.
+    pub axiom_strata: Vec<Vec<Axiom>>,
+    pub goal: Condition,
+    pub metric: Option<Metric>,
+}
+
+impl Task {
+    pub fn init_values(&self) -> Vec<Option<f64>> {
+        self.vars.iter().map(|v| v.init).collect()
+    }
+}

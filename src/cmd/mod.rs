@@ -1,0 +1,7 @@
+//! One module per subcommand: its clap arguments and its `run`.
+
+pub mod check;
+pub mod gen;
+pub mod ground;
+pub mod plan;
+pub mod validate;

@@ -1,0 +1,56 @@
+//! The `tplan` command line: flags in, library calls, exit code out.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+mod cmd;
+mod exit;
+
+#[derive(Parser)]
+#[command(
+    name = "tplan",
+    version,
+    about = "PDDL temporal planner, validator and search-and-tracking mission generator",
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// `tplan DOMAIN PROBLEM`: plan.
+    #[command(flatten)]
+    plan: cmd::plan::PlanArgs,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Parse and check a domain, and optionally a problem and a plan.
+    Check(cmd::check::CheckArgs),
+    /// Validate plans against a domain and problem.
+    Validate(cmd::validate::ValidateArgs),
+    /// Ground a problem and report the ground task's size.
+    Ground(cmd::ground::GroundArgs),
+    /// Plan (the same as `tplan DOMAIN PROBLEM`).
+    Plan(cmd::plan::PlanArgs),
+    /// Generate a search-and-tracking mission (domain, problem, pictures).
+    Gen(cmd::gen::GenArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Check(args)) => cmd::check::run(args),
+        Some(Command::Validate(args)) => cmd::validate::run(args),
+        Some(Command::Ground(args)) => cmd::ground::run(args),
+        Some(Command::Plan(args)) => cmd::plan::run(args),
+        Some(Command::Gen(args)) => cmd::gen::run(args),
+        None => cmd::plan::run(cli.plan),
+    };
+    match result {
+        Ok(code) => code.into(),
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            exit::Code::InputError.into()
+        }
+    }
+}
