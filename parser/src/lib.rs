@@ -4,11 +4,16 @@
 //! - [`parse`]: text to AST for domains, problems and plan files;
 //! - [`check`]: name resolution, arity and type checks, requirement warnings;
 //! - [`print`]: AST back to canonical PDDL (parse ∘ print is the identity on ASTs);
-//! - [`render`]: diagnostics as rustc-style snippets.
+//! - [`render`]: diagnostics as rustc-style snippets;
+//! - [`load`]: read files into a [`SourceMap`] and parse and check them in one call.
 
 pub mod ast;
+pub mod check;
 pub mod diagnostic;
+pub mod load;
 pub mod parse;
+pub mod print;
+pub mod render;
 pub mod span;
 pub mod symbol;
 

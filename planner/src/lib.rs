@@ -1,4 +1,9 @@
-//! `planner`: the grounder (`ground`) that turns PDDL into a ground temporal
-//! [`task::Task`], and the OPTIC-like forward-chaining temporal planner over it.
+//! `planner`: the grounder ([`ground`]) that turns PDDL into a ground temporal
+//! [`task::Task`], and the OPTIC-like forward-chaining temporal planner over it
+//! ([`search`], [`heuristic`], [`schedule`]).
 
+pub mod ground;
+pub mod heuristic;
+pub mod schedule;
+pub mod search;
 pub mod task;

@@ -1,0 +1,1 @@
+//! Name resolution, arity and type checks, requirement warnings (being written).

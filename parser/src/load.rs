@@ -1,0 +1,1 @@
+//! Loading domain, problem and plan files into a SourceMap and ASTs (being written).

@@ -1,0 +1,1 @@
+//! AST back to canonical PDDL (being written).

@@ -1,0 +1,1 @@
+//! Diagnostics rendered as rustc-style snippets (being written).

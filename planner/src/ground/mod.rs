@@ -1,0 +1,1 @@
+//! Normalisation and reachability grounding of PDDL into a ground `Task` (being written).

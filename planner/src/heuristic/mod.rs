@@ -1,0 +1,1 @@
+//! Temporal relaxed planning graph heuristic (being written).

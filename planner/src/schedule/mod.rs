@@ -1,0 +1,1 @@
+//! Simple temporal network scheduling (being written).

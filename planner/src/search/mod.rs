@@ -1,0 +1,1 @@
+//! Forward-chaining temporal search over snap actions (being written).
