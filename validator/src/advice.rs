@@ -1,0 +1,162 @@
+//! Details and repair advice for a failed condition: the values involved,
+//! what last changed them, and which step could be moved to fix the plan.
+
+use crate::eval::{Env, Eval};
+use crate::exec::Exec;
+use crate::explain::Culprit;
+use crate::happening::{Event, EventKind, Timed};
+use crate::report::FailureKind;
+use crate::text::{num, time};
+use crate::world::{AtomId, Schema};
+use pddl::ast::{Effect, EffectKind};
+
+/// Atoms an event adds (`add = true`) or deletes unconditionally.
+fn simple_effects(ex: &mut Exec<'_, '_>, e: &Event, add: bool) -> Vec<AtomId> {
+    let mut out = Vec::new();
+    let mut effs: Vec<&Effect> = Vec::new();
+    match e.kind {
+        EventKind::Timed => {
+            let env = Env::default();
+            let Some((_, timed)) = ex.timed.get(e.index) else { return out };
+            let a = match (timed, add) {
+                (Timed::Add(a), true) | (Timed::Del(a), false) => *a,
+                _ => return out,
+            };
+            let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
+            if let Ok(id) = ev.atom_id(a.pred.sym, &a.args, &env) {
+                out.push(id);
+            }
+            return out;
+        }
+        EventKind::Instant => {
+            if let Some(Schema::Instant(a)) = ex.steps.get(e.index).map(|s| s.schema) {
+                effs.extend(a.effect.as_ref());
+            }
+        }
+        EventKind::Start | EventKind::End => {
+            if let Some(Schema::Durative(a)) = ex.steps.get(e.index).map(|s| s.schema) {
+                if let Some(split) = ex.splits.get(&a.name.sym) {
+                    let parts = if e.kind == EventKind::Start { &split.eff_start } else { &split.eff_end };
+                    effs.extend(
+                        parts
+                            .iter()
+                            .filter(|p| p.vars.is_empty() && p.cond_start.is_empty() && p.cond_end.is_empty())
+                            .map(|p| p.eff),
+                    );
+                }
+            }
+        }
+    }
+    let env = ex.step_env(e.index);
+    let mut stack = effs;
+    while let Some(eff) = stack.pop() {
+        match &eff.kind {
+            EffectKind::And(xs) => stack.extend(xs.iter()),
+            EffectKind::Add(a) | EffectKind::Del(a) if matches!(eff.kind, EffectKind::Add(_)) == add => {
+                let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
+                if let Ok(id) = ev.atom_id(a.pred.sym, &a.args, &env) {
+                    out.push(id);
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The first event at or after happening `from` (other than `skip`) that
+/// makes atom `a` have truth value `want`.
+fn achiever(ex: &mut Exec<'_, '_>, a: AtomId, want: bool, from: usize, skip: usize) -> Option<Event> {
+    let events: Vec<Event> = ex.haps.iter().skip(from).flat_map(|h| h.events.iter().copied()).collect();
+    for e in events {
+        if e.kind != EventKind::Timed && e.index == skip {
+            continue;
+        }
+        if simple_effects(ex, &e, want).contains(&a) {
+            return Some(e);
+        }
+    }
+    None
+}
+
+/// Details (values, history) and advice for the culprits of a failure of step `step`.
+pub fn for_culprits(ex: &mut Exec<'_, '_>, cs: &[Culprit], t: f64, step: usize, kind: FailureKind) -> (Vec<String>, Vec<String>) {
+    let mut details = Vec::new();
+    let mut advice = Vec::new();
+    let tol = ex.opts.tolerance;
+    let n = step + 1;
+    for c in cs {
+        match c {
+            Culprit::Atom { id, wanted } => {
+                let text = ex.w.atom_text(*id);
+                let is = if *wanted { "false" } else { "true" };
+                details.push(format!("{text} is {is}: {}", ex.atom_history(*id)));
+                if kind == FailureKind::Goal {
+                    match achiever(ex, *id, *wanted, 0, usize::MAX) {
+                        Some(_) => advice.push(format!(
+                            "{text} is made {} earlier but undone afterwards ({})",
+                            if *wanted { "true" } else { "false" },
+                            ex.atom_history(*id)
+                        )),
+                        None => advice.push(format!(
+                            "no step makes {text} {}: add a step that {} it",
+                            if *wanted { "true" } else { "false" },
+                            if *wanted { "adds" } else { "deletes" }
+                        )),
+                    }
+                    continue;
+                }
+                let cur = ex.current;
+                if let Some(e) = achiever(ex, *id, *wanted, cur, step) {
+                    let verb = if *wanted { "adds" } else { "deletes" };
+                    let who = ex.event_text(&e);
+                    let in_same = ex.haps.get(cur).is_some_and(|h| h.events.iter().any(|x| x.kind == e.kind && x.index == e.index));
+                    if kind == FailureKind::Invariant {
+                        advice.push(format!("{who} {verb} {text} at {}: the invariant of step {n} needs it throughout", time(e.time)));
+                        continue;
+                    }
+                    let own_time = ex.haps.get(cur).and_then(|h| h.events.iter().find(|x| x.index == step && x.kind != EventKind::Timed)).map(|x| x.time).unwrap_or(t);
+                    let target = e.time + tol;
+                    let shift = target - own_time;
+                    let what = match ex.haps.get(cur).and_then(|h| h.events.iter().find(|x| x.index == step && x.kind != EventKind::Timed)).map(|x| x.kind) {
+                        Some(EventKind::End) => format!("end step {n} at {} or later (lengthen or delay it by at least {})", time(target), num(shift)),
+                        _ => format!("advance step {n} by at least {} (start it at {} or later)", num(shift), time(target)),
+                    };
+                    if in_same {
+                        let gap = own_time - e.time;
+                        details.push(format!(
+                            "{who} {verb} {text} at {}, {} before step {n}: with tolerance {} events within {} form one happening, so the change is not yet visible",
+                            time(e.time),
+                            num(gap.max(0.0)),
+                            num(tol),
+                            num(tol / 10.0)
+                        ));
+                        advice.push(what);
+                        if gap > 0.0 {
+                            advice.push(format!(
+                                "or set the tolerance below {} (10 x the {} gap) to separate them",
+                                num(gap * 10.0),
+                                num(gap)
+                            ));
+                        }
+                    } else {
+                        details.push(format!("{who} {verb} {text} later, at {}", time(e.time)));
+                        advice.push(what);
+                    }
+                }
+            }
+            Culprit::Compare { text, fluents } => {
+                details.push(format!("{text} is false"));
+                for (f, v) in fluents {
+                    let ft = ex.w.fluent_text(*f);
+                    match v {
+                        Some(v) => details.push(format!("{ft} = {} ({})", num(*v), ex.fluent_history(*f))),
+                        None => details.push(format!("{ft} is undefined")),
+                    }
+                }
+            }
+            Culprit::Other(s) => details.push(s.clone()),
+        }
+    }
+    (details, advice)
+}

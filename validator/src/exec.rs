@@ -1,0 +1,692 @@
+//! Plan execution: happening by happening, as VAL does.
+//!
+//! At each happening (time `t`, previous happening at `t'`):
+//! 1. continuous change over `(t', t)` is applied to the numeric values, and the
+//!    `over all` conditions of running actions are checked over that interval;
+//! 2. every event's condition is checked in the state before the happening
+//!    (at start / at end / instantaneous conditions, duration constraints);
+//! 3. every event's effects are collected from that same state;
+//! 4. events of one happening must not interfere (no moving targets);
+//! 5. deletes, adds, then numeric updates are applied.
+
+use crate::effects::{self, EffBuf};
+use crate::error::ValidateError;
+use crate::eval::{DerivedCache, Env, Eval, EvalError, Extra, Reads};
+use crate::explain::{self, Culprit};
+use crate::happening::{self, Event, EventKind, Happening, Step, Timed};
+use crate::report::{Failure, FailureKind, TraceHappening};
+use crate::split::{CondPart, DurSplit};
+use crate::state::State;
+use crate::text::{num, time};
+use crate::world::{AtomId, FluentId, Schema, World};
+use crate::Options;
+use indexmap::IndexMap;
+use pddl::ast::{AssignOp, Gd, InitKind};
+use pddl::Symbol;
+use rustc_hash::FxHashMap;
+
+/// Why execution stopped early.
+pub enum Stop {
+    Fail(Box<Failure>),
+    Err(ValidateError),
+}
+
+impl From<ValidateError> for Stop {
+    fn from(e: ValidateError) -> Stop {
+        Stop::Err(e)
+    }
+}
+
+pub type R<T> = Result<T, Stop>;
+
+/// Who last changed an atom or a fluent.
+#[derive(Clone, Copy, Debug)]
+pub struct Change {
+    pub time: f64,
+    pub event: Event,
+    pub added: bool,
+    pub old: Option<f64>,
+}
+
+/// A running durative action.
+#[derive(Clone, Debug)]
+pub struct Open {
+    pub env: Env,
+    /// `(fluent, signed rate per time unit)` of its continuous effects.
+    pub rates: Vec<(FluentId, f64)>,
+    /// Truth at the start of each conditional end effect's (at start) condition.
+    pub start_conds: Vec<bool>,
+}
+
+/// The executor's state.
+pub struct Exec<'a, 'o> {
+    pub w: World<'a>,
+    pub opts: &'o Options,
+    pub steps: Vec<Step<'a>>,
+    pub timed: Vec<(f64, Timed<'a>)>,
+    pub splits: FxHashMap<Symbol, DurSplit<'a>>,
+    pub state: State,
+    pub cache: DerivedCache,
+    pub extra: Extra,
+    pub open: IndexMap<usize, Open>,
+    pub atom_change: Vec<Option<Change>>,
+    pub fluent_change: Vec<Option<Change>>,
+    pub trace: Vec<TraceHappening>,
+    pub haps: Vec<Happening>,
+    /// Index of the happening being executed.
+    pub current: usize,
+    pub prev_time: f64,
+    /// Preference violations counted during execution (precondition preferences).
+    pub pref_violations: FxHashMap<Symbol, f64>,
+}
+
+pub fn eval_stop(e: EvalError, time: Option<f64>, steps: Vec<usize>, during: &str) -> Stop {
+    match e {
+        EvalError::Undefined(f) => Stop::Fail(Box::new(Failure {
+            kind: FailureKind::Undefined,
+            time,
+            steps,
+            message: format!("attempt to access undefined expression {f} ({during})"),
+            details: vec![format!("{f} has no value: it is not set in :init and nothing assigned it before")],
+            advice: vec![format!("give {f} a value in :init, or assign it before it is read")],
+        })),
+        EvalError::DivZero(t) => Stop::Fail(Box::new(Failure {
+            kind: FailureKind::DivisionByZero,
+            time,
+            steps,
+            message: format!("division by zero ({during}): {t}"),
+            details: vec![],
+            advice: vec![],
+        })),
+        EvalError::Input(m) => Stop::Err(ValidateError::input(m)),
+        EvalError::Unsupported(m) => Stop::Err(ValidateError::unsupported(m)),
+    }
+}
+
+impl<'a, 'o> Exec<'a, 'o> {
+    pub fn new(w: World<'a>, opts: &'o Options, steps: Vec<Step<'a>>, timed: Vec<(f64, Timed<'a>)>) -> R<Exec<'a, 'o>> {
+        let mut splits = FxHashMap::default();
+        for a in &w.domain.durative_actions {
+            splits.insert(a.name.sym, DurSplit::new(a)?);
+        }
+        let events = happening::events(&steps, &timed);
+        let haps = happening::group(events, opts.tolerance);
+        let mut ex = Exec {
+            w,
+            opts,
+            steps,
+            timed,
+            splits,
+            state: State::default(),
+            cache: DerivedCache::default(),
+            extra: Extra::default(),
+            open: IndexMap::new(),
+            atom_change: Vec::new(),
+            fluent_change: Vec::new(),
+            trace: Vec::new(),
+            haps,
+            current: 0,
+            prev_time: 0.0,
+            pref_violations: FxHashMap::default(),
+        };
+        ex.init()?;
+        Ok(ex)
+    }
+
+    fn init(&mut self) -> R<()> {
+        let problem = self.w.problem;
+        let env = Env::default();
+        for e in &problem.init {
+            let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+            match &e.kind {
+                InitKind::Atom(a) => {
+                    let id = ev.atom_id(a.pred.sym, &a.args, &env).map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
+                    self.state.set(id, true);
+                }
+                InitKind::NotAtom(a) => {
+                    let id = ev.atom_id(a.pred.sym, &a.args, &env).map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
+                    self.state.set(id, false);
+                }
+                InitKind::NumAssign(f, v) => {
+                    let id = ev.fluent_id(f, &env).map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
+                    self.state.set_value(id, Some(*v));
+                }
+                InitKind::ObjAssign(f, _) => {
+                    return Err(ValidateError::unsupported(format!("object fluent ({} ...) in :init", f.func)).into())
+                }
+                InitKind::At(_, _) => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Text of an event: `step 3 (fly uav a b) start`.
+    pub fn event_text(&self, e: &Event) -> String {
+        match e.kind {
+            EventKind::Timed => {
+                let t = self.timed.get(e.index).map(|(t, _)| *t).unwrap_or(0.0);
+                format!("timed initial literal at {}", time(t))
+            }
+            _ => {
+                let s = self.steps.get(e.index).map(|s| s.info.action.as_str()).unwrap_or("?");
+                let n = e.index + 1;
+                match e.kind {
+                    EventKind::Start => format!("step {n} {s} start"),
+                    EventKind::End => format!("step {n} {s} end"),
+                    _ => format!("step {n} {s}"),
+                }
+            }
+        }
+    }
+
+    pub fn step_env(&self, i: usize) -> Env {
+        let Some(s) = self.steps.get(i) else {
+            return Env::default();
+        };
+        Env {
+            vars: s.schema.params().iter().map(|p| p.name.sym).zip(s.args.iter().copied()).collect(),
+            duration: s.duration,
+            ct: None,
+        }
+    }
+
+    fn split(&self, i: usize) -> Option<&DurSplit<'a>> {
+        match self.steps.get(i)?.schema {
+            Schema::Durative(a) => self.splits.get(&a.name.sym),
+            Schema::Instant(_) => None,
+        }
+    }
+
+    /// Runs every happening, calling `after(self, index)` after each one.
+    /// `Ok` means the plan executed (the goal is not checked here).
+    pub fn run(&mut self, after: &mut dyn FnMut(&mut Self, usize) -> R<()>) -> R<()> {
+        let mut bufs: Vec<EffBuf> = Vec::new();
+        let mut reads: Vec<Reads> = Vec::new();
+        for hi in 0..self.haps.len() {
+            self.current = hi;
+            let t = self.haps[hi].time;
+            self.advance(t)?;
+            let events = self.haps[hi].events.clone();
+            let many = events.len() > 1;
+            bufs.resize_with(events.len(), EffBuf::default);
+            reads.resize_with(events.len(), Reads::default);
+            for (k, e) in events.iter().enumerate() {
+                reads[k] = Reads::default();
+                bufs[k].clear();
+                self.check_event(e, t, if many { Some(&mut reads[k]) } else { None })?;
+            }
+            for (k, e) in events.iter().enumerate() {
+                let r = if many { Some(&mut reads[k]) } else { None };
+                self.collect_event(e, t, &mut bufs[k], r)?;
+            }
+            if many {
+                crate::mutex::check(self, &events, &bufs[..events.len()], &reads[..events.len()], t)?;
+            }
+            self.apply(&events, &bufs[..events.len()], t)?;
+            for e in &events {
+                match e.kind {
+                    EventKind::Start => {
+                        let env = self.step_env(e.index);
+                        let start_conds = self.start_conds(e.index, &env, t)?;
+                        self.open.insert(e.index, Open { env, rates: Vec::new(), start_conds });
+                    }
+                    EventKind::End => {
+                        self.open.shift_remove(&e.index);
+                    }
+                    _ => {}
+                }
+            }
+            self.refresh_rates(t)?;
+            self.prev_time = t;
+            after(self, hi)?;
+        }
+        Ok(())
+    }
+
+    /// Truth at start of the (at start) conditions of conditional end effects.
+    fn start_conds(&mut self, i: usize, env: &Env, t: f64) -> R<Vec<bool>> {
+        let Some(split) = self.split(i) else { return Ok(Vec::new()) };
+        let conds: Vec<Vec<&'a Gd>> = split.eff_end.iter().map(|p| p.cond_start.clone()).collect();
+        let mut out = Vec::with_capacity(conds.len());
+        for cs in conds {
+            let mut ok = true;
+            for g in cs {
+                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                if !ev.gd(g, env).map_err(|e| eval_stop(e, Some(t), vec![i + 1], "conditional effect"))? {
+                    ok = false;
+                    break;
+                }
+            }
+            out.push(ok);
+        }
+        Ok(out)
+    }
+
+    /// Recomputes the rates of continuous effects of running actions.
+    fn refresh_rates(&mut self, t: f64) -> R<()> {
+        let keys: Vec<usize> = self.open.keys().copied().collect();
+        for i in keys {
+            let Some(split) = self.split(i) else { continue };
+            if split.cont.is_empty() {
+                continue;
+            }
+            let cont = split.cont.clone();
+            let env = self.open.get(&i).map(|o| o.env.clone()).unwrap_or_default();
+            let mut rates = Vec::new();
+            for c in cont {
+                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                let mut e = env.clone();
+                let mut out: Vec<(FluentId, f64)> = Vec::new();
+                ev.for_each_binding(&c.vars, &mut e, &mut |ev, e| {
+                    let f = ev.fluent_id(c.fluent, e)?;
+                    let at = |x: f64, ev: &mut Eval<'_, '_>| {
+                        let mut e2 = e.clone();
+                        e2.ct = Some(x);
+                        ev.num(c.expr, &e2)
+                    };
+                    let v0 = at(0.0, ev)?;
+                    let v1 = at(1.0, ev)?;
+                    let v2 = at(2.0, ev)?;
+                    if !crate::tol::eq(v2 - v1, v1 - v0) {
+                        return Err(EvalError::Unsupported(format!(
+                            "non-linear continuous effect on {}",
+                            ev.w.fluent_text(f)
+                        )));
+                    }
+                    let rate = v1 - v0;
+                    let signed = match c.op {
+                        AssignOp::Increase => rate,
+                        AssignOp::Decrease => -rate,
+                        _ => {
+                            return Err(EvalError::Unsupported(format!(
+                                "continuous {} (only increase/decrease)",
+                                c.op.keyword()
+                            )))
+                        }
+                    };
+                    out.push((f, signed));
+                    Ok(true)
+                })
+                .map_err(|e| eval_stop(e, Some(t), vec![i + 1], "continuous effect"))?;
+                rates.extend(out);
+            }
+            if let Some(o) = self.open.get_mut(&i) {
+                o.rates = rates;
+            }
+        }
+        Ok(())
+    }
+
+    /// Continuous change and invariant checks over `(prev_time, t)`.
+    fn advance(&mut self, t: f64) -> R<()> {
+        let dt = t - self.prev_time;
+        let rates: Vec<(FluentId, f64)> = self.open.values().flat_map(|o| o.rates.iter().copied()).collect();
+        if rates.is_empty() || dt <= 0.0 {
+            return self.check_invariants(t, false);
+        }
+        // Linear change: check both end points (non-strict, the interval is open)
+        // and the midpoint (strict).
+        self.check_invariants(t, true)?;
+        let start = self.state.clone();
+        self.shift_values(&rates, dt / 2.0)?;
+        self.check_invariants(t, false)?;
+        self.state = start;
+        self.shift_values(&rates, dt)?;
+        self.check_invariants(t, true)?;
+        Ok(())
+    }
+
+    fn shift_values(&mut self, rates: &[(FluentId, f64)], dt: f64) -> R<()> {
+        for &(f, r) in rates {
+            let Some(v) = self.state.value(f) else {
+                return Err(eval_stop(
+                    EvalError::Undefined(self.w.fluent_text(f)),
+                    Some(self.prev_time),
+                    vec![],
+                    "continuous effect",
+                ));
+            };
+            self.state.set_value(f, Some(v + r * dt));
+        }
+        self.cache.clear();
+        Ok(())
+    }
+
+    fn check_invariants(&mut self, t: f64, relax: bool) -> R<()> {
+        let keys: Vec<usize> = self.open.keys().copied().collect();
+        for i in keys {
+            let Some(split) = self.split(i) else { continue };
+            if split.over_all.is_empty() {
+                continue;
+            }
+            let parts = split.over_all.clone();
+            let env = self.open.get(&i).map(|o| o.env.clone()).unwrap_or_default();
+            self.extra.relax_strict = relax;
+            let r = self.check_parts(&parts, &env, t, i, FailureKind::Invariant);
+            self.extra.relax_strict = false;
+            r?;
+        }
+        Ok(())
+    }
+
+    /// Checks condition parts; a false one becomes a failure with an explanation.
+    fn check_parts(&mut self, parts: &[CondPart<'a>], env: &Env, t: f64, step: usize, kind: FailureKind) -> R<()> {
+        for p in parts {
+            let mut failing: Option<Env> = None;
+            {
+                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                let mut e = env.clone();
+                ev.for_each_binding(&p.vars, &mut e, &mut |ev, e| {
+                    if !ev.gd(p.gd, e)? {
+                        failing = Some(e.clone());
+                        return Ok(false);
+                    }
+                    Ok(true)
+                })
+                .map_err(|e| eval_stop(e, Some(t), vec![step + 1], "checking a condition"))?;
+            }
+            if let Some(e) = failing {
+                return Err(self.condition_failure(p.gd, &e, t, step, kind));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_gd(&mut self, g: &Gd, env: &Env, t: f64, step: usize, reads: Option<&mut Reads>) -> R<()> {
+        let ok = {
+            let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+            if let Some(r) = reads {
+                ev = ev.with_reads(r);
+            }
+            ev.gd(g, env).map_err(|e| eval_stop(e, Some(t), vec![step + 1], "checking a condition"))?
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(self.condition_failure(g, env, t, step, FailureKind::Precondition))
+        }
+    }
+
+    /// Checks one event's conditions in the current state.
+    fn check_event(&mut self, e: &Event, t: f64, mut reads: Option<&mut Reads>) -> R<()> {
+        let i = e.index;
+        match e.kind {
+            EventKind::Timed => Ok(()),
+            EventKind::Instant => {
+                let env = self.step_env(i);
+                let Some(step) = self.steps.get(i) else { return Ok(()) };
+                if let Schema::Instant(a) = step.schema {
+                    if let Some(pre) = &a.precondition {
+                        self.count_prefs(pre, &env, t, i)?;
+                        self.check_gd(pre, &env, t, i, reads)?;
+                    }
+                }
+                Ok(())
+            }
+            EventKind::Start | EventKind::End => {
+                let env = self.step_env(i);
+                let Some(split) = self.split(i) else { return Ok(()) };
+                let (parts, durs) = if e.kind == EventKind::Start {
+                    (split.start.clone(), split.dur_start.clone())
+                } else {
+                    (split.end.clone(), split.dur_end.clone())
+                };
+                let prefs: Vec<_> = split
+                    .prefs
+                    .iter()
+                    .filter(|p| match p.when {
+                        Some(pddl::ast::TimeSpec::Start) => e.kind == EventKind::Start,
+                        Some(pddl::ast::TimeSpec::End) => e.kind == EventKind::End,
+                        None => false,
+                    })
+                    .cloned()
+                    .collect();
+                for p in prefs {
+                    self.count_pref_part(p.name.map(|n| n.sym), &p.part, &env, t, i)?;
+                }
+                crate::duration::check(self, &durs, &env, t, i, e.kind == EventKind::Start)?;
+                for p in &parts {
+                    if p.vars.is_empty() {
+                        self.check_gd(p.gd, &env, t, i, reads.as_deref_mut())?;
+                    } else {
+                        self.check_parts(std::slice::from_ref(p), &env, t, i, FailureKind::Precondition)?;
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// Counts violated preferences inside an instantaneous precondition.
+    fn count_prefs(&mut self, g: &Gd, env: &Env, t: f64, i: usize) -> R<()> {
+        crate::prefs::count_in_gd(self, g, env, t, i)
+    }
+
+    fn count_pref_part(&mut self, name: Option<Symbol>, p: &CondPart<'a>, env: &Env, t: f64, i: usize) -> R<()> {
+        crate::prefs::count_part(self, name, p, env, t, i)
+    }
+
+    /// Collects one event's effects from the current state.
+    fn collect_event(&mut self, e: &Event, t: f64, out: &mut EffBuf, reads: Option<&mut Reads>) -> R<()> {
+        let i = e.index;
+        let mut dummy = Reads::default();
+        let reads = reads.unwrap_or(&mut dummy);
+        match e.kind {
+            EventKind::Timed => {
+                let Some((_, timed)) = self.timed.get(i) else { return Ok(()) };
+                let timed = timed.clone();
+                let env = Env::default();
+                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                let r = match timed {
+                    Timed::Add(a) => ev.atom_id(a.pred.sym, &a.args, &env).map(|id| out.adds.push(id)),
+                    Timed::Del(a) => ev.atom_id(a.pred.sym, &a.args, &env).map(|id| out.dels.push(id)),
+                    Timed::Num(f, v) => ev.fluent_id(f, &env).map(|fluent| {
+                        out.nums.push(effects::NumUpdate { fluent, op: AssignOp::Assign, value: v })
+                    }),
+                };
+                r.map_err(|e| eval_stop(e, Some(t), vec![], "timed initial literal"))
+            }
+            EventKind::Instant => {
+                let mut env = self.step_env(i);
+                let Some(Schema::Instant(a)) = self.steps.get(i).map(|s| s.schema) else { return Ok(()) };
+                if let Some(eff) = &a.effect {
+                    let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra).with_reads(&mut *reads);
+                    effects::collect(&mut ev, eff, &mut env, out)
+                        .map_err(|e| eval_stop(e, Some(t), vec![i + 1], "computing effects"))?;
+                }
+                Ok(())
+            }
+            EventKind::Start | EventKind::End => {
+                let start = e.kind == EventKind::Start;
+                let Some(split) = self.split(i) else { return Ok(()) };
+                let parts = if start { split.eff_start.clone() } else { split.eff_end.clone() };
+                let mut env = if start {
+                    self.step_env(i)
+                } else {
+                    self.open.get(&i).map(|o| o.env.clone()).unwrap_or_else(|| self.step_env(i))
+                };
+                let memo = self.open.get(&i).map(|o| o.start_conds.clone()).unwrap_or_default();
+                for (k, p) in parts.iter().enumerate() {
+                    let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra).with_reads(&mut *reads);
+                    let mut ok = if start {
+                        let mut ok = true;
+                        for g in &p.cond_start {
+                            if !ev.gd(g, &env).map_err(|e| eval_stop(e, Some(t), vec![i + 1], "conditional effect"))? {
+                                ok = false;
+                            }
+                        }
+                        ok
+                    } else {
+                        p.cond_start.is_empty() || memo.get(k).copied().unwrap_or(false)
+                    };
+                    if ok && !start {
+                        for g in &p.cond_end {
+                            if !ev.gd(g, &env).map_err(|e| eval_stop(e, Some(t), vec![i + 1], "conditional effect"))? {
+                                ok = false;
+                            }
+                        }
+                    }
+                    if !ok {
+                        continue;
+                    }
+                    let eff = p.eff;
+                    let vars = p.vars.clone();
+                    ev.for_each_binding(&vars, &mut env, &mut |ev, env| {
+                        effects::collect(ev, eff, env, out)?;
+                        Ok(true)
+                    })
+                    .map_err(|e| eval_stop(e, Some(t), vec![i + 1], "computing effects"))?;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// Applies the collected effects of a happening.
+    fn apply(&mut self, events: &[Event], bufs: &[EffBuf], t: f64) -> R<()> {
+        let mut changes: Vec<String> = Vec::new();
+        let verbose = self.opts.verbose_trace;
+        for (e, b) in events.iter().zip(bufs) {
+            for &d in &b.dels {
+                if verbose && self.state.has(d) {
+                    changes.push(format!("- {}", self.w.atom_text(d)));
+                }
+                self.record_atom(d, t, *e, false);
+            }
+        }
+        let refs: Vec<&EffBuf> = bufs.iter().collect();
+        effects::apply_props(&mut self.state, &refs);
+        for (e, b) in events.iter().zip(bufs) {
+            for &a in &b.adds {
+                if verbose {
+                    changes.push(format!("+ {}", self.w.atom_text(a)));
+                }
+                self.record_atom(a, t, *e, true);
+            }
+        }
+        for (e, b) in events.iter().zip(bufs) {
+            for u in &b.nums {
+                let old = self.state.value(u.fluent);
+                let Ok(new) = effects::updated(old, u) else {
+                    return Err(eval_stop(
+                        EvalError::Undefined(self.w.fluent_text(u.fluent)),
+                        Some(t),
+                        step_numbers(std::slice::from_ref(e)),
+                        &format!("{} by {}", u.op.keyword(), self.event_text(e)),
+                    ));
+                };
+                self.state.set_value(u.fluent, Some(new));
+                if verbose || e.kind == EventKind::Timed {
+                    let f = self.w.fluent_text(u.fluent);
+                    let line = match (u.op, e.kind) {
+                        (AssignOp::Assign, EventKind::Timed) => {
+                            format!("Updating {f} ({}) by {} assignment", old.map(num).unwrap_or_else(|| "undefined".into()), num(u.value))
+                        }
+                        _ => format!("{f} := {} (was {})", num(new), old.map(num).unwrap_or_else(|| "undefined".into())),
+                    };
+                    if verbose {
+                        changes.push(line);
+                    }
+                }
+                let i = u.fluent.0 as usize;
+                if self.fluent_change.len() <= i {
+                    self.fluent_change.resize(i + 1, None);
+                }
+                self.fluent_change[i] = Some(Change { time: t, event: *e, added: true, old });
+            }
+        }
+        self.cache.clear();
+        if verbose {
+            let events_text = events.iter().map(|e| self.event_text(e)).collect();
+            self.trace.push(TraceHappening { time: t, events: events_text, changes });
+        }
+        Ok(())
+    }
+
+    fn record_atom(&mut self, a: AtomId, t: f64, e: Event, added: bool) {
+        let i = a.0 as usize;
+        if self.atom_change.len() <= i {
+            self.atom_change.resize(i + 1, None);
+        }
+        self.atom_change[i] = Some(Change { time: t, event: e, added, old: None });
+    }
+
+    /// Builds the failure for a false condition, with culprits and advice.
+    pub fn condition_failure(&mut self, g: &Gd, env: &Env, t: f64, step: usize, kind: FailureKind) -> Stop {
+        let mut cs = Vec::new();
+        {
+            let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+            if let Err(e) = explain::culprits(&mut ev, g, env, true, &mut cs) {
+                return eval_stop(e, Some(t), vec![step + 1], "explaining a failure");
+            }
+        }
+        let text = crate::fmt::gd(&self.w, g, env);
+        let action = self.steps.get(step).map(|s| s.info.action.clone()).unwrap_or_default();
+        let n = step + 1;
+        let message = match kind {
+            FailureKind::Invariant => {
+                format!("invariant of step {n} {action} broken between {} and {}: {text}", time(self.prev_time), time(t))
+            }
+            _ => {
+                let which = self.current_event_kind(step);
+                format!("unsatisfied precondition of step {n} {action}{which} at {}: {text}", time(t))
+            }
+        };
+        let (details, advice) = crate::advice::for_culprits(self, &cs, t, step, kind);
+        Stop::Fail(Box::new(Failure { kind, time: Some(t), steps: vec![n], message, details, advice }))
+    }
+
+    fn current_event_kind(&self, step: usize) -> &'static str {
+        let Some(h) = self.haps.get(self.current) else { return "" };
+        for e in &h.events {
+            if e.index == step {
+                return match e.kind {
+                    EventKind::Start => " (at start)",
+                    EventKind::End => " (at end)",
+                    _ => "",
+                };
+            }
+        }
+        ""
+    }
+
+    /// Text of what last changed an atom.
+    pub fn atom_history(&self, a: AtomId) -> String {
+        match self.atom_change.get(a.0 as usize).copied().flatten() {
+            Some(c) => format!(
+                "{} by {} at {}",
+                if c.added { "added" } else { "deleted" },
+                self.event_text(&c.event),
+                time(c.time)
+            ),
+            None => "unchanged since the initial state".into(),
+        }
+    }
+
+    /// Text of what last changed a fluent.
+    pub fn fluent_history(&self, f: FluentId) -> String {
+        match self.fluent_change.get(f.0 as usize).copied().flatten() {
+            Some(c) => format!(
+                "last changed by {} at {} (was {})",
+                self.event_text(&c.event),
+                time(c.time),
+                c.old.map(num).unwrap_or_else(|| "undefined".into())
+            ),
+            None => "initial value".into(),
+        }
+    }
+
+    /// Culprit lines for a goal failure.
+    pub fn goal_culprits(&mut self, g: &Gd) -> R<Vec<Culprit>> {
+        let mut cs = Vec::new();
+        let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+        explain::culprits(&mut ev, g, &Env::default(), true, &mut cs)
+            .map_err(|e| eval_stop(e, None, vec![], "checking the goal"))?;
+        Ok(cs)
+    }
+}
+
+/// 1-based step numbers of plan events.
+pub fn step_numbers(events: &[Event]) -> Vec<usize> {
+    events.iter().filter(|e| e.kind != EventKind::Timed).map(|e| e.index + 1).collect()
+}
