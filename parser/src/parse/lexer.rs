@@ -1,0 +1,280 @@
+//! The tokenizer: a hand-written byte scanner (the hot loop of the front end).
+//!
+//! PDDL has three token kinds: `(`, `)` and words (every maximal run of bytes
+//! that are not whitespace, parentheses or `;`). Comments run from `;` to the
+//! end of the line. A word is classified later by the parser (name, variable,
+//! keyword, number), because the same text means different things in
+//! different places. Bytes that cannot appear in PDDL outside comments
+//! (control characters, non-ASCII, quotes, commas, braces) form a `Bad` token
+//! so the parser can report them precisely.
+
+/// What a token is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum TokKind {
+    Open,
+    Close,
+    Word,
+    /// A character PDDL does not allow outside comments.
+    Bad,
+    Eof,
+}
+
+/// A token: its kind and its byte range in the source.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Token {
+    pub kind: TokKind,
+    pub start: u32,
+    pub end: u32,
+}
+
+/// Byte classes of the scanner.
+const WS: u8 = 1;
+const WORD: u8 = 2;
+const OPEN: u8 = 3;
+const CLOSE: u8 = 4;
+const SEMI: u8 = 5;
+const BAD: u8 = 0;
+
+const fn class_table() -> [u8; 256] {
+    let mut t = [BAD; 256];
+    let mut b = 0usize;
+    while b < 128 {
+        let c = b as u8;
+        t[b] = if c == b' ' || c == b'\t' || c == b'\n' || c == b'\r' || c == 0x0b || c == 0x0c {
+            WS
+        } else if c == b'(' {
+            OPEN
+        } else if c == b')' {
+            CLOSE
+        } else if c == b';' {
+            SEMI
+        } else if c.is_ascii_alphanumeric() {
+            WORD
+        } else {
+            match c {
+                b'-' | b'_' | b'?' | b':' | b'.' | b'+' | b'*' | b'/' | b'<' | b'>' | b'='
+                | b'#' | b'[' | b']' | b'@' | b'!' | b'$' | b'%' | b'&' | b'^' | b'~' | b'|' => {
+                    WORD
+                }
+                _ => BAD,
+            }
+        };
+        b += 1;
+    }
+    t
+}
+
+static CLASS: [u8; 256] = class_table();
+
+/// The scanner state: a position in the source. It is `Copy`, so a parser
+/// can look ahead by scanning a copy.
+#[derive(Clone, Copy)]
+pub(crate) struct Lexer<'a> {
+    src: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Lexer<'a> {
+    pub fn new(text: &'a str) -> Lexer<'a> {
+        Lexer {
+            src: text.as_bytes(),
+            pos: 0,
+        }
+    }
+
+    /// Moves to byte offset `pos` (clamped to the end of the text).
+    pub fn seek(&mut self, pos: usize) {
+        self.pos = pos.min(self.src.len());
+    }
+
+    /// Scans the next token, skipping whitespace and comments.
+    #[inline]
+    pub fn next_token(&mut self) -> Token {
+        let src = self.src;
+        let mut i = self.pos;
+        loop {
+            let Some(&b) = src.get(i) else {
+                self.pos = i;
+                return Token {
+                    kind: TokKind::Eof,
+                    start: i as u32,
+                    end: i as u32,
+                };
+            };
+            match CLASS[b as usize] {
+                WS => i += 1,
+                SEMI => {
+                    i += 1;
+                    while let Some(&c) = src.get(i) {
+                        if c == b'\n' {
+                            break;
+                        }
+                        i += 1;
+                    }
+                }
+                OPEN | CLOSE => {
+                    self.pos = i + 1;
+                    let kind = if b == b'(' {
+                        TokKind::Open
+                    } else {
+                        TokKind::Close
+                    };
+                    return Token {
+                        kind,
+                        start: i as u32,
+                        end: i as u32 + 1,
+                    };
+                }
+                WORD => {
+                    let start = i;
+                    i += 1;
+                    while let Some(&c) = src.get(i) {
+                        if CLASS[c as usize] != WORD {
+                            break;
+                        }
+                        i += 1;
+                    }
+                    self.pos = i;
+                    return Token {
+                        kind: TokKind::Word,
+                        start: start as u32,
+                        end: i as u32,
+                    };
+                }
+                _ => {
+                    // One whole UTF-8 character (the text is valid UTF-8).
+                    let len = utf8_len(b);
+                    let end = (i + len).min(src.len());
+                    self.pos = end;
+                    return Token {
+                        kind: TokKind::Bad,
+                        start: i as u32,
+                        end: end as u32,
+                    };
+                }
+            }
+        }
+    }
+}
+
+fn utf8_len(first: u8) -> usize {
+    match first {
+        0xF0..=0xFF => 4,
+        0xE0..=0xEF => 3,
+        0xC0..=0xDF => 2,
+        _ => 1,
+    }
+}
+
+/// Parses a PDDL number: optional sign, digits with an optional `.` (at least
+/// one digit on either side: `5`, `5.`, `.5`), optional exponent (`e`/`E`,
+/// optional sign, digits). Returns `None` for anything else (`inf`, `nan`,
+/// `1e`, `--1`) and for values that overflow to infinity.
+pub(crate) fn parse_number(text: &str) -> Option<f64> {
+    let b = text.as_bytes();
+    let mut i = 0;
+    if matches!(b.first(), Some(b'-') | Some(b'+')) {
+        i += 1;
+    }
+    let int_start = i;
+    while i < b.len() && b[i].is_ascii_digit() {
+        i += 1;
+    }
+    let mut digits = i - int_start;
+    if i < b.len() && b[i] == b'.' {
+        i += 1;
+        let frac_start = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        digits += i - frac_start;
+    }
+    if digits == 0 {
+        return None;
+    }
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        i += 1;
+        if i < b.len() && (b[i] == b'-' || b[i] == b'+') {
+            i += 1;
+        }
+        let exp_start = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        if i == exp_start {
+            return None;
+        }
+    }
+    if i != b.len() {
+        return None;
+    }
+    // Rust's float parser accepts everything the grammar above admits
+    // (`5.`, `.5`, `+1`), except a bare trailing-dot-with-exponent, which
+    // it also accepts. Reject overflow to infinity.
+    let v: f64 = text.parse().ok()?;
+    v.is_finite().then_some(v)
+}
+
+/// True when the word looks like the start of a number (so a malformed one
+/// is reported as a bad number rather than as a name).
+pub(crate) fn looks_numeric(text: &str) -> bool {
+    let b = text.as_bytes();
+    match b.first() {
+        Some(c) if c.is_ascii_digit() => true,
+        Some(b'.') => b.get(1).is_some_and(u8::is_ascii_digit),
+        Some(b'-') | Some(b'+') => match b.get(1) {
+            Some(c) if c.is_ascii_digit() => true,
+            Some(b'.') => b.get(2).is_some_and(u8::is_ascii_digit),
+            _ => false,
+        },
+        _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kinds(text: &str) -> Vec<(TokKind, String)> {
+        let mut l = Lexer::new(text);
+        let mut out = Vec::new();
+        loop {
+            let t = l.next_token();
+            if t.kind == TokKind::Eof {
+                return out;
+            }
+            out.push((t.kind, text[t.start as usize..t.end as usize].to_string()));
+        }
+    }
+
+    #[test]
+    fn tokens_comments_and_whitespace() {
+        let toks = kinds("(at ?x\r\n\tb) ; comment (\n)x;y");
+        let words: Vec<&str> = toks.iter().map(|(_, s)| s.as_str()).collect();
+        assert_eq!(words, ["(", "at", "?x", "b", ")", ")", "x"]);
+        assert_eq!(toks[0].0, TokKind::Open);
+        assert_eq!(toks[4].0, TokKind::Close);
+    }
+
+    #[test]
+    fn bad_characters_are_single_tokens() {
+        let toks = kinds("a \"b é,");
+        assert_eq!(toks[1], (TokKind::Bad, "\"".to_string()));
+        assert_eq!(toks[3], (TokKind::Bad, "é".to_string()));
+        assert_eq!(toks[4], (TokKind::Bad, ",".to_string()));
+    }
+
+    #[test]
+    fn numbers() {
+        assert_eq!(parse_number("5"), Some(5.0));
+        assert_eq!(parse_number("5."), Some(5.0));
+        assert_eq!(parse_number(".5"), Some(0.5));
+        assert_eq!(parse_number("-3e2"), Some(-300.0));
+        assert_eq!(parse_number("1.5E+3"), Some(1500.0));
+        assert_eq!(parse_number("0.723"), Some(0.723));
+        for bad in ["", "-", ".", "inf", "nan", "1e", "1e+", "--1", "1.2.3", "1x", "1e999"] {
+            assert_eq!(parse_number(bad), None, "{bad}");
+        }
+        assert!(looks_numeric("1x") && looks_numeric("-.5") && !looks_numeric("-") && !looks_numeric("a1"));
+    }
+}

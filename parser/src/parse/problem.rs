@@ -1,0 +1,214 @@
+//! Problem files: `(define (problem name) (:domain d) sections...)`.
+
+use super::codes;
+use super::cursor::{PResult, Parser};
+use super::domain::{define_header, duplicate, requirements, sections, unknown_keyword};
+use super::effect::con;
+use super::expr::{atom, atom_rest, fluent_term, gd, num_expr, typed_list};
+use super::lexer::{parse_number, TokKind};
+use crate::ast::*;
+use crate::diagnostic::Diagnostic;
+
+const PROBLEM_SECTIONS: [&str; 8] = [
+    ":domain",
+    ":requirements",
+    ":objects",
+    ":init",
+    ":goal",
+    ":constraints",
+    ":metric",
+    ":length",
+];
+
+const DOMAIN_ONLY: [&str; 7] = [
+    ":types",
+    ":constants",
+    ":predicates",
+    ":functions",
+    ":action",
+    ":durative-action",
+    ":derived",
+];
+
+/// Parses a whole problem file.
+pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
+    let (open, name) = define_header(p, "problem").ok()?;
+    let mut pr = Problem {
+        name,
+        domain: name,
+        requirements: Vec::new(),
+        objects: Vec::new(),
+        init: Vec::new(),
+        goal: None,
+        constraints: None,
+        metrics: Vec::new(),
+        length: None,
+        span: name.span,
+    };
+    let mut domain_seen = false;
+    let mut seen: Vec<String> = Vec::new();
+    let end = sections(p, open, |p, sopen, kw| {
+        let key = p.text_of(kw).to_ascii_lowercase();
+        if key != ":metric" && seen.contains(&key) {
+            return duplicate(p, kw);
+        }
+        match key.as_str() {
+            ":domain" => {
+                p.word("keyword")?;
+                pr.domain = p.name("domain name")?;
+                domain_seen = true;
+            }
+            ":requirements" => {
+                p.word("keyword")?;
+                requirements(p, &mut pr.requirements)?;
+            }
+            ":objects" => {
+                p.word("keyword")?;
+                pr.objects = typed_list(p, false)?;
+            }
+            ":init" => {
+                p.word("keyword")?;
+                while !p.at_close() {
+                    pr.init.push(init_elem(p)?);
+                }
+            }
+            ":goal" => {
+                p.word("keyword")?;
+                pr.goal = Some(gd(p)?);
+            }
+            ":constraints" => {
+                p.word("keyword")?;
+                pr.constraints = Some(con(p)?);
+            }
+            ":metric" => {
+                p.word("keyword")?;
+                let direction = if p.at_word("minimize") {
+                    Optimization::Minimize
+                } else if p.at_word("maximize") {
+                    Optimization::Maximize
+                } else {
+                    return p.expected("`minimize` or `maximize`");
+                };
+                p.word("direction")?;
+                let expr = num_expr(p)?;
+                let end = p.close(sopen)?;
+                pr.metrics.push(Metric {
+                    direction,
+                    expr,
+                    span: p.span_from(sopen, end),
+                });
+                return Ok(());
+            }
+            ":length" => {
+                p.word("keyword")?;
+                let end_tok;
+                let mut serial = None;
+                let mut parallel = None;
+                loop {
+                    if p.at_close() {
+                        end_tok = p.peek();
+                        break;
+                    }
+                    let lopen = p.open("`(:serial n)` or `(:parallel n)`")?;
+                    let which = if p.at_word(":serial") {
+                        &mut serial
+                    } else if p.at_word(":parallel") {
+                        &mut parallel
+                    } else {
+                        return p.expected("`:serial` or `:parallel`");
+                    };
+                    p.word("keyword")?;
+                    let (v, span) = p.number("integer")?;
+                    if v < 0.0 || v.fract() != 0.0 || v > u64::MAX as f64 {
+                        let d = Diagnostic::error(
+                            codes::NUMBER,
+                            format!("`:length` needs a non-negative integer, found `{v}`"),
+                        )
+                        .at(span, "not a non-negative integer");
+                        return p.fail(d);
+                    }
+                    *which = Some(v as u64);
+                    p.close(lopen)?;
+                }
+                let end = p.close(sopen)?;
+                let _ = end_tok;
+                pr.length = Some((serial, parallel, p.span_from(sopen, end)));
+                seen.push(key);
+                return Ok(());
+            }
+            k if DOMAIN_ONLY.contains(&k) => {
+                let e = Diagnostic::error(
+                    codes::WRONG_KIND,
+                    format!("`{}` belongs in a domain file, not in a problem", p.text_of(kw)),
+                )
+                .at(p.span(kw), "domain section in a problem");
+                return p.fail(e);
+            }
+            _ => return unknown_keyword(p, kw, "problem section", &PROBLEM_SECTIONS),
+        }
+        seen.push(key);
+        p.close(sopen)?;
+        Ok(())
+    })?;
+    pr.span = p.span_from(open, end);
+    if !domain_seen {
+        let d = Diagnostic::error(codes::EXPECTED, "the problem does not name its domain")
+            .at(name.span, "problem declared here")
+            .help("add `(:domain <name>)` after the problem name");
+        p.push_diag(d);
+        return None;
+    }
+    Some(pr)
+}
+
+/// An element of `:init`: `(p a b)`, `(not (p a))`, `(= (f a) 3)`,
+/// `(= (f a) b)`, or timed `(at 10 elem)`. `(at a b)` with a name first is
+/// an ordinary atom of a predicate called `at`: it is timed only when the
+/// first argument is a number and the second a list.
+pub(crate) fn init_elem(p: &mut Parser<'_>) -> PResult<InitElem> {
+    let open = p.open("initial fact `(...)`")?;
+    let head = p.peek();
+    if head.kind != TokKind::Word {
+        return p.expected("predicate name, `not`, `=` or `at`");
+    }
+    let text = p.text_of(head);
+    let kind = if text.eq_ignore_ascii_case("not") {
+        p.word("`not`")?;
+        InitKind::NotAtom(atom(p)?)
+    } else if text == "=" {
+        p.word("`=`")?;
+        let target = fluent_term(p)?;
+        let v = p.peek();
+        let vtext = p.text_of(v);
+        if v.kind == TokKind::Word {
+            if let Some(x) = parse_number(vtext) {
+                p.word("number")?;
+                InitKind::NumAssign(target, x)
+            } else {
+                InitKind::ObjAssign(target, p.name("number or object name")?)
+            }
+        } else {
+            return p.expected("number or object name");
+        }
+    } else if text.eq_ignore_ascii_case("at")
+        && parse_number(p.text_of(p.peek_nth(1))).is_some()
+        && p.peek_nth(1).kind == TokKind::Word
+        && p.peek_nth(2).kind == TokKind::Open
+    {
+        p.word("`at`")?;
+        let (t, _) = p.number("time")?;
+        InitKind::At(t, Box::new(init_elem(p)?))
+    } else {
+        let a = atom_rest(p, open)?;
+        let span = a.span;
+        return Ok(InitElem {
+            kind: InitKind::Atom(a),
+            span,
+        });
+    };
+    let end = p.close(open)?;
+    Ok(InitElem {
+        kind,
+        span: p.span_from(open, end),
+    })
+}

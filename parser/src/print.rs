@@ -1,1 +1,0 @@
-//! AST back to canonical PDDL (being written).
