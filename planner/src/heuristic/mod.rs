@@ -1,1 +1,7 @@
-//! Temporal relaxed planning graph heuristic (being written).
+//! The temporal relaxed planning graph heuristic ([`trpg`]) with its numeric
+//! interval relaxation ([`interval`]).
+
+pub mod interval;
+pub mod trpg;
+
+pub use trpg::{Estimate, Trpg};

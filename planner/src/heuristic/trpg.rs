@@ -1,0 +1,885 @@
+//! The relaxed planning graph over snap actions with a numeric interval
+//! relaxation (Metric-FF / POPF style).
+//!
+//! Relaxed actions are instantaneous actions, starts and ends of durative
+//! actions (an end needs its start, or its action to be open), conditional
+//! effects as separate actions, and the timeline events not yet applied
+//! (free: they happen anyway; what they delete is ignored like every delete).
+//! Negative conditions are reached when the fact is false in the state or
+//! some reached action deletes it. The goal of the relaxation is the task's
+//! goal plus the end of every open action. The relaxed plan counts snap
+//! actions (a chosen start also counts its end); numeric conditions count
+//! the repetitions of the best contributing action their deficit needs.
+//! Helpful actions are the relaxed plan's actions applicable in the state.
+
+use super::interval::{apply_op, eval_interval, Interval};
+use crate::search::eval::{eval_expr, View};
+use crate::search::state::State;
+use crate::search::successor::Snap;
+use crate::task::{ActionId, CompOp, Condition, Effects, Formula, NumCond, NumEffect, Task};
+
+const INF: u32 = u32::MAX;
+/// The most layers the graph is built to.
+const MAX_LAYERS: u32 = 1000;
+/// The most repetitions a numeric condition counts.
+const MAX_REPEAT: f64 = 100.0;
+
+#[derive(Clone, Debug)]
+enum Origin {
+    Snap(Snap),
+    /// Timeline event `k`.
+    Event(u32),
+}
+
+#[derive(Clone, Debug)]
+struct RelaxedAction {
+    origin: Origin,
+    /// Index of the relaxed action this conditional effect belongs to.
+    parent: Option<usize>,
+    /// Durative action whose `?duration` the expressions read.
+    action: Option<ActionId>,
+    /// Precondition over facts; pseudo facts `n_facts + k` mean "start k reached".
+    pos: Vec<u32>,
+    neg: Vec<u32>,
+    num: Vec<NumCond>,
+    complex: Vec<Formula>,
+    add: Vec<u32>,
+    del: Vec<u32>,
+    effects: Vec<NumEffect>,
+    cost: u32,
+    /// For a start: the relaxed index of its end.
+    end: Option<usize>,
+}
+
+/// The heuristic value and helpful actions of a state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    /// Relaxed plan length in snap actions (0 only at a goal with nothing open).
+    pub h: u32,
+    /// Relaxed-plan snap actions applicable now, in a fixed order.
+    pub helpful: Vec<Snap>,
+}
+
+/// The relaxed planning graph builder for one task.
+#[derive(Debug)]
+pub struct Trpg<'t> {
+    task: &'t Task,
+    n_facts: usize,
+    actions: Vec<RelaxedAction>,
+    /// Relaxed index of each action's end (durative) or instantaneous/start snap.
+    start_index: Vec<usize>,
+    end_index: Vec<Option<usize>>,
+    /// Relaxed indices of the events, by event number.
+    event_index: Vec<Vec<usize>>,
+    /// Pseudo fact of each durative action.
+    started: Vec<Option<u32>>,
+}
+
+struct Graph {
+    fact_layer: Vec<u32>,
+    neg_layer: Vec<u32>,
+    fact_achiever: Vec<usize>,
+    neg_achiever: Vec<usize>,
+    action_layer: Vec<u32>,
+    /// Interval of each variable per layer.
+    vars: Vec<Vec<Option<Interval>>>,
+}
+
+impl<'t> Trpg<'t> {
+    pub fn new(task: &'t Task) -> Trpg<'t> {
+        let n_facts = task.facts.len();
+        let mut t = Trpg {
+            task,
+            n_facts,
+            actions: Vec::new(),
+            start_index: Vec::new(),
+            end_index: Vec::new(),
+            event_index: Vec::new(),
+            started: Vec::new(),
+        };
+        let mut next_pseudo = n_facts as u32;
+        for (i, a) in task.actions.iter().enumerate() {
+            let id = ActionId(i as u32);
+            let pseudo = if a.durative {
+                next_pseudo += 1;
+                Some(next_pseudo - 1)
+            } else {
+                None
+            };
+            t.started.push(pseudo);
+            let snap = if a.durative {
+                Snap::Start(id)
+            } else {
+                Snap::Instant(id)
+            };
+            let dur = a.durative.then_some(id);
+            let mut extra_add = Vec::new();
+            extra_add.extend(pseudo);
+            let si = t.push(
+                Origin::Snap(snap),
+                dur,
+                &a.start_cond,
+                &[],
+                &a.start_eff,
+                &extra_add,
+                1,
+            );
+            t.start_index.push(si);
+            if let Some(p) = pseudo {
+                let mut cond = a.end_cond.clone();
+                merge(&mut cond, &a.inv);
+                let ei = t.push(
+                    Origin::Snap(Snap::End(id)),
+                    dur,
+                    &cond,
+                    &[p],
+                    &a.end_eff,
+                    &[],
+                    1,
+                );
+                if let Some(ra) = t.actions.get_mut(si) {
+                    ra.end = Some(ei);
+                }
+                t.end_index.push(Some(ei));
+            } else {
+                t.end_index.push(None);
+            }
+        }
+        for (k, ev) in task.timeline.iter().enumerate() {
+            let first = t.actions.len();
+            t.push(
+                Origin::Event(k as u32),
+                None,
+                &Condition::default(),
+                &[],
+                &ev.effects,
+                &[],
+                0,
+            );
+            t.event_index.push((first..t.actions.len()).collect());
+        }
+        t
+    }
+
+    /// Pushes a relaxed action and its conditional effects; returns its index.
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        origin: Origin,
+        action: Option<ActionId>,
+        cond: &Condition,
+        extra_pos: &[u32],
+        eff: &Effects,
+        extra_add: &[u32],
+        cost: u32,
+    ) -> usize {
+        let mut pos: Vec<u32> = cond.pos.iter().map(|f| f.0).collect();
+        pos.extend_from_slice(extra_pos);
+        let mut add: Vec<u32> = eff.add.iter().map(|f| f.0).collect();
+        add.extend_from_slice(extra_add);
+        let idx = self.actions.len();
+        self.actions.push(RelaxedAction {
+            origin: origin.clone(),
+            parent: None,
+            action,
+            pos: pos.clone(),
+            neg: cond.neg.iter().map(|f| f.0).collect(),
+            num: cond.num.clone(),
+            complex: cond.complex.clone(),
+            add,
+            del: eff.del.iter().map(|f| f.0).collect(),
+            effects: eff.num.clone(),
+            cost,
+            end: None,
+        });
+        for ce in &eff.conditional {
+            let mut c = cond.clone();
+            merge(&mut c, &ce.cond);
+            let mut p = c.pos.iter().map(|f| f.0).collect::<Vec<_>>();
+            p.extend_from_slice(extra_pos);
+            self.actions.push(RelaxedAction {
+                origin: origin.clone(),
+                parent: Some(idx),
+                action,
+                pos: p,
+                neg: c.neg.iter().map(|f| f.0).collect(),
+                num: c.num,
+                complex: c.complex,
+                add: ce.add.iter().map(|f| f.0).collect(),
+                del: ce.del.iter().map(|f| f.0).collect(),
+                effects: ce.num.clone(),
+                cost: 0,
+                end: None,
+            });
+        }
+        idx
+    }
+
+    /// Evaluates `s`: `None` when the relaxation proves the goal unreachable.
+    pub fn estimate(&self, s: &State) -> Option<Estimate> {
+        let g = self.build(s)?;
+        Some(self.extract(s, &g))
+    }
+
+    fn n_all(&self) -> usize {
+        self.n_facts + self.started.iter().flatten().count()
+    }
+
+    fn duration_of(&self, s: &State, a: Option<ActionId>) -> Interval {
+        let Some(id) = a else {
+            return Interval::point(0.0);
+        };
+        if let Some(o) = s.open.iter().find(|o| o.action == id) {
+            return Interval::point(o.value);
+        }
+        let Some(act) = self.task.actions.get(id.index()) else {
+            return Interval::point(0.0);
+        };
+        let mut lo = 0.0f64;
+        let mut hi = f64::INFINITY;
+        for e in &act.duration.min {
+            match eval_expr(e, &s.values, 0.0) {
+                Some(v) => lo = lo.max(v),
+                None => {
+                    return Interval {
+                        lo: 0.0,
+                        hi: f64::INFINITY,
+                    }
+                }
+            }
+        }
+        for e in &act.duration.max {
+            match eval_expr(e, &s.values, 0.0) {
+                Some(v) => hi = hi.min(v),
+                None => {
+                    return Interval {
+                        lo: 0.0,
+                        hi: f64::INFINITY,
+                    }
+                }
+            }
+        }
+        Interval { lo, hi: hi.max(lo) }
+    }
+
+    fn build(&self, s: &State) -> Option<Graph> {
+        let n = self.n_all();
+        let mut g = Graph {
+            fact_layer: vec![INF; n],
+            neg_layer: vec![INF; n],
+            fact_achiever: vec![usize::MAX; n],
+            neg_achiever: vec![usize::MAX; n],
+            action_layer: vec![INF; self.actions.len()],
+            vars: vec![s.values.iter().map(|v| v.map(Interval::point)).collect()],
+        };
+        for f in 0..self.n_facts {
+            if s.facts.contains(crate::task::FactId(f as u32)) {
+                g.fact_layer[f] = 0;
+            } else {
+                g.neg_layer[f] = 0;
+            }
+        }
+        for (i, p) in self.started.iter().enumerate() {
+            if let Some(p) = p {
+                let open = s.open.iter().any(|o| o.action.index() == i);
+                if open {
+                    g.fact_layer[*p as usize] = 0;
+                } else {
+                    g.neg_layer[*p as usize] = 0;
+                }
+            }
+        }
+        let mut pending: Vec<usize> = Vec::with_capacity(self.actions.len());
+        for (i, a) in self.actions.iter().enumerate() {
+            let live = match a.origin {
+                Origin::Event(k) => k >= s.next_event,
+                Origin::Snap(Snap::Start(id)) => !s.open.iter().any(|o| o.action == id),
+                _ => true,
+            };
+            if live {
+                pending.push(i);
+            }
+        }
+        let durations: Vec<Interval> = self
+            .task
+            .actions
+            .iter()
+            .enumerate()
+            .map(|(i, _)| self.duration_of(s, Some(ActionId(i as u32))))
+            .collect();
+        let dur = |a: &RelaxedAction| {
+            a.action
+                .and_then(|id| durations.get(id.index()).copied())
+                .unwrap_or(Interval::point(0.0))
+        };
+        let mut numeric_active: Vec<usize> = Vec::new();
+        let mut layer = 0u32;
+        loop {
+            if self.goal_reached(s, &g, layer) {
+                return Some(g);
+            }
+            if layer >= MAX_LAYERS {
+                return None;
+            }
+            let cur = g.vars.last().cloned().unwrap_or_default();
+            let mut newly = Vec::new();
+            pending.retain(|&i| {
+                let a = &self.actions[i];
+                if self.pre_holds(a, &g, &cur, dur(a)) {
+                    newly.push(i);
+                    false
+                } else {
+                    true
+                }
+            });
+            let mut changed = !newly.is_empty();
+            for &i in &newly {
+                g.action_layer[i] = layer;
+                let a = &self.actions[i];
+                for &f in &a.add {
+                    if let Some(l) = g.fact_layer.get_mut(f as usize) {
+                        if *l == INF {
+                            *l = layer + 1;
+                            g.fact_achiever[f as usize] = i;
+                        }
+                    }
+                }
+                for &f in &a.del {
+                    if let Some(l) = g.neg_layer.get_mut(f as usize) {
+                        if *l == INF {
+                            *l = layer + 1;
+                            g.neg_achiever[f as usize] = i;
+                        }
+                    }
+                }
+                if !a.effects.is_empty() {
+                    numeric_active.push(i);
+                }
+            }
+            // Numeric effects of every reached action, once per layer, summed.
+            let mut next = cur.clone();
+            let mut inc_hi = vec![0.0f64; cur.len()];
+            let mut inc_lo = vec![0.0f64; cur.len()];
+            for &i in &numeric_active {
+                let a = &self.actions[i];
+                for e in &a.effects {
+                    let Some(value) = eval_interval(&e.expr, &cur, dur(a)) else {
+                        continue;
+                    };
+                    let vi = e.var.index();
+                    let Some(old) = cur.get(vi).copied() else {
+                        continue;
+                    };
+                    match e.op {
+                        crate::task::AssignOp::Increase | crate::task::AssignOp::Decrease => {
+                            let v = if e.op == crate::task::AssignOp::Increase {
+                                value
+                            } else {
+                                Interval {
+                                    lo: -value.hi,
+                                    hi: -value.lo,
+                                }
+                            };
+                            if old.is_some() {
+                                inc_hi[vi] += v.hi.max(0.0);
+                                inc_lo[vi] += v.lo.min(0.0);
+                            }
+                        }
+                        _ => {
+                            if let Some(r) = apply_op(e.op, old, value) {
+                                next[vi] = Some(next[vi].map_or(r, |x| x.hull(r)));
+                            }
+                        }
+                    }
+                }
+            }
+            for vi in 0..next.len() {
+                if let Some(x) = next[vi].as_mut() {
+                    if inc_hi[vi] > 0.0 {
+                        x.hi += inc_hi[vi];
+                    }
+                    if inc_lo[vi] < 0.0 {
+                        x.lo += inc_lo[vi];
+                    }
+                }
+                if next[vi] != cur[vi] {
+                    changed = true;
+                }
+            }
+            let fact_change = newly.iter().any(|&i| {
+                let a = &self.actions[i];
+                a.add
+                    .iter()
+                    .any(|&f| g.fact_layer.get(f as usize) == Some(&(layer + 1)))
+                    || a.del
+                        .iter()
+                        .any(|&f| g.neg_layer.get(f as usize) == Some(&(layer + 1)))
+            });
+            if !changed && !fact_change {
+                return None;
+            }
+            // A layer where only unbounded numeric growth happens and nothing
+            // new becomes applicable: stop once no pending condition moves.
+            if newly.is_empty()
+                && !fact_change
+                && !self.numeric_progress(s, &pending, &cur, &next, &dur)
+            {
+                return None;
+            }
+            g.vars.push(next);
+            layer += 1;
+        }
+    }
+
+    /// True when some pending action's (or the goal's) unsatisfied numeric
+    /// condition is closer to holding in `next` than in `cur`.
+    fn numeric_progress(
+        &self,
+        _s: &State,
+        pending: &[usize],
+        cur: &[Option<Interval>],
+        next: &[Option<Interval>],
+        dur: &dyn Fn(&RelaxedAction) -> Interval,
+    ) -> bool {
+        let moves = |c: &NumCond, d: Interval| -> bool {
+            let a = eval_interval(&c.expr, cur, d);
+            let b = eval_interval(&c.expr, next, d);
+            match (a, b) {
+                (None, Some(_)) => true,
+                (Some(a), Some(b)) => {
+                    if a.may_satisfy(c.op) {
+                        return false;
+                    }
+                    match c.op {
+                        CompOp::Ge | CompOp::Gt => b.hi > a.hi,
+                        CompOp::Le | CompOp::Lt => b.lo < a.lo,
+                        CompOp::Eq => b.hi > a.hi || b.lo < a.lo,
+                    }
+                }
+                _ => false,
+            }
+        };
+        let goal = &self.task.goal;
+        if goal.num.iter().any(|c| moves(c, Interval::point(0.0)))
+            || goal.complex.iter().any(|f| {
+                formula_nums(f)
+                    .iter()
+                    .any(|c| moves(c, Interval::point(0.0)))
+            })
+        {
+            return true;
+        }
+        pending.iter().any(|&i| {
+            let a = &self.actions[i];
+            let d = dur(a);
+            a.num.iter().any(|c| moves(c, d))
+                || a.complex
+                    .iter()
+                    .any(|f| formula_nums(f).iter().any(|c| moves(c, d)))
+        })
+    }
+
+    fn goal_reached(&self, s: &State, g: &Graph, layer: u32) -> bool {
+        let vars = g.vars.last().map(Vec::as_slice).unwrap_or(&[]);
+        let goal = &self.task.goal;
+        let facts_ok = goal
+            .pos
+            .iter()
+            .all(|f| g.fact_layer.get(f.index()).is_some_and(|&l| l <= layer))
+            && goal
+                .neg
+                .iter()
+                .all(|f| g.neg_layer.get(f.index()).is_some_and(|&l| l <= layer));
+        if !facts_ok {
+            return false;
+        }
+        let d = Interval::point(0.0);
+        let nums_ok = goal.num.iter().all(|c| num_holds(c, vars, d))
+            && goal
+                .complex
+                .iter()
+                .all(|f| formula_holds(f, g, vars, d, layer));
+        nums_ok
+            && s.open.iter().all(|o| {
+                self.end_index
+                    .get(o.action.index())
+                    .copied()
+                    .flatten()
+                    .and_then(|e| self.actions.get(e))
+                    .is_some_and(|a| self.pre_holds(a, g, vars, Interval::point(o.value)))
+            })
+    }
+
+    fn pre_holds(
+        &self,
+        a: &RelaxedAction,
+        g: &Graph,
+        vars: &[Option<Interval>],
+        d: Interval,
+    ) -> bool {
+        let layer = g.vars.len() as u32 - 1;
+        a.pos
+            .iter()
+            .all(|&f| g.fact_layer.get(f as usize).is_some_and(|&l| l <= layer))
+            && a.neg
+                .iter()
+                .all(|&f| g.neg_layer.get(f as usize).is_some_and(|&l| l <= layer))
+            && a.num.iter().all(|c| num_holds(c, vars, d))
+            && a.complex
+                .iter()
+                .all(|f| formula_holds(f, g, vars, d, layer))
+    }
+
+    fn extract(&self, s: &State, g: &Graph) -> Estimate {
+        let top = (g.vars.len() as u32).saturating_sub(1);
+        let mut ex = Extraction {
+            t: self,
+            s,
+            g,
+            chosen: vec![0u32; self.actions.len()],
+            fact_done: vec![false; g.fact_layer.len()],
+            neg_done: vec![false; g.neg_layer.len()],
+            agenda: vec![Vec::new(); top as usize + 2],
+        };
+        let goal = &self.task.goal;
+        ex.condition(
+            &goal.pos,
+            &goal.neg,
+            &goal.num,
+            &goal.complex,
+            top,
+            Interval::point(0.0),
+        );
+        for o in &s.open {
+            if let Some(e) = self.end_index.get(o.action.index()).copied().flatten() {
+                ex.choose(e, 1);
+            }
+        }
+        for layer in (1..=top as usize + 1).rev() {
+            while let Some(goal) = ex.agenda.get_mut(layer).and_then(Vec::pop) {
+                ex.achieve(goal, layer as u32);
+            }
+        }
+        let mut h = 0u32;
+        let mut helpful = Vec::new();
+        for (i, &count) in ex.chosen.iter().enumerate() {
+            if count == 0 {
+                continue;
+            }
+            let a = &self.actions[i];
+            h = h.saturating_add(a.cost.saturating_mul(count));
+            if g.action_layer.get(i) == Some(&0) {
+                let snap = match a.origin {
+                    Origin::Snap(sn) => sn,
+                    Origin::Event(_) => Snap::Event,
+                };
+                helpful.push(snap);
+            }
+        }
+        helpful.sort_unstable();
+        helpful.dedup();
+        Estimate { h, helpful }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Goal {
+    Fact(u32),
+    NotFact(u32),
+    /// A numeric condition of relaxed action `usize` (or the goal: `usize::MAX`), index in its list.
+    Num(usize, usize),
+}
+
+struct Extraction<'a, 't> {
+    t: &'a Trpg<'t>,
+    s: &'a State,
+    g: &'a Graph,
+    chosen: Vec<u32>,
+    fact_done: Vec<bool>,
+    neg_done: Vec<bool>,
+    agenda: Vec<Vec<Goal>>,
+}
+
+impl Extraction<'_, '_> {
+    fn push(&mut self, goal: Goal, layer: u32) {
+        if layer == 0 || layer == INF {
+            return;
+        }
+        if let Some(list) = self.agenda.get_mut(layer as usize) {
+            list.push(goal);
+        }
+    }
+
+    fn condition(
+        &mut self,
+        pos: &[crate::task::FactId],
+        neg: &[crate::task::FactId],
+        num: &[NumCond],
+        complex: &[Formula],
+        cap: u32,
+        _d: Interval,
+    ) {
+        for f in pos {
+            self.fact(f.0);
+        }
+        for f in neg {
+            self.not_fact(f.0);
+        }
+        for (i, _) in num.iter().enumerate() {
+            self.push(Goal::Num(usize::MAX, i), cap.max(1));
+        }
+        for f in complex {
+            self.formula(f);
+        }
+    }
+
+    fn fact(&mut self, f: u32) {
+        if let Some(done) = self.fact_done.get_mut(f as usize) {
+            if !*done {
+                *done = true;
+                let l = self.g.fact_layer[f as usize];
+                self.push(Goal::Fact(f), l);
+            }
+        }
+    }
+
+    fn not_fact(&mut self, f: u32) {
+        if let Some(done) = self.neg_done.get_mut(f as usize) {
+            if !*done {
+                *done = true;
+                let l = self.g.neg_layer[f as usize];
+                self.push(Goal::NotFact(f), l);
+            }
+        }
+    }
+
+    fn formula(&mut self, f: &Formula) {
+        match f {
+            Formula::Fact(p) => self.fact(p.0),
+            Formula::NotFact(p) => self.not_fact(p.0),
+            Formula::And(parts) => parts.iter().for_each(|p| self.formula(p)),
+            Formula::Or(parts) => {
+                // The disjunct reached earliest.
+                let best = parts.iter().min_by_key(|p| formula_layer(p, self.g));
+                if let Some(p) = best {
+                    self.formula(p);
+                }
+            }
+            Formula::True | Formula::False | Formula::Num(_) => {}
+        }
+    }
+
+    fn choose(&mut self, i: usize, count: u32) {
+        let Some(slot) = self.chosen.get_mut(i) else {
+            return;
+        };
+        let first = *slot == 0;
+        *slot = (*slot).max(count);
+        if !first {
+            return;
+        }
+        let a = &self.t.actions[i];
+        let layer = self.g.action_layer.get(i).copied().unwrap_or(INF);
+        for &f in &a.pos {
+            self.fact(f);
+        }
+        for &f in &a.neg {
+            self.not_fact(f);
+        }
+        for k in 0..a.num.len() {
+            if layer != INF && layer > 0 {
+                self.push(Goal::Num(i, k), layer);
+            }
+        }
+        for f in &a.complex {
+            self.formula(f);
+        }
+        if let Some(p) = a.parent {
+            self.choose(p, 1);
+        }
+        if let Some(e) = a.end {
+            if self.g.action_layer.get(e).is_some_and(|&l| l != INF) {
+                self.choose(e, 1);
+            } else if let Some(c) = self.chosen.get_mut(e) {
+                *c = (*c).max(1);
+            }
+        }
+    }
+
+    fn achieve(&mut self, goal: Goal, layer: u32) {
+        match goal {
+            Goal::Fact(f) => {
+                let a = self
+                    .g
+                    .fact_achiever
+                    .get(f as usize)
+                    .copied()
+                    .unwrap_or(usize::MAX);
+                if a != usize::MAX {
+                    self.choose(a, 1);
+                }
+            }
+            Goal::NotFact(f) => {
+                let a = self
+                    .g
+                    .neg_achiever
+                    .get(f as usize)
+                    .copied()
+                    .unwrap_or(usize::MAX);
+                if a != usize::MAX {
+                    self.choose(a, 1);
+                }
+            }
+            Goal::Num(owner, k) => {
+                let cond = if owner == usize::MAX {
+                    self.t.task.goal.num.get(k)
+                } else {
+                    self.t.actions.get(owner).and_then(|a| a.num.get(k))
+                };
+                if let Some(c) = cond.cloned() {
+                    self.numeric(&c, layer);
+                }
+            }
+        }
+    }
+
+    /// Chooses the action contributing most to `c` and repeats it as often as
+    /// the deficit in the current state needs.
+    fn numeric(&mut self, c: &NumCond, layer: u32) {
+        let now = View {
+            facts: &self.s.facts,
+            values: &self.s.values,
+            duration: 0.0,
+        };
+        if now.num(c) {
+            return;
+        }
+        let value = eval_expr(&c.expr, &self.s.values, 0.0);
+        // Direction: +1 when the expression must grow.
+        let dir = match (c.op, value) {
+            (CompOp::Ge | CompOp::Gt, _) => 1.0,
+            (CompOp::Le | CompOp::Lt, _) => -1.0,
+            (CompOp::Eq, Some(v)) if v < 0.0 => 1.0,
+            (CompOp::Eq, _) => -1.0,
+        };
+        let deficit = value.map_or(1.0, |v| {
+            (-(v * dir)).max(0.0)
+                + if matches!(c.op, CompOp::Gt | CompOp::Lt) {
+                    1e-6
+                } else {
+                    0.0
+                }
+        });
+        let vars0 = self.g.vars.first().map(Vec::as_slice).unwrap_or(&[]);
+        let mut best: Option<(f64, u32, usize)> = None;
+        for (i, a) in self.t.actions.iter().enumerate() {
+            let l = self.g.action_layer.get(i).copied().unwrap_or(INF);
+            if l == INF || l >= layer || a.effects.is_empty() {
+                continue;
+            }
+            let vars_l = self
+                .g
+                .vars
+                .get(l as usize)
+                .map(Vec::as_slice)
+                .unwrap_or(vars0);
+            let mut gain = 0.0;
+            for e in &a.effects {
+                let Some(&(_, coef)) = c.expr.terms.iter().find(|(v, _)| *v == e.var) else {
+                    continue;
+                };
+                let Some(v) = eval_interval(&e.expr, vars_l, self.t.duration_of(self.s, a.action))
+                else {
+                    continue;
+                };
+                let per = match e.op {
+                    crate::task::AssignOp::Increase => {
+                        coef * dir * if coef * dir > 0.0 { v.hi } else { v.lo }
+                    }
+                    crate::task::AssignOp::Decrease => {
+                        -coef * dir * if coef * dir > 0.0 { v.lo } else { v.hi }
+                    }
+                    _ => {
+                        let cur = self
+                            .s
+                            .values
+                            .get(e.var.index())
+                            .copied()
+                            .flatten()
+                            .unwrap_or(0.0);
+                        coef * dir * ((if coef * dir > 0.0 { v.hi } else { v.lo }) - cur)
+                    }
+                };
+                if per.is_finite() {
+                    gain += per;
+                }
+            }
+            if gain > 1e-9 {
+                let better = match best {
+                    None => true,
+                    Some((bg, bl, _)) => gain > bg + 1e-9 || ((gain - bg).abs() <= 1e-9 && l < bl),
+                };
+                if better {
+                    best = Some((gain, l, i));
+                }
+            }
+        }
+        if let Some((gain, _, i)) = best {
+            let reps = (deficit / gain).ceil().clamp(1.0, MAX_REPEAT) as u32;
+            self.choose(i, reps);
+        }
+    }
+}
+
+fn num_holds(c: &NumCond, vars: &[Option<Interval>], d: Interval) -> bool {
+    eval_interval(&c.expr, vars, d).is_some_and(|i| i.may_satisfy(c.op))
+}
+
+fn formula_holds(
+    f: &Formula,
+    g: &Graph,
+    vars: &[Option<Interval>],
+    d: Interval,
+    layer: u32,
+) -> bool {
+    match f {
+        Formula::True => true,
+        Formula::False => false,
+        Formula::Fact(p) => g.fact_layer.get(p.index()).is_some_and(|&l| l <= layer),
+        Formula::NotFact(p) => g.neg_layer.get(p.index()).is_some_and(|&l| l <= layer),
+        Formula::Num(c) => num_holds(c, vars, d),
+        Formula::And(parts) => parts.iter().all(|p| formula_holds(p, g, vars, d, layer)),
+        Formula::Or(parts) => parts.iter().any(|p| formula_holds(p, g, vars, d, layer)),
+    }
+}
+
+/// The layer at which a formula's facts are all reached (numeric parts count as 0).
+fn formula_layer(f: &Formula, g: &Graph) -> u32 {
+    match f {
+        Formula::True | Formula::Num(_) => 0,
+        Formula::False => INF,
+        Formula::Fact(p) => g.fact_layer.get(p.index()).copied().unwrap_or(INF),
+        Formula::NotFact(p) => g.neg_layer.get(p.index()).copied().unwrap_or(INF),
+        Formula::And(parts) => parts.iter().map(|p| formula_layer(p, g)).max().unwrap_or(0),
+        Formula::Or(parts) => parts
+            .iter()
+            .map(|p| formula_layer(p, g))
+            .min()
+            .unwrap_or(INF),
+    }
+}
+
+fn formula_nums(f: &Formula) -> Vec<&NumCond> {
+    match f {
+        Formula::Num(c) => vec![c],
+        Formula::And(p) | Formula::Or(p) => p.iter().flat_map(formula_nums).collect(),
+        _ => Vec::new(),
+    }
+}
+
+fn merge(into: &mut Condition, other: &Condition) {
+    into.pos.extend(&other.pos);
+    into.neg.extend(&other.neg);
+    into.num.extend(other.num.iter().cloned());
+    into.complex.extend(other.complex.iter().cloned());
+}

@@ -1,0 +1,139 @@
+//! Search states: facts, numeric values, open actions, the position in the
+//! timeline, and the plan so far (a persistent trace of steps with their
+//! simple temporal network).
+
+use super::bitset::FactSet;
+use super::eval::Touch;
+use crate::schedule::{Stn, Ticks};
+use crate::task::ActionId;
+use std::hash::{Hash, Hasher};
+use std::rc::Rc;
+
+/// What a plan step is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StepKind {
+    /// An instantaneous action.
+    Instant(ActionId),
+    /// The start of a durative action.
+    Start(ActionId),
+    /// The end of a durative action; `start_node` is its start's STN node.
+    End { action: ActionId, start_node: u32 },
+    /// Timeline event `k` (the TILs and TIFs of one instant).
+    Event(u32),
+}
+
+/// One step of the plan so far; a persistent list from the newest step back.
+#[derive(Debug)]
+pub struct TraceNode {
+    pub parent: Option<Rc<TraceNode>>,
+    /// The step's STN node (1-based; 0 is the origin).
+    pub node: u32,
+    pub kind: StepKind,
+    /// Facts and variables the step read (before or, for a start's
+    /// invariant, after its effects); sorted.
+    pub reads: Touch,
+    /// Facts and variables the step's effects wrote; sorted.
+    pub writes: Touch,
+}
+
+/// Iterates a trace from the newest step back.
+pub fn trace_iter(trace: &Option<Rc<TraceNode>>) -> impl Iterator<Item = &TraceNode> {
+    let mut cur = trace.as_deref();
+    std::iter::from_fn(move || {
+        let node = cur?;
+        cur = node.parent.as_deref();
+        Some(node)
+    })
+}
+
+/// A started, not yet ended, durative action.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OpenAction {
+    pub action: ActionId,
+    pub start_node: u32,
+    /// Duration bounds in ticks (`hi` may be [`NO_MAX`]).
+    pub lo: Ticks,
+    pub hi: Ticks,
+    /// The duration `?duration` reads in conditions and effects.
+    pub value: f64,
+}
+
+/// Upper bound used for unbounded durations.
+pub const NO_MAX: Ticks = i64::MAX / 4;
+
+/// A search state.
+#[derive(Clone, Debug)]
+pub struct State {
+    pub facts: FactSet,
+    pub values: Vec<Option<f64>>,
+    /// Sorted by (action, start node).
+    pub open: Vec<OpenAction>,
+    /// Index of the next timeline event not yet applied.
+    pub next_event: u32,
+    pub trace: Option<Rc<TraceNode>>,
+    pub stn: Stn,
+    /// Steps so far (events included).
+    pub steps: u32,
+}
+
+impl State {
+    /// The duplicate-detection key: facts, values, open actions and timeline
+    /// position (the temporal constraints are not part of it; see
+    /// [`super::closed`]).
+    pub fn key(&self) -> StateKey {
+        StateKey {
+            facts: self.facts.words().to_vec(),
+            values: self
+                .values
+                .iter()
+                .map(|v| v.map_or(u64::MAX, |x| if x == 0.0 { 0 } else { x.to_bits() }))
+                .collect(),
+            open: self
+                .open
+                .iter()
+                .map(|o| (o.action.0, o.value.to_bits()))
+                .collect(),
+            next_event: self.next_event,
+        }
+    }
+
+    /// The latest earliest time of any step so far.
+    pub fn time(&self) -> Ticks {
+        self.stn.horizon()
+    }
+
+    /// Approximate heap bytes of this state alone (shared trace not counted).
+    pub fn bytes(&self) -> usize {
+        std::mem::size_of::<State>()
+            + self.facts.bytes()
+            + self.values.len() * 16
+            + self.open.len() * std::mem::size_of::<OpenAction>()
+            + self.stn.own_bytes()
+            + 96
+    }
+}
+
+/// What makes two states duplicates.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StateKey {
+    facts: Vec<u64>,
+    values: Vec<u64>,
+    open: Vec<(u32, u64)>,
+    next_event: u32,
+}
+
+impl Hash for StateKey {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        self.facts.hash(state);
+        self.values.hash(state);
+        self.open.hash(state);
+        self.next_event.hash(state);
+    }
+}
+
+impl StateKey {
+    /// Approximate heap bytes.
+    pub fn bytes(&self) -> usize {
+        self.facts.len() * 8 + self.values.len() * 8 + self.open.len() * 16 + 64
+    }
+}

@@ -1,0 +1,518 @@
+//! Successor generation: which snap actions apply in a state, and the state
+//! each one leads to, with POPF-style ordering constraints in the STN.
+//!
+//! A new step is ordered (ε after) the last step that changed each fact or
+//! variable it reads or writes, and after every step that read a fact or
+//! variable it writes since that change (threats). Steps touching nothing in
+//! common stay unordered, so they may overlap. A step touching a fact or
+//! variable that a future timed event touches must happen ε before that
+//! event. Open actions' invariants are checked after every step.
+
+use super::axioms::apply_axioms;
+use super::bitset::FactSet;
+use super::eval::{eval_expr, Touch, View};
+use super::snap::{SnapTable, SnapTouch};
+use super::state::{trace_iter, OpenAction, State, StepKind, TraceNode, NO_MAX};
+use crate::schedule::{Stn, Ticks, EPSILON, TICKS_PER_UNIT};
+use crate::task::{ActionId, AssignOp, Effects, GroundAction, Task};
+use std::rc::Rc;
+
+/// A choice of snap action in a state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Snap {
+    Instant(ActionId),
+    Start(ActionId),
+    End(ActionId),
+    /// Let the next timeline event happen.
+    Event,
+}
+
+/// Generates and applies snap actions.
+#[derive(Debug)]
+pub struct Successors<'t> {
+    pub table: SnapTable<'t>,
+}
+
+impl<'t> Successors<'t> {
+    pub fn new(table: SnapTable<'t>) -> Successors<'t> {
+        Successors { table }
+    }
+
+    pub fn task(&self) -> &'t Task {
+        self.table.task
+    }
+
+    /// The initial state (derived facts computed).
+    pub fn initial(&self) -> State {
+        let task = self.task();
+        let mut facts = FactSet::new(task.facts.len());
+        for &f in &task.init {
+            facts.insert(f);
+        }
+        let values = task.init_values();
+        apply_axioms(task, &mut facts, &values);
+        State {
+            facts,
+            values,
+            open: Vec::new(),
+            next_event: 0,
+            trace: None,
+            stn: Stn::new(),
+            steps: 0,
+        }
+    }
+
+    /// The snap actions whose conditions hold in `s`, in a fixed order
+    /// (ends of open actions, the next event, then actions by id).
+    pub fn applicable(&self, s: &State, out: &mut Vec<Snap>) {
+        let task = self.task();
+        for o in &s.open {
+            if let Some(a) = task.actions.get(o.action.index()) {
+                let view = View {
+                    facts: &s.facts,
+                    values: &s.values,
+                    duration: o.value,
+                };
+                if view.condition(&a.end_cond) {
+                    out.push(Snap::End(o.action));
+                }
+            }
+        }
+        if (s.next_event as usize) < task.timeline.len() {
+            out.push(Snap::Event);
+        }
+        let view = View {
+            facts: &s.facts,
+            values: &s.values,
+            duration: 0.0,
+        };
+        for (i, a) in task.actions.iter().enumerate() {
+            let id = ActionId(i as u32);
+            if a.durative {
+                if s.open.iter().any(|o| o.action == id) {
+                    continue;
+                }
+                // Conditions reading ?duration are checked when applied.
+                if a.start_cond.pos.iter().all(|&p| s.facts.contains(p))
+                    && a.start_cond.neg.iter().all(|&p| !s.facts.contains(p))
+                {
+                    out.push(Snap::Start(id));
+                }
+            } else if view.condition(&a.start_cond) {
+                out.push(Snap::Instant(id));
+            }
+        }
+    }
+
+    /// The state after `snap`, or `None` when it does not apply (conditions,
+    /// undefined values, a broken invariant, or an inconsistent schedule).
+    pub fn apply(&self, s: &State, snap: Snap) -> Option<State> {
+        match snap {
+            Snap::Instant(a) => self.apply_instant(s, a),
+            Snap::Start(a) => self.apply_start(s, a),
+            Snap::End(a) => self.apply_end(s, a),
+            Snap::Event => self.apply_event(s),
+        }
+    }
+
+    fn apply_instant(&self, s: &State, id: ActionId) -> Option<State> {
+        let a = self.task().actions.get(id.index())?;
+        let pre = View {
+            facts: &s.facts,
+            values: &s.values,
+            duration: 0.0,
+        };
+        if a.durative || !pre.condition(&a.start_cond) {
+            return None;
+        }
+        let mut next = s.clone();
+        let writes = apply_effects(&a.start_eff, pre, &mut next.facts, &mut next.values)?;
+        self.settle(&mut next);
+        if !self.invariants_hold(&next) {
+            return None;
+        }
+        let touch = self.table.snap(id, false)?;
+        self.commit(s, next, StepKind::Instant(id), touch, writes, |_, _| Ok(()))
+    }
+
+    fn apply_start(&self, s: &State, id: ActionId) -> Option<State> {
+        let a = self.task().actions.get(id.index())?;
+        if !a.durative || s.open.iter().any(|o| o.action == id) {
+            return None;
+        }
+        let (lo, hi, value) = self.duration_choice(s, id, a)?;
+        let pre = View {
+            facts: &s.facts,
+            values: &s.values,
+            duration: value,
+        };
+        if !pre.condition(&a.start_cond) {
+            return None;
+        }
+        let mut next = s.clone();
+        let writes = apply_effects(&a.start_eff, pre, &mut next.facts, &mut next.values)?;
+        self.settle(&mut next);
+        let post = View {
+            facts: &next.facts,
+            values: &next.values,
+            duration: value,
+        };
+        if !post.condition(&a.inv) || !self.invariants_hold(&next) {
+            return None;
+        }
+        let node = next.stn.len() as u32;
+        let pos = next.open.partition_point(|o| o.action < id);
+        next.open.insert(
+            pos,
+            OpenAction {
+                action: id,
+                start_node: node,
+                lo,
+                hi,
+                value,
+            },
+        );
+        let touch = self.table.snap(id, false)?;
+        self.commit(s, next, StepKind::Start(id), touch, writes, |_, _| Ok(()))
+    }
+
+    fn apply_end(&self, s: &State, id: ActionId) -> Option<State> {
+        let a = self.task().actions.get(id.index())?;
+        let idx = s.open.iter().position(|o| o.action == id)?;
+        let open = s.open.get(idx)?.clone();
+        let pre = View {
+            facts: &s.facts,
+            values: &s.values,
+            duration: open.value,
+        };
+        if !pre.condition(&a.end_cond) || !pre.condition(&a.inv) {
+            return None;
+        }
+        let mut next = s.clone();
+        next.open.remove(idx);
+        let writes = apply_effects(&a.end_eff, pre, &mut next.facts, &mut next.values)?;
+        self.settle(&mut next);
+        if !self.invariants_hold(&next) {
+            return None;
+        }
+        let touch = self.table.snap(id, true)?;
+        let kind = StepKind::End {
+            action: id,
+            start_node: open.start_node,
+        };
+        self.commit(s, next, kind, touch, writes, |stn, node| {
+            stn.add_interval(open.start_node, node, open.lo, open.hi)
+                .map_err(|_| ())
+        })
+    }
+
+    fn apply_event(&self, s: &State) -> Option<State> {
+        let k = s.next_event;
+        let event = self.task().timeline.get(k as usize)?;
+        let info = self.table.events.get(k as usize)?;
+        let pre = View {
+            facts: &s.facts,
+            values: &s.values,
+            duration: 0.0,
+        };
+        let mut next = s.clone();
+        next.next_event += 1;
+        let writes = apply_effects(&event.effects, pre, &mut next.facts, &mut next.values)?;
+        self.settle(&mut next);
+        if !self.invariants_hold(&next) {
+            return None;
+        }
+        let time = info.time;
+        self.commit(
+            s,
+            next,
+            StepKind::Event(k),
+            &info.touch,
+            writes,
+            |stn, node| stn.fix(node, time).map_err(|_| ()),
+        )
+    }
+
+    /// The goal state reached from `s` by letting the remaining timed events
+    /// happen, when no action is open and the goal holds before and after.
+    pub fn finish(&self, s: &State) -> Option<State> {
+        if !s.open.is_empty() || !self.goal_holds(s) {
+            return None;
+        }
+        let mut cur = s.clone();
+        while (cur.next_event as usize) < self.task().timeline.len() {
+            cur = self.apply_event(&cur)?;
+        }
+        self.goal_holds(&cur).then_some(cur)
+    }
+
+    /// True when the goal condition holds in `s` (open actions not considered).
+    pub fn goal_holds(&self, s: &State) -> bool {
+        View {
+            facts: &s.facts,
+            values: &s.values,
+            duration: 0.0,
+        }
+        .condition(&self.task().goal)
+    }
+
+    /// Duration bounds in ticks and the value `?duration` reads.
+    fn duration_choice(
+        &self,
+        s: &State,
+        id: ActionId,
+        a: &GroundAction,
+    ) -> Option<(Ticks, Ticks, f64)> {
+        let mut lo = 0.0f64;
+        for e in &a.duration.min {
+            lo = lo.max(eval_expr(e, &s.values, 0.0)?);
+        }
+        let mut hi = f64::INFINITY;
+        for e in &a.duration.max {
+            hi = hi.min(eval_expr(e, &s.values, 0.0)?);
+        }
+        if lo > hi + 1e-9 {
+            return None;
+        }
+        let unit = TICKS_PER_UNIT as f64;
+        let (mut lo_t, hi_t) = if hi.is_finite() && hi - lo < 0.5 / unit {
+            let t = (lo * unit).round();
+            (t, t)
+        } else {
+            let l = (lo * unit - 1e-6).ceil();
+            let h = if hi.is_finite() {
+                (hi * unit + 1e-6).floor()
+            } else {
+                NO_MAX as f64
+            };
+            (l, h)
+        };
+        if lo_t > 1e15 || !lo_t.is_finite() {
+            return None;
+        }
+        lo_t = lo_t.max(EPSILON as f64);
+        let lo_t = lo_t as Ticks;
+        let hi_t = (hi_t.min(NO_MAX as f64)) as Ticks;
+        if lo_t > hi_t {
+            return None;
+        }
+        let usage = self
+            .table
+            .duration_use
+            .get(id.index())
+            .copied()
+            .unwrap_or_default();
+        if usage.fixed {
+            let t = if usage.prefer_max && hi_t < NO_MAX {
+                hi_t
+            } else {
+                lo_t
+            };
+            Some((t, t, t as f64 / unit))
+        } else {
+            Some((lo_t, hi_t, lo_t as f64 / unit))
+        }
+    }
+
+    fn settle(&self, next: &mut State) {
+        let task = self.task();
+        apply_axioms(task, &mut next.facts, &next.values);
+    }
+
+    fn invariants_hold(&self, s: &State) -> bool {
+        let task = self.task();
+        s.open.iter().all(|o| {
+            task.actions.get(o.action.index()).is_some_and(|a| {
+                View {
+                    facts: &s.facts,
+                    values: &s.values,
+                    duration: o.value,
+                }
+                .condition(&a.inv)
+            })
+        })
+    }
+
+    /// Adds the step to the trace and its constraints to the STN.
+    fn commit(
+        &self,
+        prev: &State,
+        mut next: State,
+        kind: StepKind,
+        touch: &SnapTouch,
+        mut writes: Touch,
+        extra: impl FnOnce(&mut Stn, u32) -> Result<(), ()>,
+    ) -> Option<State> {
+        self.table.expand(&mut writes);
+        let mut reads = touch.reads.clone();
+        reads.facts.extend(&touch.post_reads.facts);
+        reads.vars.extend(&touch.post_reads.vars);
+        reads.normalise();
+        let node = next.stn.add_node();
+        let preds = predecessors(&prev.trace, &reads, &writes);
+        for p in preds {
+            next.stn.add(p, node, EPSILON).ok()?;
+        }
+        extra(&mut next.stn, node).ok()?;
+        let first_future = match kind {
+            StepKind::Event(k) => k + 1,
+            _ => prev.next_event,
+        };
+        if let Some(deadline) = self.event_deadline(first_future, &reads, &writes) {
+            next.stn.add(node, 0, -(deadline - EPSILON)).ok()?;
+        }
+        next.stn.seal();
+        next.trace = Some(Rc::new(TraceNode {
+            parent: prev.trace.clone(),
+            node,
+            kind,
+            reads,
+            writes,
+        }));
+        next.steps = prev.steps + 1;
+        Some(next)
+    }
+
+    /// The time of the first event at or after `first` touching anything in `reads`/`writes`.
+    fn event_deadline(&self, first: u32, reads: &Touch, writes: &Touch) -> Option<Ticks> {
+        if first as usize >= self.table.events.len() {
+            return None;
+        }
+        let mut best: Option<u32> = None;
+        let mut consider = |list: Option<&Vec<u32>>| {
+            if let Some(list) = list {
+                let i = list.partition_point(|&k| k < first);
+                if let Some(&k) = list.get(i) {
+                    best = Some(best.map_or(k, |b| b.min(k)));
+                }
+            }
+        };
+        for f in reads.facts.iter().chain(&writes.facts) {
+            consider(self.table.fact_events.get(f.index()));
+        }
+        for v in reads.vars.iter().chain(&writes.vars) {
+            consider(self.table.var_events.get(v.index()));
+        }
+        best.and_then(|k| self.table.events.get(k as usize))
+            .map(|e| e.time)
+    }
+}
+
+/// STN nodes the new step must follow: the last changer of everything it
+/// reads or writes, and the readers (since that change) of what it writes.
+fn predecessors(trace: &Option<Rc<TraceNode>>, reads: &Touch, writes: &Touch) -> Vec<u32> {
+    let mut facts: Vec<(u32, bool)> = reads.facts.iter().map(|f| (f.0, false)).collect();
+    facts.extend(writes.facts.iter().map(|f| (f.0, true)));
+    let mut vars: Vec<(u32, bool)> = reads.vars.iter().map(|v| (v.0, false)).collect();
+    vars.extend(writes.vars.iter().map(|v| (v.0, true)));
+    merge_flags(&mut facts);
+    merge_flags(&mut vars);
+    let mut preds = Vec::new();
+    for node in trace_iter(trace) {
+        if facts.is_empty() && vars.is_empty() {
+            break;
+        }
+        let mut hit = false;
+        facts.retain(|&(f, w)| {
+            if node.writes.facts.binary_search_by_key(&f, |x| x.0).is_ok() {
+                hit = true;
+                return false;
+            }
+            if w && node.reads.facts.binary_search_by_key(&f, |x| x.0).is_ok() {
+                hit = true;
+            }
+            true
+        });
+        vars.retain(|&(v, w)| {
+            if node.writes.vars.binary_search_by_key(&v, |x| x.0).is_ok() {
+                hit = true;
+                return false;
+            }
+            if w && node.reads.vars.binary_search_by_key(&v, |x| x.0).is_ok() {
+                hit = true;
+            }
+            true
+        });
+        if hit {
+            preds.push(node.node);
+        }
+    }
+    preds
+}
+
+/// Sorts by id and merges duplicates, a write flag winning.
+fn merge_flags(list: &mut Vec<(u32, bool)>) {
+    list.sort_unstable();
+    let mut out: Vec<(u32, bool)> = Vec::with_capacity(list.len());
+    for &(id, w) in list.iter() {
+        match out.last_mut() {
+            Some(last) if last.0 == id => last.1 |= w,
+            _ => out.push((id, w)),
+        }
+    }
+    *list = out;
+}
+
+/// Applies `eff` (read in `pre`) to `facts`/`values`: deletes, then adds,
+/// then numeric updates. Returns what was written; `None` when an update
+/// reads an undefined value or produces a non-finite one.
+pub fn apply_effects(
+    eff: &Effects,
+    pre: View<'_>,
+    facts: &mut FactSet,
+    values: &mut [Option<f64>],
+) -> Option<Touch> {
+    let mut writes = Touch::default();
+    let fired: Vec<_> = eff
+        .conditional
+        .iter()
+        .filter(|c| pre.condition(&c.cond))
+        .collect();
+    let mut updates = Vec::new();
+    for n in eff
+        .num
+        .iter()
+        .chain(fired.iter().flat_map(|c| c.num.iter()))
+    {
+        let v = eval_expr(&n.expr, pre.values, pre.duration)?;
+        updates.push((n.var, n.op, v));
+    }
+    for &f in eff
+        .del
+        .iter()
+        .chain(fired.iter().flat_map(|c| c.del.iter()))
+    {
+        facts.remove(f);
+        writes.facts.push(f);
+    }
+    for &f in eff
+        .add
+        .iter()
+        .chain(fired.iter().flat_map(|c| c.add.iter()))
+    {
+        facts.insert(f);
+        writes.facts.push(f);
+    }
+    for (var, op, v) in updates {
+        let slot = values.get_mut(var.index())?;
+        let new = match op {
+            AssignOp::Assign => v,
+            AssignOp::Increase => (*slot)? + v,
+            AssignOp::Decrease => (*slot)? - v,
+            AssignOp::ScaleUp => (*slot)? * v,
+            AssignOp::ScaleDown => {
+                if v.abs() < 1e-300 {
+                    return None;
+                }
+                (*slot)? / v
+            }
+        };
+        if !new.is_finite() {
+            return None;
+        }
+        *slot = Some(new);
+        writes.vars.push(var);
+    }
+    writes.normalise();
+    Some(writes)
+}
