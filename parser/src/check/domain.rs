@@ -52,7 +52,7 @@ fn mark_typing(domain: &Domain, used: &mut Used) {
 
 fn body(w: &mut Walker<'_>, domain: &Domain) {
     for a in &domain.actions {
-        w.with_vars(&a.params, |w| {
+        w.with_vars_as(&a.params, false, |w| {
             if let Some(g) = &a.precondition {
                 w.gd(g);
             }
@@ -65,7 +65,7 @@ fn body(w: &mut Walker<'_>, domain: &Domain) {
         w.used.mark(Requirement::DurativeActions, a.name.span);
         let saved = w.ctx;
         w.ctx.durative = true;
-        w.with_vars(&a.params, |w| {
+        w.with_vars_as(&a.params, false, |w| {
             w.duration(&a.duration);
             if let Some(g) = &a.condition {
                 w.durgd(g);

@@ -140,7 +140,10 @@ impl Env {
             .durative_actions
             .iter()
             .map(|a| (a.name, &a.params, true));
-        for (name, params, is_durative) in instant.chain(durative) {
+        // Source order, so "first declared" is the first in the file.
+        let mut all: Vec<_> = instant.chain(durative).collect();
+        all.sort_by_key(|(n, _, _)| (n.span.file, n.span.start));
+        for (name, params, is_durative) in all {
             let params = env.params(params, diags);
             if let Some(prev) = env.actions.get(&name.sym) {
                 diags.push(duplicate("action", name, prev.name.span));

@@ -138,6 +138,16 @@ fn init_elem(
             }
             let before = w.diags.0.len();
             w.atom_as(a, false, code);
+            if !timed && a.pred.as_str() == "at" && a.args.len() == 2 {
+                if let Some(crate::ast::Term::Function(_)) = a.args.get(1) {
+                    for d in w.diags.0.iter_mut().skip(before) {
+                        d.notes.push(
+                            "if this is meant as a timed initial literal, its time must be a number: `(at 10 (p ...))`"
+                                .to_string(),
+                        );
+                    }
+                }
+            }
             if timed {
                 note_added(w, before, code, "a timed initial literal makes a fact true or false; to set a number at a time write `(at T (= (f ...) v))`");
             }
@@ -158,8 +168,11 @@ fn init_elem(
             }
         }
         InitKind::ObjAssign(f, value) => {
-            w.used.mark(Requirement::ObjectFluents, elem.span);
-            match w.fluent(f, false) {
+            let ret = w.fluent(f, false);
+            if let Some(FuncRet::Object(_)) = ret {
+                w.used.mark(Requirement::ObjectFluents, elem.span);
+            }
+            match ret {
                 Some(FuncRet::Object(types)) => match w.env.types.get_object(value.sym) {
                     None => w.undeclared_object(*value),
                     Some(_) if !w.env.types.object_has_type(value.sym, &types) => {
@@ -187,7 +200,14 @@ fn init_elem(
                         format!("numeric function `{}` given an object value", f.func),
                     )
                     .at(value.span, "a number is needed here")
-                    .help("give it a number, e.g. `(= (f ...) 0)`"),
+                    .help(format!(
+                        "give it a number, e.g. `(= ({}{}) 0)`",
+                        f.func,
+                        f.args
+                            .iter()
+                            .map(|t| format!(" {}", super::walk::show_term(t)))
+                            .collect::<String>()
+                    )),
                 ),
                 None => {}
             }

@@ -10,14 +10,19 @@ where
 {
     let limit = (name.chars().count() / 3).max(1);
     let lower = name.to_ascii_lowercase();
-    let mut best: Option<(usize, &'a str)> = None;
+    let first = lower.chars().next();
+    // Score: edit distance, then whether the first letter differs (so `?t`
+    // suggests `?to` before `?v`), then candidate order.
+    let mut best: Option<((usize, bool), &'a str)> = None;
     for c in candidates {
         if c.eq_ignore_ascii_case(name) {
             continue;
         }
-        let d = strsim::levenshtein(&lower, &c.to_ascii_lowercase());
-        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
-            best = Some((d, c));
+        let lc = c.to_ascii_lowercase();
+        let d = strsim::levenshtein(&lower, &lc);
+        let score = (d, lc.chars().next() != first);
+        if d <= limit && best.is_none_or(|(bs, _)| score < bs) {
+            best = Some((score, c));
         }
     }
     best.map(|(_, c)| c)
@@ -34,5 +39,6 @@ mod tests {
         assert_eq!(did_you_mean("conected", c), Some("connected"));
         assert_eq!(did_you_mean("xyzzy", c), None);
         assert_eq!(did_you_mean("AT", c), None);
+        assert_eq!(did_you_mean("t", ["v", "from", "to"]), Some("to"));
     }
 }

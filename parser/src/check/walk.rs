@@ -59,9 +59,20 @@ impl<'a> Walker<'a> {
         }
     }
 
-    /// Runs `f` with the variables of `list` in scope (innermost wins).
+    /// Runs `f` with the variables of `list` in scope (innermost wins),
+    /// reporting duplicate names and unknown types in `list`.
     pub fn with_vars(&mut self, list: &[Typed], f: impl FnOnce(&mut Self)) {
-        let params = self.env.params(list, self.diags);
+        self.with_vars_as(list, true, f)
+    }
+
+    /// [`Walker::with_vars`]; `report: false` for lists already reported
+    /// (action parameters, checked when the signatures were built).
+    pub fn with_vars_as(&mut self, list: &[Typed], report: bool, f: impl FnOnce(&mut Self)) {
+        let params = if report {
+            self.env.params(list, self.diags)
+        } else {
+            self.env.params(list, &mut Diagnostics::default())
+        };
         if list.iter().any(|t| t.ty.is_some()) {
             if let Some(t) = list.iter().find(|t| t.ty.is_some()) {
                 self.used.mark(Requirement::Typing, t.name.span);
@@ -117,12 +128,14 @@ impl<'a> Walker<'a> {
                 }
             },
             Term::Function(f) => {
-                self.used.mark(Requirement::ObjectFluents, f.span);
                 match self.fluent(f, false) {
-                    Some(FuncRet::Object(types)) => Some(TermType {
-                        types,
-                        exact: false,
-                    }),
+                    Some(FuncRet::Object(types)) => {
+                        self.used.mark(Requirement::ObjectFluents, f.span);
+                        Some(TermType {
+                            types,
+                            exact: false,
+                        })
+                    }
                     Some(FuncRet::Number) => {
                         self.diags.push(
                             Diagnostic::error(
@@ -188,6 +201,11 @@ impl<'a> Walker<'a> {
         }
         for (i, (arg, param)) in args.iter().zip(params).enumerate() {
             let Some(tt) = self.term(arg) else { continue };
+            let known = |t: &Symbol| self.env.types.get_type(*t).is_some();
+            if !tt.types.iter().all(known) || !param.types.iter().all(known) {
+                // An undeclared type was reported where it was written.
+                continue;
+            }
             let fits = if tt.exact {
                 tt.types
                     .iter()
@@ -288,7 +306,14 @@ impl<'a> Walker<'a> {
                 )
                 .at(a.span, "used as a fact here")
                 .also(f.name.span, "declared in `:functions` here")
-                .help(format!("compare it instead, e.g. `(> ({}) 0)`", a.pred)),
+                .help(format!(
+                    "compare it instead, e.g. `(> ({}{}) 0)`",
+                    a.pred,
+                    a.args
+                        .iter()
+                        .map(|t| format!(" {}", show_term(t)))
+                        .collect::<String>()
+                )),
             );
             return;
         }
@@ -323,7 +348,7 @@ impl<'a> Walker<'a> {
         misuse: &'static str,
     ) -> Option<FuncRet> {
         let Some(sig) = self.env.funcs.get(&f.func.sym) else {
-            self.not_a_function(f, misuse);
+            self.not_a_function(f, number, misuse);
             for t in &f.args {
                 self.term(t);
             }
@@ -354,19 +379,30 @@ impl<'a> Walker<'a> {
 
     /// Reports `f.func` as undeclared, or (with code `misuse`) as a
     /// predicate used as a function.
-    pub fn not_a_function(&mut self, f: &FluentTerm, misuse: &'static str) {
+    /// `number` tells whether a number (else an object) was expected.
+    pub fn not_a_function(&mut self, f: &FluentTerm, number: bool, misuse: &'static str) {
         if let Some(p) = self.env.preds.get(&f.func.sym) {
-            self.diags.push(
-                Diagnostic::error(
-                    misuse,
-                    format!("`{}` is a predicate, not a numeric function", f.func),
+            let (what, used, help) = if number {
+                (
+                    "a numeric function",
+                    "used as a number here",
+                    format!(
+                        "declare a function in `:functions` for a numeric `{}`",
+                        f.func
+                    ),
                 )
-                .at(f.span, "used as a number here")
-                .also(p.name.span, "declared in `:predicates` here")
-                .help(format!(
-                    "declare a function in `:functions` for a numeric `{}`",
-                    f.func
-                )),
+            } else {
+                (
+                    "an object fluent",
+                    "used as an object here",
+                    "a predicate is true or false; it cannot stand for an object".to_string(),
+                )
+            };
+            self.diags.push(
+                Diagnostic::error(misuse, format!("`{}` is a predicate, not {what}", f.func))
+                    .at(f.span, used)
+                    .also(p.name.span, "declared in `:predicates` here")
+                    .help(help),
             );
             return;
         }
@@ -533,7 +569,6 @@ impl<'a> Walker<'a> {
                 self.num(x);
             }
             EffectKind::AssignObject(f, value) => {
-                self.used.mark(Requirement::ObjectFluents, e.span);
                 self.object_assign(f, value.as_ref());
             }
         }
@@ -547,6 +582,7 @@ impl<'a> Walker<'a> {
     fn object_assign(&mut self, f: &FluentTerm, value: Option<&Term>) {
         match self.fluent(f, false) {
             Some(FuncRet::Object(types)) => {
+                self.used.mark(Requirement::ObjectFluents, f.span);
                 let Some(v) = value else { return };
                 if let Some(tt) = self.term(v) {
                     if !self.env.types.overlaps(&tt.types, &types) {
@@ -684,6 +720,15 @@ impl<'a> Walker<'a> {
                 self.gd(b);
             }
         }
+    }
+}
+
+/// A term as written: `?x`, `obj`, `(f ...)`.
+pub fn show_term(t: &Term) -> String {
+    match t {
+        Term::Var(n) => format!("?{n}"),
+        Term::Const(n) => n.to_string(),
+        Term::Function(f) => format!("({} ...)", f.func),
     }
 }
 
