@@ -1,15 +1,215 @@
-//! `tplan gen` (being written).
+//! `tplan gen uav|quadcopter`: generate a search-and-tracking mission
+//! (domain.pddl, problem.pddl, map.svg, map.png) with the `generators` crate.
 
-use clap::Args;
-use std::path::PathBuf;
+use anyhow::{bail, Context};
+use clap::{Args, ValueEnum};
+use generators::map::{parse_map, scotland, LatLon};
+use generators::sat::emit::{domain_text, problem_text};
+use generators::sat::mission::{generate, MissionConfig, PdSource, Vehicle, Wind};
+use generators::sat::picture::{render_png, render_svg, FlownStep};
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum VehicleArg {
+    Uav,
+    Quadcopter,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum VariantArg {
+    Operate,
+    Recharge,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PdArg {
+    /// Monte Carlo simulation of the target (the paper's method).
+    Mcs,
+    /// Hand-built road density / terrain / distance map (the paper's baseline).
+    Heuristic,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum WindArg {
+    Light,
+    Strong,
+}
 
 #[derive(Args)]
 pub struct GenArgs {
-    /// Input files.
-    pub files: Vec<PathBuf>,
+    /// The observing vehicle.
+    #[arg(value_enum)]
+    pub vehicle: VehicleArg,
+    /// Quadcopter domain variant: a flight-time envelope or battery recharges.
+    #[arg(long, value_enum, default_value_t = VariantArg::Operate)]
+    pub variant: VariantArg,
+    /// `scotland` (built in) or a map file (docs/map-format.md).
+    #[arg(long, default_value = "scotland")]
+    pub map: String,
+    /// The target's last known position, `LAT,LON` (default: the M8 east of Glasgow).
+    #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
+    pub lkp: Option<String>,
+    /// The target's mean bearing, degrees clockwise from north (default 70).
+    #[arg(long, allow_hyphen_values = true)]
+    pub bearing: Option<f64>,
+    /// Half of the search sector's opening angle, degrees.
+    #[arg(long, default_value_t = 60.0)]
+    pub half_angle: f64,
+    /// Random seed of the Monte Carlo simulation.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Number of particles.
+    #[arg(long, default_value_t = 10_000)]
+    pub particles: usize,
+    /// Number of checkpoints (default: 17 for the UAV, 8 for the quadcopter).
+    #[arg(long)]
+    pub checkpoints: Option<usize>,
+    /// Seconds between checkpoints.
+    #[arg(long, default_value_t = 150.0)]
+    pub spacing: f64,
+    /// Grid cell side δ in metres (default: 500 for the UAV, 250 for the quadcopter).
+    #[arg(long)]
+    pub delta: Option<f64>,
+    /// Where the probability map comes from.
+    #[arg(long, value_enum, default_value_t = PdArg::Mcs)]
+    pub pd: PdArg,
+    /// At most this many candidate patterns (default: 10 UAV, 8 quadcopter).
+    #[arg(long)]
+    pub max_patterns: Option<usize>,
+    /// Quadcopter battery use: light or strong wind.
+    #[arg(long, value_enum, default_value_t = WindArg::Light)]
+    pub wind: WindArg,
+    /// Draw this plan's route on the pictures (IPC plan file for the mission).
+    #[arg(long, value_name = "PLANFILE")]
+    pub plan: Option<PathBuf>,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
-pub fn run(_args: GenArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`tplan gen` is not built yet")
+fn parse_lkp(s: &str) -> anyhow::Result<LatLon> {
+    let (a, b) = s.split_once(',').context("--lkp wants LAT,LON")?;
+    let lat: f64 = a.trim().parse().context("--lkp latitude")?;
+    let lon: f64 = b.trim().parse().context("--lkp longitude")?;
+    if !(-90.0..=90.0).contains(&lat) || !(-180.0..=180.0).contains(&lon) {
+        bail!("--lkp {lat},{lon} is not a latitude/longitude");
+    }
+    Ok(LatLon { lat, lon })
+}
+
+/// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
+fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let name = path
+        .file_name()
+        .context("output path has no file name")?
+        .to_string_lossy();
+    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))?;
+    Ok(())
+}
+
+fn read_plan(path: &Path) -> anyhow::Result<Vec<FlownStep>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let mut sm = pddl::SourceMap::new();
+    let id = sm.add(path.display().to_string(), text.clone());
+    let plans = match pddl::parse::parse_plans(&text, id) {
+        Ok(p) => p,
+        Err(d) => bail!("{}", pddl::render::render(&d, &sm)),
+    };
+    let plan = plans
+        .into_iter()
+        .last()
+        .context("the plan file holds no plan")?;
+    Ok(plan
+        .steps
+        .iter()
+        .map(|s| FlownStep {
+            action: s.action.as_str().to_string(),
+            args: s.args.iter().map(|a| a.as_str().to_string()).collect(),
+            start: s.time.unwrap_or(0.0),
+            duration: s.duration.unwrap_or(0.0),
+        })
+        .collect())
+}
+
+pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
+    let map = if args.map == "scotland" {
+        scotland().context("the built-in Scotland map")?
+    } else {
+        let text = std::fs::read_to_string(&args.map)
+            .with_context(|| format!("reading map {}", args.map))?;
+        parse_map(&text).with_context(|| format!("map {}", args.map))?
+    };
+    let vehicle = match (args.vehicle, args.variant) {
+        (VehicleArg::Uav, _) => Vehicle::Uav,
+        (VehicleArg::Quadcopter, VariantArg::Operate) => Vehicle::QuadOperate,
+        (VehicleArg::Quadcopter, VariantArg::Recharge) => Vehicle::QuadRecharge,
+    };
+    let mut cfg = MissionConfig::new(vehicle);
+    if let Some(l) = &args.lkp {
+        cfg.lkp = parse_lkp(l)?;
+    }
+    if let Some(b) = args.bearing {
+        cfg.bearing_deg = b;
+    }
+    cfg.half_angle_deg = args.half_angle;
+    cfg.seed = args.seed;
+    cfg.particles = args.particles;
+    if let Some(c) = args.checkpoints {
+        cfg.checkpoints = c;
+    }
+    cfg.spacing = args.spacing;
+    if let Some(d) = args.delta {
+        cfg.delta = d;
+    }
+    cfg.pd = match args.pd {
+        PdArg::Mcs => PdSource::Mcs,
+        PdArg::Heuristic => PdSource::Heuristic,
+    };
+    if let Some(n) = args.max_patterns {
+        cfg.max_patterns = n;
+    }
+    cfg.profile.wind = match args.wind {
+        WindArg::Light => Wind::Light,
+        WindArg::Strong => Wind::Strong,
+    };
+    let plan = args.plan.as_deref().map(read_plan).transpose()?;
+    let mission = generate(&map, &cfg)?;
+    let command = std::env::args()
+        .skip(1)
+        .filter(|a| !a.contains('/'))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let problem = problem_text(&mission, &format!("tplan {command}"));
+    let svg = render_svg(&mission, plan.as_deref())?;
+    let png = render_png(&mission, plan.as_deref())?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    write_atomic(
+        &args.out.join("domain.pddl"),
+        domain_text(vehicle).as_bytes(),
+    )?;
+    write_atomic(&args.out.join("problem.pddl"), problem.as_bytes())?;
+    write_atomic(&args.out.join("map.svg"), svg.as_bytes())?;
+    write_atomic(&args.out.join("map.png"), &png)?;
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "{} candidate patterns, {} waypoints; grid {}x{} ({} road cells), {} destinations",
+        mission.candidates.len(),
+        mission.waypoints.len(),
+        mission.graph.grid.nx,
+        mission.graph.grid.ny,
+        mission.graph.node_count(),
+        mission.simulation.destinations.len()
+    )?;
+    for f in ["domain.pddl", "problem.pddl", "map.svg", "map.png"] {
+        writeln!(out, "wrote {}", args.out.join(f).display())?;
+    }
+    Ok(ExitCode::SUCCESS)
 }

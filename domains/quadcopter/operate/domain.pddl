@@ -1,0 +1,220 @@
+;; Quadcopter search domain, "operate" variant (tplan).
+;; After Bernardini, Fox & Long (2017), Sect. 7.3 and Tables 2, 5, 6: the
+;; quadcopter takes off, flies, hovers, flies five kinds of search pattern,
+;; re-localises and lands. Battery use is a step at the start of each
+;; manoeuvre; confusion grows with each pattern flown away from good
+;; localisation features and is reset by relocalise. An envelope action,
+;; operate, must contain every other action and lasts at most the flight
+;; time (required concurrency).
+(define (domain quadcopter-operate)
+  (:requirements :typing :durative-actions :fluents :timed-initial-literals
+                 :negative-preconditions :equality :duration-inequalities)
+  (:types waypoint pattern - object
+          pts cls ess ss cs - pattern)   ; parallel track, creeping line, expanding square, sector, contour
+  (:predicates
+    (at ?w - waypoint)                      ; the quadcopter is at (over) ?w
+    (active ?p - pattern)                   ; ?p's window of opportunity is open
+    (beginAt ?w - waypoint ?p - pattern)    ; ?p is entered at ?w
+    (endAt ?w - waypoint ?p - pattern)      ; ?p is left at ?w
+    (localisationPoint ?w - waypoint)       ; localisation works well at ?w
+    (onGround)
+    (inFlight)
+    (idle)                                  ; no manoeuvre in progress
+    (canOperate)                            ; the operation has not started yet
+    (inOperation)                           ; inside the operate envelope
+  )
+  (:functions
+    (reward)
+    (rewardOf ?p - pattern)
+    (timeFor ?p - pattern)
+    (batteryRequired ?p - pattern)
+    (confusionPattern ?p - pattern)
+    (flyTime ?from ?to - waypoint)
+    (flyBattery ?from ?to - waypoint)
+    (batteryLevel)
+    (confusion)
+    (maxConfusion)
+    (takeOffTime) (takeOffBattery)
+    (landTime) (landBattery)
+    (hoverTime) (hoverBattery)
+    (relocaliseTime) (relocaliseBattery)
+    (flightTime))
+
+  (:durative-action operate
+    :parameters ()
+    :duration (<= ?duration (flightTime))
+    :condition (and (at start (canOperate))
+                    (at end (onGround))
+                    (at end (idle)))
+    :effect (and (at start (not (canOperate)))
+                 (at start (inOperation))
+                 (at end (not (inOperation)))))
+
+  (:durative-action take-off
+    :parameters (?w - waypoint)
+    :duration (= ?duration (takeOffTime))
+    :condition (and (at start (at ?w))
+                    (at start (onGround))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (takeOffBattery)))
+                    (over all (inOperation)))
+    :effect (and (at start (not (onGround)))
+                 (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (takeOffBattery)))
+                 (at end (inFlight))
+                 (at end (idle))))
+
+  (:durative-action land
+    :parameters (?w - waypoint)
+    :duration (= ?duration (landTime))
+    :condition (and (at start (at ?w))
+                    (at start (inFlight))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (landBattery)))
+                    (over all (inOperation)))
+    :effect (and (at start (not (inFlight)))
+                 (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (landBattery)))
+                 (at end (onGround))
+                 (at end (idle))))
+
+  (:durative-action hover
+    :parameters (?w - waypoint)
+    :duration (= ?duration (hoverTime))
+    :condition (and (at start (at ?w))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (hoverBattery)))
+                    (over all (inFlight))
+                    (over all (inOperation)))
+    :effect (and (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (hoverBattery)))
+                 (at end (idle))))
+
+  (:durative-action fly
+    :parameters (?from ?to - waypoint)
+    :duration (= ?duration (flyTime ?from ?to))
+    :condition (and (at start (at ?from))
+                    (at start (not (= ?from ?to)))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (flyBattery ?from ?to)))
+                    (over all (inFlight))
+                    (over all (inOperation)))
+    :effect (and (at start (not (at ?from)))
+                 (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (flyBattery ?from ?to)))
+                 (at end (at ?to))
+                 (at end (idle))))
+
+  (:durative-action relocalise
+    :parameters (?w - waypoint)
+    :duration (= ?duration (relocaliseTime))
+    :condition (and (at start (at ?w))
+                    (at start (localisationPoint ?w))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (relocaliseBattery)))
+                    (over all (inFlight))
+                    (over all (inOperation)))
+    :effect (and (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (relocaliseBattery)))
+                 (at end (assign (confusion) 0))
+                 (at end (idle))))
+
+  (:durative-action doPTS
+    :parameters (?from ?to - waypoint ?p - pts)
+    :duration (= ?duration (timeFor ?p))
+    :condition (and (at start (at ?from))
+                    (at start (beginAt ?from ?p))
+                    (at start (endAt ?to ?p))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (batteryRequired ?p)))
+                    (at start (<= (confusion) (maxConfusion)))
+                    (over all (inFlight))
+                    (over all (inOperation))
+                    (at end (active ?p)))
+    :effect (and (at start (not (at ?from)))
+                 (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (batteryRequired ?p)))
+                 (at start (increase (confusion) (confusionPattern ?p)))
+                 (at end (at ?to))
+                 (at end (idle))
+                 (at end (increase (reward) (rewardOf ?p)))))
+
+  (:durative-action doCLS
+    :parameters (?from ?to - waypoint ?p - cls)
+    :duration (= ?duration (timeFor ?p))
+    :condition (and (at start (at ?from))
+                    (at start (beginAt ?from ?p))
+                    (at start (endAt ?to ?p))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (batteryRequired ?p)))
+                    (at start (<= (confusion) (maxConfusion)))
+                    (over all (inFlight))
+                    (over all (inOperation))
+                    (at end (active ?p)))
+    :effect (and (at start (not (at ?from)))
+                 (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (batteryRequired ?p)))
+                 (at start (increase (confusion) (confusionPattern ?p)))
+                 (at end (at ?to))
+                 (at end (idle))
+                 (at end (increase (reward) (rewardOf ?p)))))
+
+  (:durative-action doESS
+    :parameters (?from ?to - waypoint ?p - ess)
+    :duration (= ?duration (timeFor ?p))
+    :condition (and (at start (at ?from))
+                    (at start (beginAt ?from ?p))
+                    (at start (endAt ?to ?p))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (batteryRequired ?p)))
+                    (at start (<= (confusion) (maxConfusion)))
+                    (over all (inFlight))
+                    (over all (inOperation))
+                    (at end (active ?p)))
+    :effect (and (at start (not (at ?from)))
+                 (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (batteryRequired ?p)))
+                 (at start (increase (confusion) (confusionPattern ?p)))
+                 (at end (at ?to))
+                 (at end (idle))
+                 (at end (increase (reward) (rewardOf ?p)))))
+
+  (:durative-action doSS
+    :parameters (?from ?to - waypoint ?p - ss)
+    :duration (= ?duration (timeFor ?p))
+    :condition (and (at start (at ?from))
+                    (at start (beginAt ?from ?p))
+                    (at start (endAt ?to ?p))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (batteryRequired ?p)))
+                    (at start (<= (confusion) (maxConfusion)))
+                    (over all (inFlight))
+                    (over all (inOperation))
+                    (at end (active ?p)))
+    :effect (and (at start (not (at ?from)))
+                 (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (batteryRequired ?p)))
+                 (at start (increase (confusion) (confusionPattern ?p)))
+                 (at end (at ?to))
+                 (at end (idle))
+                 (at end (increase (reward) (rewardOf ?p)))))
+
+  (:durative-action doCS
+    :parameters (?from ?to - waypoint ?p - cs)
+    :duration (= ?duration (timeFor ?p))
+    :condition (and (at start (at ?from))
+                    (at start (beginAt ?from ?p))
+                    (at start (endAt ?to ?p))
+                    (at start (idle))
+                    (at start (>= (batteryLevel) (batteryRequired ?p)))
+                    (at start (<= (confusion) (maxConfusion)))
+                    (over all (inFlight))
+                    (over all (inOperation))
+                    (at end (active ?p)))
+    :effect (and (at start (not (at ?from)))
+                 (at start (not (idle)))
+                 (at start (decrease (batteryLevel) (batteryRequired ?p)))
+                 (at start (increase (confusion) (confusionPattern ?p)))
+                 (at end (at ?to))
+                 (at end (idle))
+                 (at end (increase (reward) (rewardOf ?p))))))

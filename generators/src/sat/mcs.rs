@@ -1,0 +1,214 @@
+//! Monte Carlo simulation of the target (Sects. 5.2-5.3 of the paper):
+//! particles pick a destination by the prior, follow its shortest path and
+//! jump to the next cell after δ/v with v uniform in the edge's speed bounds.
+//!
+//! Deterministic: particle `j` draws from its own ChaCha8 stream `j` of the
+//! seed, so the result does not depend on how rayon splits the work.
+
+use super::grid::RoadGraph;
+use super::paths::PathTree;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// A destination: a graph node and its prior probability.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Destination {
+    pub name: String,
+    pub node: u32,
+    pub prior: f64,
+    /// The node path from the source.
+    pub path: Vec<u32>,
+}
+
+/// One particle's realisation: its destination and the time it enters each
+/// node of the destination's path (`enter[0] = 0` at the source).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    pub destination: usize,
+    pub enter: Vec<f64>,
+}
+
+/// The simulation set-up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulation {
+    pub destinations: Vec<Destination>,
+    pub delta: f64,
+    /// Cumulative priors (normalised), for sampling.
+    cumulative: Vec<f64>,
+    /// Speeds of each destination path's edges.
+    speeds: Vec<Vec<(f64, f64)>>,
+}
+
+/// Marginal distributions at the checkpoints.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Marginals {
+    pub particles: usize,
+    pub times: Vec<f64>,
+    /// For each checkpoint: `(node, particle count)` sorted by node.
+    pub counts: Vec<Vec<(u32, u32)>>,
+}
+
+impl Marginals {
+    /// The approximated probability `q_v^{t_k}` of node `v` at checkpoint `k`.
+    pub fn probability(&self, k: usize, node: u32) -> f64 {
+        let Some(c) = self.counts.get(k) else {
+            return 0.0;
+        };
+        match c.binary_search_by_key(&node, |e| e.0) {
+            Ok(i) => c[i].1 as f64 / self.particles.max(1) as f64,
+            Err(_) => 0.0,
+        }
+    }
+
+    /// The most probable node at checkpoint `k` (ties: smallest node id).
+    pub fn mode(&self, k: usize) -> Option<(u32, f64)> {
+        let c = self.counts.get(k)?;
+        let best = c.iter().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))?;
+        Some((best.0, best.1 as f64 / self.particles.max(1) as f64))
+    }
+}
+
+/// Why a simulation cannot be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    #[error("no destination is reachable from the last known position along the roads")]
+    NoDestination,
+    #[error("destination priors must be finite, non-negative and not all zero")]
+    BadPrior,
+}
+
+impl Simulation {
+    /// Builds the simulation for `(name, node, prior)` destinations; the
+    /// unreachable ones are dropped and the priors renormalised.
+    pub fn new(
+        g: &RoadGraph,
+        tree: &PathTree,
+        dests: &[(String, u32, f64)],
+    ) -> Result<Simulation, SimError> {
+        if dests.iter().any(|d| !d.2.is_finite() || d.2 < 0.0) {
+            return Err(SimError::BadPrior);
+        }
+        let mut destinations: Vec<Destination> = dests
+            .iter()
+            .filter(|d| d.2 > 0.0 && tree.reaches(d.1))
+            .map(|d| Destination {
+                name: d.0.clone(),
+                node: d.1,
+                prior: d.2,
+                path: tree.path_to(d.1),
+            })
+            .filter(|d| !d.path.is_empty())
+            .collect();
+        let total: f64 = destinations.iter().map(|d| d.prior).sum();
+        if destinations.is_empty() || total <= 0.0 {
+            return Err(SimError::NoDestination);
+        }
+        let mut acc = 0.0;
+        let mut cumulative = Vec::new();
+        for d in &mut destinations {
+            d.prior /= total;
+            acc += d.prior;
+            cumulative.push(acc);
+        }
+        let speeds = destinations
+            .iter()
+            .map(|d| {
+                d.path
+                    .windows(2)
+                    .map(|w| g.edge(w[0], w[1]).map_or((1.0, 1.0), |e| (e.vmin, e.vmax)))
+                    .collect()
+            })
+            .collect();
+        Ok(Simulation {
+            destinations,
+            delta: g.grid.delta,
+            cumulative,
+            speeds,
+        })
+    }
+
+    /// The realisation of particle `j` for `seed`.
+    pub fn particle(&self, seed: u64, j: u64) -> Trajectory {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(j);
+        let u: f64 = rng.random();
+        let destination = self
+            .cumulative
+            .iter()
+            .position(|&c| u < c)
+            .unwrap_or(self.cumulative.len().saturating_sub(1));
+        let mut enter = Vec::with_capacity(self.speeds[destination].len() + 1);
+        let mut t = 0.0;
+        enter.push(t);
+        for &(lo, hi) in &self.speeds[destination] {
+            let v = if hi > lo {
+                rng.random_range(lo..=hi)
+            } else {
+                lo
+            };
+            t += self.delta / v;
+            enter.push(t);
+        }
+        Trajectory { destination, enter }
+    }
+
+    /// The node of a trajectory at time `t` (it stays at its destination).
+    pub fn position(&self, tr: &Trajectory, t: f64) -> u32 {
+        let k = tr.enter.partition_point(|&e| e <= t).saturating_sub(1);
+        self.destinations[tr.destination].path[k]
+    }
+
+    /// The node of a trajectory at time `t` while it is still travelling;
+    /// `None` once it has reached its destination (its journey, and the
+    /// search for it, is over).
+    pub fn en_route(&self, tr: &Trajectory, t: f64) -> Option<u32> {
+        let path = &self.destinations[tr.destination].path;
+        let k = tr.enter.partition_point(|&e| e <= t).saturating_sub(1);
+        (k + 1 < path.len()).then(|| path[k])
+    }
+
+    /// Runs `m` particles and counts those still travelling at each
+    /// checkpoint time (arrived particles leave the count, so a checkpoint's
+    /// probabilities sum to the share of targets still on the road).
+    pub fn run(&self, seed: u64, m: usize, times: &[f64]) -> Marginals {
+        let nt = times.len();
+        let mut per = vec![0u32; m * nt];
+        if nt > 0 {
+            per.par_chunks_mut(nt)
+                .with_min_len(256)
+                .enumerate()
+                .for_each(|(j, row)| {
+                    let tr = self.particle(seed, j as u64);
+                    for (slot, &t) in row.iter_mut().zip(times) {
+                        *slot = self.en_route(&tr, t).unwrap_or(u32::MAX);
+                    }
+                });
+        }
+        let counts = (0..times.len())
+            .map(|k| {
+                let mut nodes: Vec<u32> = per.iter().skip(k).step_by(nt).copied().collect();
+                nodes.sort_unstable();
+                let mut out: Vec<(u32, u32)> = Vec::new();
+                for n in nodes.into_iter().filter(|&n| n != u32::MAX) {
+                    match out.last_mut() {
+                        Some(e) if e.0 == n => e.1 += 1,
+                        _ => out.push((n, 1)),
+                    }
+                }
+                out
+            })
+            .collect();
+        Marginals {
+            particles: m,
+            times: times.to_vec(),
+            counts,
+        }
+    }
+}
+
+/// Checkpoint times `t_k = k·T/n`, `k = 0..=n`.
+pub fn checkpoints(horizon: f64, n: usize) -> Vec<f64> {
+    let n = n.max(1);
+    (0..=n).map(|k| horizon * k as f64 / n as f64).collect()
+}

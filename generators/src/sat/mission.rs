@@ -1,0 +1,668 @@
+//! A whole SaT mission: the configuration, the pipeline from map to
+//! candidate patterns with windows, rewards, battery and confusion, and the
+//! waypoints the PDDL problem names.
+
+use super::candidates::{self, PatternParams, Repertoire, Size};
+use super::grid::{RoadGraph, Sector};
+use super::heuristic;
+use super::mcs::{checkpoints, Marginals, SimError, Simulation};
+use super::paths::PathTree;
+use super::patterns::{self, PatternKind, Shape};
+use super::reward;
+use crate::geom::{Point, Projection};
+use crate::map::{LatLon, Map, PlaneMap};
+
+/// The observing vehicle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Vehicle {
+    /// Fixed-wing UAV (the paper's simulation, Sect. 8.1).
+    Uav,
+    /// Quadcopter with a flight-time envelope (`operate`).
+    QuadOperate,
+    /// Quadcopter whose mission is split by battery recharges.
+    QuadRecharge,
+}
+
+impl Vehicle {
+    /// True for both quadcopter variants.
+    pub fn is_quadcopter(self) -> bool {
+        !matches!(self, Vehicle::Uav)
+    }
+}
+
+/// Where the probability map comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PdSource {
+    /// Monte Carlo simulation of the target (the paper's method).
+    Mcs,
+    /// The hand-built road/terrain/distance map (the paper's baseline).
+    Heuristic,
+}
+
+/// Wind setting for the quadcopter's battery use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wind {
+    Light,
+    Strong,
+}
+
+/// The vehicle's flight parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Profile {
+    /// Cruise and search speed, m/s.
+    pub speed: f64,
+    pub patterns: PatternParams,
+    /// Quadcopter: flight time on a full battery, seconds.
+    pub endurance: f64,
+    pub takeoff: f64,
+    pub land: f64,
+    pub recharge: f64,
+    pub hover: f64,
+    pub relocalise: f64,
+    pub wind: Wind,
+    /// Confusion per cell of distance from good localisation (`J`).
+    pub confusion_per_cell: f64,
+    /// Metric weight of the confusion (`K`).
+    pub confusion_weight: f64,
+    /// Confusion threshold; `None`: twice the median pattern confusion.
+    pub max_confusion: Option<f64>,
+}
+
+impl Profile {
+    /// The fixed-wing UAV: 40 m/s, circles 2500/4000 m, rectangles 4000/9000 m.
+    pub fn uav() -> Profile {
+        Profile {
+            speed: 40.0,
+            patterns: PatternParams {
+                small_radius: 2500.0,
+                large_radius: 4000.0,
+                small_side: 4000.0,
+                large_side: 9000.0,
+                turns: 2,
+                legs: 5,
+                contour_margin: 500.0,
+                dense_threshold: 0.3,
+                near_fraction: 0.25,
+            },
+            endurance: f64::INFINITY,
+            takeoff: 0.0,
+            land: 0.0,
+            recharge: 0.0,
+            hover: 0.0,
+            relocalise: 0.0,
+            wind: Wind::Light,
+            confusion_per_cell: 0.0,
+            confusion_weight: 0.0,
+            max_confusion: None,
+        }
+    }
+
+    /// The quadcopter: 15 m/s, 20 min flights, small patterns.
+    pub fn quadcopter() -> Profile {
+        Profile {
+            speed: 15.0,
+            patterns: PatternParams {
+                small_radius: 600.0,
+                large_radius: 1000.0,
+                small_side: 1200.0,
+                large_side: 2000.0,
+                turns: 2,
+                legs: 4,
+                contour_margin: 300.0,
+                dense_threshold: 0.3,
+                near_fraction: 0.25,
+            },
+            endurance: 1200.0,
+            takeoff: 40.0,
+            land: 5.0,
+            recharge: 1200.0,
+            hover: 30.0,
+            relocalise: 45.0,
+            wind: Wind::Light,
+            confusion_per_cell: 0.1,
+            confusion_weight: 0.05,
+            max_confusion: None,
+        }
+    }
+}
+
+/// Everything a mission generation needs besides the map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MissionConfig {
+    pub vehicle: Vehicle,
+    pub lkp: LatLon,
+    /// The target's mean bearing, degrees clockwise from north.
+    pub bearing_deg: f64,
+    pub half_angle_deg: f64,
+    pub seed: u64,
+    pub particles: usize,
+    pub checkpoints: usize,
+    /// Seconds between checkpoints.
+    pub spacing: f64,
+    /// Grid cell side δ, metres.
+    pub delta: f64,
+    pub pd: PdSource,
+    /// The `n` most populous places in the sector are the destinations.
+    pub destinations: usize,
+    pub max_patterns: usize,
+    pub max_contours: usize,
+    /// Lift of the Gaussian reward profile and its number of steps.
+    pub lift: f64,
+    pub steps: usize,
+    pub profile: Profile,
+}
+
+impl MissionConfig {
+    /// Defaults after Sect. 8.1: LKP on the M8 east of Glasgow heading
+    /// east-north-east, δ = 500 m, 10,000 particles, 17 checkpoints 150 s apart.
+    pub fn new(vehicle: Vehicle) -> MissionConfig {
+        let quad = vehicle.is_quadcopter();
+        MissionConfig {
+            vehicle,
+            lkp: LatLon {
+                lat: 55.862,
+                lon: -4.02,
+            },
+            bearing_deg: 70.0,
+            half_angle_deg: 60.0,
+            seed: 1,
+            particles: 10_000,
+            checkpoints: if quad { 8 } else { 17 },
+            spacing: 150.0,
+            delta: if quad { 250.0 } else { 500.0 },
+            pd: PdSource::Mcs,
+            destinations: 15,
+            max_patterns: if quad { 8 } else { 10 },
+            max_contours: 2,
+            lift: 0.25,
+            steps: 4,
+            profile: if quad {
+                Profile::quadcopter()
+            } else {
+                Profile::uav()
+            },
+        }
+    }
+
+    /// The planning horizon `T`.
+    pub fn horizon(&self) -> f64 {
+        self.checkpoints as f64 * self.spacing
+    }
+}
+
+/// A candidate search pattern with everything the problem file states.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidate {
+    pub name: String,
+    pub shape: Shape,
+    pub size: Size,
+    /// The checkpoint whose most probable cell is the centre (`None`: contour or heuristic).
+    pub checkpoint: Option<usize>,
+    pub covered: Vec<usize>,
+    /// Flight time, whole seconds.
+    pub duration: f64,
+    /// When the target may be in the area (earliest, latest arrival).
+    pub presence: (f64, f64),
+    /// When the pattern may end: `(at open (active p))` .. `(at close (not (active p)))`.
+    pub active: (f64, f64),
+    pub p_d: f64,
+    pub p_a: f64,
+    /// `p_d · p_a`, the peak reward.
+    pub reward: f64,
+    /// The reward's steps: `(from time, value)`.
+    pub steps: Vec<(f64, f64)>,
+    pub battery: f64,
+    pub confusion: f64,
+    pub entry: usize,
+    pub exit: usize,
+}
+
+/// A named point the vehicle can fly to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Waypoint {
+    pub name: String,
+    pub pos: Point,
+    /// Quadcopter: the localisation algorithm works well here.
+    pub localisation: bool,
+}
+
+/// Numbers for the quadcopter's problem file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QuadNumbers {
+    pub capacity: f64,
+    pub rate: f64,
+    pub takeoff_battery: f64,
+    pub land_battery: f64,
+    pub hover_battery: f64,
+    pub relocalise_battery: f64,
+    pub max_confusion: f64,
+}
+
+/// A generated mission.
+#[derive(Clone, Debug)]
+pub struct Mission {
+    pub config: MissionConfig,
+    pub map: PlaneMap,
+    pub lkp: Point,
+    pub sector: Sector,
+    pub graph: RoadGraph,
+    pub tree: PathTree,
+    pub source: u32,
+    pub simulation: Simulation,
+    pub marginals: Option<Marginals>,
+    pub heuristic: Option<Vec<f64>>,
+    pub candidates: Vec<Candidate>,
+    pub waypoints: Vec<Waypoint>,
+    /// `(from, to, seconds)` for every ordered pair of distinct waypoints.
+    pub fly: Vec<(usize, usize, f64)>,
+    pub quad: Option<QuadNumbers>,
+}
+
+/// Why a mission cannot be generated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MissionError {
+    #[error("invalid setting: {0}")]
+    Config(String),
+    #[error("no road within {0:.0} m of the last known position")]
+    NoRoadAtLkp(f64),
+    #[error("none of the {0} most populous places lies in the search sector and is reachable by road (try another --bearing or a wider sector)")]
+    NoDestination(usize),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("no candidate search pattern could be placed")]
+    NoCandidate,
+}
+
+fn check(cfg: &MissionConfig) -> Result<(), MissionError> {
+    let bad = |m: &str| Err(MissionError::Config(m.to_string()));
+    if !(cfg.delta.is_finite() && cfg.delta >= 10.0) {
+        return bad("cell size δ must be at least 10 m");
+    }
+    if cfg.particles == 0 || cfg.particles > 10_000_000 {
+        return bad("particles must be between 1 and 10,000,000");
+    }
+    if cfg.checkpoints == 0 || cfg.checkpoints > 1000 {
+        return bad("checkpoints must be between 1 and 1000");
+    }
+    if !(cfg.spacing.is_finite() && cfg.spacing > 0.0) {
+        return bad("checkpoint spacing must be positive");
+    }
+    if !(cfg.bearing_deg.is_finite() && cfg.half_angle_deg > 0.0 && cfg.half_angle_deg <= 180.0) {
+        return bad("bearing must be finite and the half-angle in (0, 180]");
+    }
+    if !(cfg.profile.speed.is_finite() && cfg.profile.speed > 0.0) {
+        return bad("vehicle speed must be positive");
+    }
+    if cfg.max_patterns == 0 {
+        return bad("at least one pattern is needed");
+    }
+    Ok(())
+}
+
+fn round_to(x: f64, places: i32) -> f64 {
+    let f = 10f64.powi(places);
+    (x * f).round() / f
+}
+
+/// Runs the pipeline.
+pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError> {
+    check(cfg)?;
+    let projection = Projection::new(cfg.lkp.lat, cfg.lkp.lon);
+    let pmap = PlaneMap::new(map, projection);
+    let lkp = projection.forward(cfg.lkp.lat, cfg.lkp.lon);
+    let horizon = cfg.horizon();
+    // The sector radius: as far as the target can get at the fastest road speed.
+    let radius = horizon * pmap.max_road_speed().max(1.0);
+    let sector = Sector::from_bearing(lkp, cfg.bearing_deg, cfg.half_angle_deg, radius);
+    let graph = RoadGraph::build(&pmap, &sector, cfg.delta);
+    let snap = 5.0 * cfg.delta;
+    let source = graph
+        .nearest_node(lkp, snap)
+        .ok_or(MissionError::NoRoadAtLkp(snap))?;
+    let tree = PathTree::new(&graph, source);
+    let dests: Vec<(String, u32, f64)> = map
+        .most_populous(cfg.destinations)
+        .into_iter()
+        .filter_map(|p| {
+            let pos = projection.forward(p.pos.lat, p.pos.lon);
+            if !sector.contains(pos) {
+                return None;
+            }
+            let n = graph.nearest_node(pos, snap)?;
+            (n != source && tree.reaches(n)).then(|| (p.name.clone(), n, 1.0))
+        })
+        .collect();
+    if dests.is_empty() {
+        return Err(MissionError::NoDestination(cfg.destinations));
+    }
+    let simulation = Simulation::new(&graph, &tree, &dests)?;
+    let times = checkpoints(horizon, cfg.checkpoints);
+    let p = &cfg.profile.patterns;
+    let rep = if cfg.vehicle.is_quadcopter() {
+        Repertoire::Quadcopter
+    } else {
+        Repertoire::Uav
+    };
+    let lkp_centre = graph.node_centre(source);
+
+    // Pattern centres.
+    let mut centres: Vec<(Point, Option<usize>)> = Vec::new();
+    let (marginals, heur) = match cfg.pd {
+        PdSource::Mcs => {
+            let m = simulation.run(cfg.seed, cfg.particles, &times);
+            for k in 0..times.len() {
+                if let Some((n, _)) = m.mode(k) {
+                    centres.push((graph.node_centre(n), Some(k)));
+                }
+            }
+            (Some(m), None)
+        }
+        PdSource::Heuristic => {
+            let w = heuristic::heuristic_map(&pmap, &graph, lkp, radius, 2.0 * cfg.delta);
+            centres.push((lkp_centre, Some(0)));
+            for c in heuristic::pick_centres(&graph, &w, cfg.checkpoints, 2.0 * p.small_radius) {
+                centres.push((graph.grid.centre(c), None));
+            }
+            (None, Some(w))
+        }
+    };
+    let placer = candidates::Placer {
+        map: &pmap,
+        graph: &graph,
+        repertoire: rep,
+        params: p,
+        lkp,
+        sector_radius: radius,
+        heading: sector.axis,
+    };
+    let mut shapes: Vec<(Shape, Size, Option<usize>)> = Vec::new();
+    for (c, k) in centres {
+        // A centre inside an earlier pattern's circle covers the same ground.
+        let reach = match placer.size(c) {
+            Size::Small => p.small_radius,
+            Size::Large => p.large_radius,
+        };
+        if shapes.iter().any(|s| s.0.centre.dist(c) < reach) {
+            continue;
+        }
+        let (shape, size) = placer.place(c);
+        shapes.push((shape, size, k));
+    }
+    // Contour patterns round the obstacles with the most predicted traffic.
+    let mut contours: Vec<(f64, Shape)> = Vec::new();
+    for ob in &pmap.obstacles {
+        if !ob.polygon.iter().any(|&v| sector.contains(v)) {
+            continue;
+        }
+        let shape = patterns::contour(&ob.polygon, p.contour_margin, lkp);
+        let cov = reward::covered_cells(&graph.grid, &shape);
+        let mass: f64 = match (&marginals, &heur) {
+            (Some(m), _) => cov
+                .iter()
+                .map(|&c| graph.cell_node[c])
+                .filter(|&n| n != u32::MAX)
+                .map(|n| (0..times.len()).map(|k| m.probability(k, n)).sum::<f64>())
+                .sum(),
+            (None, Some(w)) => cov.iter().map(|&c| w[c]).sum(),
+            _ => 0.0,
+        };
+        if mass > 0.0 {
+            contours.push((mass, shape));
+        }
+    }
+    contours.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (_, s) in contours.into_iter().take(cfg.max_contours) {
+        shapes.push((s, Size::Large, None));
+    }
+
+    // Localisation field (quadcopter): built-up cells and the take-off cell.
+    let good: Vec<bool> = (0..graph.grid.len())
+        .map(|c| {
+            c as u32 == graph.node_cell[source as usize]
+                || pmap.terrain_at(graph.grid.centre(c)).is_built_up()
+        })
+        .collect();
+    let loc_dist = if cfg.vehicle.is_quadcopter() {
+        reward::localisation_distance(&graph.grid, &good)
+    } else {
+        Vec::new()
+    };
+    let rate = if cfg.vehicle.is_quadcopter() {
+        100.0 / cfg.profile.endurance
+            * if cfg.profile.wind == Wind::Strong {
+                1.25
+            } else {
+                1.0
+            }
+    } else {
+        0.0
+    };
+
+    // Windows, rewards, battery, confusion.
+    struct Raw {
+        shape: Shape,
+        size: Size,
+        k: Option<usize>,
+        covered: Vec<usize>,
+        presence: (f64, f64),
+        stats: Option<(f64, f64)>,
+        sum_rw: f64,
+        p_d: f64,
+        duration: f64,
+    }
+    let mut raws: Vec<Raw> = Vec::new();
+    for (shape, size, k) in shapes {
+        let covered = reward::covered_cells(&graph.grid, &shape);
+        let Some(presence) = reward::presence(&graph, &tree, &covered) else {
+            continue;
+        };
+        let stats = reward::passage_stats(&simulation, &graph, shape.centre, &covered);
+        let sum_rw = covered
+            .iter()
+            .map(|&c| reward::cell_reward(&graph, c, lkp))
+            .sum();
+        let p_d = reward::detection_probability(&pmap, &graph.grid, &covered, shape.centre);
+        let duration = (shape.length() / cfg.profile.speed).ceil().max(1.0);
+        raws.push(Raw {
+            shape,
+            size,
+            k,
+            covered,
+            presence,
+            stats,
+            sum_rw,
+            p_d,
+            duration,
+        });
+    }
+    if raws.is_empty() {
+        return Err(MissionError::NoCandidate);
+    }
+    let f = raws.iter().map(|r| r.sum_rw).fold(0.0, f64::max).max(1e-12);
+    // Keep the most rewarding, always keeping the pattern at the LKP.
+    let score = |r: &Raw| r.p_d * r.sum_rw / f;
+    let mut order: Vec<usize> = (0..raws.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (ra, rb) = (&raws[a], &raws[b]);
+        (rb.k == Some(0))
+            .cmp(&(ra.k == Some(0)))
+            .then(score(rb).total_cmp(&score(ra)))
+            .then(a.cmp(&b))
+    });
+    order.truncate(cfg.max_patterns);
+    order.sort_unstable();
+
+    let mut waypoints = vec![Waypoint {
+        name: "origin".into(),
+        pos: lkp,
+        localisation: true,
+    }];
+    let mut counters: std::collections::BTreeMap<&'static str, usize> = Default::default();
+    let mut cands = Vec::new();
+    for i in order {
+        let r = &raws[i];
+        let short = r.shape.kind.short();
+        let num = counters.entry(short).or_insert(0);
+        *num += 1;
+        let name = format!("{short}{num}");
+        let entry = waypoints.len();
+        let same = r.shape.entry().dist(r.shape.exit()) < 1.0;
+        waypoints.push(Waypoint {
+            name: if same {
+                format!("{name}se")
+            } else {
+                format!("{name}s")
+            },
+            pos: r.shape.entry(),
+            localisation: false,
+        });
+        let exit = if same {
+            entry
+        } else {
+            waypoints.push(Waypoint {
+                name: format!("{name}e"),
+                pos: r.shape.exit(),
+                localisation: false,
+            });
+            entry + 1
+        };
+        let (a, b) = r.presence;
+        let (mu, sigma) = r.stats.unwrap_or(((a + b) / 2.0, (b - a) / 4.0));
+        let p_a = r.sum_rw / f;
+        let peak = round_to(r.p_d * p_a, 4);
+        let open = a.floor().max(0.0);
+        let close = (b + r.duration).ceil();
+        let passage = reward::Passage {
+            a: open,
+            b,
+            mu,
+            sigma,
+        };
+        let steps = reward::reward_steps(peak, &passage, r.duration, cfg.lift, cfg.steps)
+            .into_iter()
+            .map(|(t, v)| (t.round(), round_to(v, 4)))
+            .collect();
+        let battery = round_to(r.duration * rate, 2);
+        let confusion = round_to(
+            reward::pattern_confusion(&loc_dist, &r.covered, cfg.profile.confusion_per_cell),
+            2,
+        );
+        cands.push(Candidate {
+            name,
+            shape: r.shape.clone(),
+            size: r.size,
+            checkpoint: r.k,
+            covered: r.covered.clone(),
+            duration: r.duration,
+            presence: r.presence,
+            active: (open, close),
+            p_d: r.p_d,
+            p_a,
+            reward: peak,
+            steps,
+            battery,
+            confusion,
+            entry,
+            exit,
+        });
+    }
+    // Quadcopter: localisation waypoints at the good cells nearest the patterns.
+    let mut quad = None;
+    if cfg.vehicle.is_quadcopter() {
+        let mut lps: Vec<usize> = Vec::new();
+        for c in &cands {
+            let best = graph
+                .grid
+                .cells_within(c.shape.centre, 5.0 * p.large_radius)
+                .into_iter()
+                .filter(|&x| good[x] && pmap.terrain_at(graph.grid.centre(x)).is_built_up())
+                .min_by(|&x, &y| {
+                    graph
+                        .grid
+                        .centre(x)
+                        .dist(c.shape.centre)
+                        .total_cmp(&graph.grid.centre(y).dist(c.shape.centre))
+                        .then(x.cmp(&y))
+                });
+            if let Some(x) = best {
+                let pos = graph.grid.centre(x);
+                if !lps.contains(&x)
+                    && waypoints.iter().all(|w| w.pos.dist(pos) > cfg.delta)
+                    && lps.len() < 3
+                {
+                    lps.push(x);
+                    waypoints.push(Waypoint {
+                        name: format!("lp{}", lps.len()),
+                        pos,
+                        localisation: true,
+                    });
+                }
+            }
+        }
+        let mut conf: Vec<f64> = cands.iter().map(|c| c.confusion).collect();
+        conf.sort_by(f64::total_cmp);
+        let median = conf.get(conf.len() / 2).copied().unwrap_or(0.0);
+        let max_confusion = cfg
+            .profile
+            .max_confusion
+            .unwrap_or(round_to((2.0 * median).max(1.0), 2));
+        quad = Some(QuadNumbers {
+            capacity: 100.0,
+            rate,
+            takeoff_battery: round_to(cfg.profile.takeoff * rate * 1.5, 2),
+            land_battery: round_to(cfg.profile.land * rate, 2),
+            hover_battery: round_to(cfg.profile.hover * rate, 2),
+            relocalise_battery: round_to(cfg.profile.relocalise * rate, 2),
+            max_confusion,
+        });
+    }
+    let mut fly = Vec::new();
+    for (i, a) in waypoints.iter().enumerate() {
+        for (j, b) in waypoints.iter().enumerate() {
+            if i != j {
+                fly.push((
+                    i,
+                    j,
+                    (a.pos.dist(b.pos) / cfg.profile.speed).ceil().max(1.0),
+                ));
+            }
+        }
+    }
+    Ok(Mission {
+        config: cfg.clone(),
+        map: pmap,
+        lkp,
+        sector,
+        graph,
+        tree,
+        source,
+        simulation,
+        marginals,
+        heuristic: heur,
+        candidates: cands,
+        waypoints,
+        fly,
+        quad,
+    })
+}
+
+impl Mission {
+    /// Marks a pattern kind for the PDDL type name.
+    pub fn pddl_type(&self, c: &Candidate) -> &'static str {
+        match (self.config.vehicle, c.shape.kind, c.size) {
+            (Vehicle::Uav, PatternKind::Contour, _) => "patrol",
+            (
+                Vehicle::Uav,
+                PatternKind::Spiral | PatternKind::ExpandingSquare | PatternKind::Sector,
+                _,
+            ) => "spiral",
+            (Vehicle::Uav, _, Size::Small) => "smallLawnmower",
+            (Vehicle::Uav, _, Size::Large) => "largeLawnmower",
+            (_, PatternKind::ParallelTrack, _) => "pts",
+            (_, PatternKind::CreepingLine, _) => "cls",
+            (_, PatternKind::ExpandingSquare | PatternKind::Spiral, _) => "ess",
+            (_, PatternKind::Sector, _) => "ss",
+            (_, PatternKind::Contour, _) => "cs",
+        }
+    }
+}
