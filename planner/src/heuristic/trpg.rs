@@ -29,6 +29,8 @@ enum Origin {
     Snap(Snap),
     /// Timeline event `k`.
     Event(u32),
+    /// A derived-predicate rule (free).
+    Axiom,
 }
 
 #[derive(Clone, Debug)]
@@ -144,6 +146,13 @@ impl<'t> Trpg<'t> {
             } else {
                 t.end_index.push(None);
             }
+        }
+        for ax in task.axiom_strata.iter().flatten() {
+            let eff = Effects {
+                add: vec![ax.head],
+                ..Effects::default()
+            };
+            t.push(Origin::Axiom, None, &ax.body, &[], &eff, &[], 0);
         }
         for (k, ev) in task.timeline.iter().enumerate() {
             let first = t.actions.len();
@@ -273,8 +282,13 @@ impl<'t> Trpg<'t> {
             vars: vec![s.values.iter().map(|v| v.map(Interval::point)).collect()],
         };
         for f in 0..self.n_facts {
+            let derived = self.task.facts.get(f).is_some_and(|x| x.derived);
             if s.facts.contains(crate::task::FactId(f as u32)) {
                 g.fact_layer[f] = 0;
+                if derived {
+                    // Derived facts may turn false when what they read changes.
+                    g.neg_layer[f] = 0;
+                }
             } else {
                 g.neg_layer[f] = 0;
             }
@@ -569,11 +583,11 @@ impl<'t> Trpg<'t> {
             let a = &self.actions[i];
             h = h.saturating_add(a.cost.saturating_mul(count));
             if g.action_layer.get(i) == Some(&0) {
-                let snap = match a.origin {
-                    Origin::Snap(sn) => sn,
-                    Origin::Event(_) => Snap::Event,
-                };
-                helpful.push(snap);
+                match a.origin {
+                    Origin::Snap(sn) => helpful.push(sn),
+                    Origin::Event(_) => helpful.push(Snap::Event),
+                    Origin::Axiom => {}
+                }
             }
         }
         helpful.sort_unstable();

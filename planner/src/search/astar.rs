@@ -4,10 +4,14 @@
 use super::closed::Closed;
 use super::engine::{Engine, NoPlan, Node};
 use super::open_list::OpenList;
-use super::state::State;
+use super::successor::Finished;
 
 /// Runs weighted A* from `start` with weight `w`.
-pub fn weighted_astar(engine: &mut Engine<'_, '_>, start: Node, w: u64) -> Result<State, NoPlan> {
+pub fn weighted_astar(
+    engine: &mut Engine<'_, '_>,
+    start: Node,
+    w: u64,
+) -> Result<Finished, NoPlan> {
     let mut closed = Closed::default();
     closed.insert(&start.state);
     let mut open = OpenList::default();

@@ -5,11 +5,11 @@
 
 use super::closed::Closed;
 use super::engine::{Engine, NoPlan, Node};
-use super::state::State;
+use super::successor::Finished;
 use std::collections::VecDeque;
 
 /// Runs EHC from `start`; `Ok(goal state)` or why it stopped.
-pub fn ehc(engine: &mut Engine<'_, '_>, start: Node) -> Result<State, NoPlan> {
+pub fn ehc(engine: &mut Engine<'_, '_>, start: Node) -> Result<Finished, NoPlan> {
     let mut closed = Closed::default();
     closed.insert(&start.state);
     let mut current = start;

@@ -108,7 +108,7 @@ fn run(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
     let task = engine.succ.task();
     let init = engine.succ.initial();
     if let Some(goal) = engine.succ.finish(&init) {
-        return Outcome::Solved(Plan::from_state(task, &goal));
+        return Outcome::Solved(Plan::from_state(task, &goal.state, &goal.metric_values));
     }
     let Some(est) = engine.evaluate(&init) else {
         return Outcome::Unsolvable(
@@ -121,14 +121,16 @@ fn run(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
             est: est.clone(),
         };
         match ehc::ehc(engine, start) {
-            Ok(goal) => return Outcome::Solved(Plan::from_state(task, &goal)),
+            Ok(goal) => {
+                return Outcome::Solved(Plan::from_state(task, &goal.state, &goal.metric_values))
+            }
             Err(NoPlan::Limit(hit)) => return Outcome::Limit(hit),
             Err(NoPlan::Exhausted) => engine.stats.ehc_failed = true,
         }
     }
     let start = Node { state: init, est };
     match astar::weighted_astar(engine, start, opts.weight) {
-        Ok(goal) => Outcome::Solved(Plan::from_state(task, &goal)),
+        Ok(goal) => Outcome::Solved(Plan::from_state(task, &goal.state, &goal.metric_values)),
         Err(NoPlan::Limit(hit)) => Outcome::Limit(hit),
         Err(NoPlan::Exhausted) if !engine.lossy => {
             Outcome::Unsolvable("the search space was exhausted".into())

@@ -32,8 +32,9 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// The plan of a goal state's trace, scheduled at the earliest times.
-    pub fn from_state(task: &Task, s: &State) -> Plan {
+    /// The plan of a goal state's trace, scheduled at the earliest times;
+    /// the metric is read in `metric_values`.
+    pub fn from_state(task: &Task, s: &State, metric_values: &[Option<f64>]) -> Plan {
         let est = s.stn.earliest_all();
         let at = |node: u32| est.get(node as usize).copied().unwrap_or(0);
         let mut ends = rustc_hash::FxHashMap::default();
@@ -81,7 +82,7 @@ impl Plan {
             .max()
             .unwrap_or(0);
         let metric = task.metric.as_ref().and_then(|m| {
-            let v = eval_expr(&m.expr, &s.values, 0.0)?;
+            let v = eval_expr(&m.expr, metric_values, 0.0)?;
             Some(v + m.total_time * to_units(makespan))
         });
         Plan {

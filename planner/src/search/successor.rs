@@ -27,6 +27,24 @@ pub enum Snap {
     Event,
 }
 
+/// A goal state with every timed event applied.
+#[derive(Clone, Debug)]
+pub struct Finished {
+    pub state: State,
+    /// Values at the plan's last action happening (before later events),
+    /// where the metric is read.
+    pub metric_values: Vec<Option<f64>>,
+}
+
+/// The latest end of any action step in `s`'s earliest schedule.
+pub fn action_makespan(s: &State) -> Ticks {
+    trace_iter(&s.trace)
+        .filter(|n| !matches!(n.kind, StepKind::Event(_)))
+        .map(|n| s.stn.earliest(n.node))
+        .max()
+        .unwrap_or(0)
+}
+
 /// Generates and applies snap actions.
 #[derive(Debug)]
 pub struct Successors<'t> {
@@ -235,15 +253,27 @@ impl<'t> Successors<'t> {
 
     /// The goal state reached from `s` by letting the remaining timed events
     /// happen, when no action is open and the goal holds before and after.
-    pub fn finish(&self, s: &State) -> Option<State> {
+    pub fn finish(&self, s: &State) -> Option<Finished> {
         if !s.open.is_empty() || !self.goal_holds(s) {
             return None;
         }
+        let makespan = action_makespan(s);
         let mut cur = s.clone();
-        while (cur.next_event as usize) < self.task().timeline.len() {
+        let mut metric_values = None;
+        while let Some(info) = self.table.events.get(cur.next_event as usize) {
+            if info.time > makespan && metric_values.is_none() {
+                metric_values = Some(cur.values.clone());
+            }
             cur = self.apply_event(&cur)?;
         }
-        self.goal_holds(&cur).then_some(cur)
+        if !self.goal_holds(&cur) {
+            return None;
+        }
+        let metric_values = metric_values.unwrap_or_else(|| cur.values.clone());
+        Some(Finished {
+            state: cur,
+            metric_values,
+        })
     }
 
     /// True when the goal condition holds in `s` (open actions not considered).

@@ -1,0 +1,5 @@
+(define (problem conditional-effects-1)
+  (:domain conditional-effects)
+  (:objects kitchen - room)
+  (:init (in kitchen) (dark kitchen))
+  (:goal (and (cleaned kitchen) (inspected kitchen))))

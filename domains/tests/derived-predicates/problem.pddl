@@ -1,0 +1,5 @@
+(define (problem derived-predicates-1)
+  (:domain derived-predicates)
+  (:objects n0 n1 n2 n3 - node)
+  (:init (source n0) (can-switch n0 n1) (can-switch n1 n2) (can-switch n2 n3) (can-switch n1 n3))
+  (:goal (powered n3)))

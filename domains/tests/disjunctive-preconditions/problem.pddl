@@ -1,0 +1,5 @@
+(define (problem disjunctive-preconditions-1)
+  (:domain disjunctive-preconditions)
+  (:init)
+  (:goal (across))
+  (:metric minimize (total-time)))

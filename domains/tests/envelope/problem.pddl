@@ -1,0 +1,7 @@
+(define (problem envelope-1)
+  (:domain envelope)
+  (:objects base site - place)
+  (:init (landed) (at base) (= (maxflighttime) 20)
+         (= (dist base site) 5) (= (dist site base) 5))
+  (:goal (and (done) (at site) (landed)))
+  (:metric minimize (total-time)))

@@ -1,0 +1,5 @@
+(define (problem negative-preconditions-1)
+  (:domain negative-preconditions)
+  (:objects hall vault office - room)
+  (:init (at hall) (locked vault) (occupied office))
+  (:goal (and (visited vault) (not (locked vault)))))

@@ -1,0 +1,5 @@
+(define (problem quantifiers-1)
+  (:domain quantifiers)
+  (:objects b1 b2 b3 - box t1 t2 - truck)
+  (:init (ready t1))
+  (:goal (and (forall (?b - box) (packed ?b)) (exists (?t - truck) (sealed ?t)))))

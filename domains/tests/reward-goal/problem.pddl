@@ -1,0 +1,5 @@
+(define (problem reward-goal-1)
+  (:domain reward-goal)
+  (:init (= (reward) 0))
+  (:goal (> (reward) 0))
+  (:metric maximize (reward)))

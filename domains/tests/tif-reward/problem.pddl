@@ -1,0 +1,6 @@
+(define (problem tif-reward-1)
+  (:domain tif-reward)
+  (:init (free) (= (reward) 0) (= (rewardof) 0)
+         (at 10 (= (rewardof) 5)) (at 20 (= (rewardof) 0)))
+  (:goal (and (searched) (>= (reward) 5)))
+  (:metric maximize (reward)))

@@ -1,0 +1,5 @@
+(define (problem til-deadline-1)
+  (:domain til-deadline)
+  (:objects a b - parcel)
+  (:init (depot-open) (waiting a) (waiting b) (at 6 (not (depot-open))))
+  (:goal (and (delivered a) (delivered b))))

@@ -1,0 +1,4 @@
+(define (problem unsolvable-1)
+  (:domain unsolvable)
+  (:init)
+  (:goal (inside)))
