@@ -17,7 +17,9 @@ fn simple_effects(ex: &mut Exec<'_, '_>, e: &Event, add: bool) -> Vec<AtomId> {
     match e.kind {
         EventKind::Timed => {
             let env = Env::default();
-            let Some((_, timed)) = ex.timed.get(e.index) else { return out };
+            let Some((_, timed)) = ex.timed.get(e.index) else {
+                return out;
+            };
             let a = match (timed, add) {
                 (Timed::Add(a), true) | (Timed::Del(a), false) => *a,
                 _ => return out,
@@ -36,11 +38,19 @@ fn simple_effects(ex: &mut Exec<'_, '_>, e: &Event, add: bool) -> Vec<AtomId> {
         EventKind::Start | EventKind::End => {
             if let Some(Schema::Durative(a)) = ex.steps.get(e.index).map(|s| s.schema) {
                 if let Some(split) = ex.splits.get(&a.name.sym) {
-                    let parts = if e.kind == EventKind::Start { &split.eff_start } else { &split.eff_end };
+                    let parts = if e.kind == EventKind::Start {
+                        &split.eff_start
+                    } else {
+                        &split.eff_end
+                    };
                     effs.extend(
                         parts
                             .iter()
-                            .filter(|p| p.vars.is_empty() && p.cond_start.is_empty() && p.cond_end.is_empty())
+                            .filter(|p| {
+                                p.vars.is_empty()
+                                    && p.cond_start.is_empty()
+                                    && p.cond_end.is_empty()
+                            })
                             .map(|p| p.eff),
                     );
                 }
@@ -52,7 +62,9 @@ fn simple_effects(ex: &mut Exec<'_, '_>, e: &Event, add: bool) -> Vec<AtomId> {
     while let Some(eff) = stack.pop() {
         match &eff.kind {
             EffectKind::And(xs) => stack.extend(xs.iter()),
-            EffectKind::Add(a) | EffectKind::Del(a) if matches!(eff.kind, EffectKind::Add(_)) == add => {
+            EffectKind::Add(a) | EffectKind::Del(a)
+                if matches!(eff.kind, EffectKind::Add(_)) == add =>
+            {
                 let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
                 if let Ok(id) = ev.atom_id(a.pred.sym, &a.args, &env) {
                     out.push(id);
@@ -66,8 +78,19 @@ fn simple_effects(ex: &mut Exec<'_, '_>, e: &Event, add: bool) -> Vec<AtomId> {
 
 /// The first event at or after happening `from` (other than `skip`) that
 /// makes atom `a` have truth value `want`.
-fn achiever(ex: &mut Exec<'_, '_>, a: AtomId, want: bool, from: usize, skip: usize) -> Option<Event> {
-    let events: Vec<Event> = ex.haps.iter().skip(from).flat_map(|h| h.events.iter().copied()).collect();
+fn achiever(
+    ex: &mut Exec<'_, '_>,
+    a: AtomId,
+    want: bool,
+    from: usize,
+    skip: usize,
+) -> Option<Event> {
+    let events: Vec<Event> = ex
+        .haps
+        .iter()
+        .skip(from)
+        .flat_map(|h| h.events.iter().copied())
+        .collect();
     for e in events {
         if e.kind != EventKind::Timed && e.index == skip {
             continue;
@@ -80,7 +103,13 @@ fn achiever(ex: &mut Exec<'_, '_>, a: AtomId, want: bool, from: usize, skip: usi
 }
 
 /// Details (values, history) and advice for the culprits of a failure of step `step`.
-pub fn for_culprits(ex: &mut Exec<'_, '_>, cs: &[Culprit], t: f64, step: usize, kind: FailureKind) -> (Vec<String>, Vec<String>) {
+pub fn for_culprits(
+    ex: &mut Exec<'_, '_>,
+    cs: &[Culprit],
+    t: f64,
+    step: usize,
+    kind: FailureKind,
+) -> (Vec<String>, Vec<String>) {
     let mut details = Vec::new();
     let mut advice = Vec::new();
     let tol = ex.opts.tolerance;
@@ -110,17 +139,47 @@ pub fn for_culprits(ex: &mut Exec<'_, '_>, cs: &[Culprit], t: f64, step: usize, 
                 if let Some(e) = achiever(ex, *id, *wanted, cur, step) {
                     let verb = if *wanted { "adds" } else { "deletes" };
                     let who = ex.event_text(&e);
-                    let in_same = ex.haps.get(cur).is_some_and(|h| h.events.iter().any(|x| x.kind == e.kind && x.index == e.index));
+                    let in_same = ex.haps.get(cur).is_some_and(|h| {
+                        h.events
+                            .iter()
+                            .any(|x| x.kind == e.kind && x.index == e.index)
+                    });
                     if kind == FailureKind::Invariant {
                         advice.push(format!("{who} {verb} {text} at {}: the invariant of step {n} needs it throughout", time(e.time)));
                         continue;
                     }
-                    let own_time = ex.haps.get(cur).and_then(|h| h.events.iter().find(|x| x.index == step && x.kind != EventKind::Timed)).map(|x| x.time).unwrap_or(t);
+                    let own_time = ex
+                        .haps
+                        .get(cur)
+                        .and_then(|h| {
+                            h.events
+                                .iter()
+                                .find(|x| x.index == step && x.kind != EventKind::Timed)
+                        })
+                        .map(|x| x.time)
+                        .unwrap_or(t);
                     let target = e.time + tol;
                     let shift = target - own_time;
-                    let what = match ex.haps.get(cur).and_then(|h| h.events.iter().find(|x| x.index == step && x.kind != EventKind::Timed)).map(|x| x.kind) {
-                        Some(EventKind::End) => format!("end step {n} at {} or later (lengthen or delay it by at least {})", time(target), num(shift)),
-                        _ => format!("advance step {n} by at least {} (start it at {} or later)", num(shift), time(target)),
+                    let what = match ex
+                        .haps
+                        .get(cur)
+                        .and_then(|h| {
+                            h.events
+                                .iter()
+                                .find(|x| x.index == step && x.kind != EventKind::Timed)
+                        })
+                        .map(|x| x.kind)
+                    {
+                        Some(EventKind::End) => format!(
+                            "end step {n} at {} or later (lengthen or delay it by at least {})",
+                            time(target),
+                            num(shift)
+                        ),
+                        _ => format!(
+                            "advance step {n} by at least {} (start it at {} or later)",
+                            num(shift),
+                            time(target)
+                        ),
                     };
                     if in_same {
                         let gap = own_time - e.time;
@@ -150,7 +209,9 @@ pub fn for_culprits(ex: &mut Exec<'_, '_>, cs: &[Culprit], t: f64, step: usize, 
                 for (f, v) in fluents {
                     let ft = ex.w.fluent_text(*f);
                     match v {
-                        Some(v) => details.push(format!("{ft} = {} ({})", num(*v), ex.fluent_history(*f))),
+                        Some(v) => {
+                            details.push(format!("{ft} = {} ({})", num(*v), ex.fluent_history(*f)))
+                        }
                         None => details.push(format!("{ft} is undefined")),
                     }
                 }

@@ -2,25 +2,52 @@
 //! sequence of states: the initial state and the state after each happening
 //! (the state's time is its happening's time).
 
-use crate::eval::{Env, Eval, EvalError};
+use crate::eval::{Env, Eval, EvalError, Reads};
 use crate::exec::{eval_stop, Exec, R};
 use crate::fmt;
 use crate::text::num;
 use pddl::ast::{Con, ConKind, Gd};
 use pddl::Symbol;
+use rustc_hash::FxHashMap;
 
 #[derive(Clone, Debug)]
 enum Mon {
     AtEnd,
-    Always { ok: bool },
-    Sometime { seen: bool },
-    Within { d: f64, seen: bool },
-    AtMostOnce { was: bool, count: u32 },
-    SometimeAfter { pending: bool },
-    SometimeBefore { seen_b: bool, ok: bool },
-    AlwaysWithin { d: f64, deadline: Option<f64>, ok: bool },
-    HoldDuring { from: f64, to: f64, ok: bool },
-    HoldAfter { from: f64, ok: bool },
+    Always {
+        ok: bool,
+    },
+    Sometime {
+        seen: bool,
+    },
+    Within {
+        d: f64,
+        seen: bool,
+    },
+    AtMostOnce {
+        was: bool,
+        count: u32,
+    },
+    SometimeAfter {
+        pending: bool,
+    },
+    SometimeBefore {
+        seen_b: bool,
+        ok: bool,
+    },
+    AlwaysWithin {
+        d: f64,
+        deadline: Option<f64>,
+        ok: bool,
+    },
+    HoldDuring {
+        from: f64,
+        to: f64,
+        ok: bool,
+    },
+    HoldAfter {
+        from: f64,
+        ok: bool,
+    },
 }
 
 /// One ground trajectory constraint.
@@ -32,27 +59,49 @@ pub struct Instance<'a> {
     b: Option<&'a Gd>,
     env: Env,
     mon: Mon,
-    text: String,
+    con: &'a ConKind,
+    /// Cached truth of `a` and `b`, valid while `dirty` is false.
+    cached: (bool, bool),
+    dirty: bool,
+    registered: Vec<(bool, u32)>,
 }
 
 /// All constraints of a domain and problem.
 #[derive(Clone, Debug, Default)]
 pub struct Monitor<'a> {
     pub items: Vec<Instance<'a>>,
+    /// `(is_fluent, id)` -> instances whose formulas read it.
+    deps: FxHashMap<(bool, u32), Vec<usize>>,
+    /// Re-evaluate everything every time (derived predicates hide their reads behind a cache).
+    always: bool,
 }
 
 impl<'a> Monitor<'a> {
     /// Grounds the constraints (expanding `forall`).
     pub fn new(ex: &mut Exec<'a, '_>) -> R<Monitor<'a>> {
-        let mut m = Monitor::default();
-        let cons: Vec<&'a Con> = ex.w.domain.constraints.iter().chain(ex.w.problem.constraints.iter()).collect();
+        let mut m = Monitor {
+            always: !ex.w.derived.is_empty(),
+            ..Monitor::default()
+        };
+        let cons: Vec<&'a Con> =
+            ex.w.domain
+                .constraints
+                .iter()
+                .chain(ex.w.problem.constraints.iter())
+                .collect();
         for c in cons {
             m.add(ex, c, &mut Env::default(), None)?;
         }
         Ok(m)
     }
 
-    fn add(&mut self, ex: &mut Exec<'a, '_>, c: &'a Con, env: &mut Env, pref: Option<Symbol>) -> R<()> {
+    fn add(
+        &mut self,
+        ex: &mut Exec<'a, '_>,
+        c: &'a Con,
+        env: &mut Env,
+        pref: Option<Symbol>,
+    ) -> R<()> {
         let (mon, a, b) = match &c.kind {
             ConKind::And(cs) => {
                 for x in cs {
@@ -61,7 +110,8 @@ impl<'a> Monitor<'a> {
                 return Ok(());
             }
             ConKind::Forall(vars, body) => {
-                let objs: Vec<Vec<crate::world::ObjId>> = vars.iter().map(|v| ex.w.objects_of(&v.ty)).collect();
+                let objs: Vec<Vec<crate::world::ObjId>> =
+                    vars.iter().map(|v| ex.w.objects_of(&v.ty)).collect();
                 let mut idx = vec![0usize; vars.len()];
                 if objs.iter().any(|o| o.is_empty()) {
                     return Ok(());
@@ -88,37 +138,115 @@ impl<'a> Monitor<'a> {
                 }
             }
             ConKind::Preference(name, body) => {
-                let n = name.map(|n| n.sym).unwrap_or_else(|| Symbol::intern("anonymous"));
+                let n = name
+                    .map(|n| n.sym)
+                    .unwrap_or_else(|| Symbol::intern("anonymous"));
                 return self.add(ex, body, env, Some(n));
             }
             ConKind::AtEnd(g) => (Mon::AtEnd, g, None),
             ConKind::Always(g) => (Mon::Always { ok: true }, g, None),
             ConKind::Sometime(g) => (Mon::Sometime { seen: false }, g, None),
             ConKind::Within(d, g) => (Mon::Within { d: *d, seen: false }, g, None),
-            ConKind::AtMostOnce(g) => (Mon::AtMostOnce { was: false, count: 0 }, g, None),
+            ConKind::AtMostOnce(g) => (
+                Mon::AtMostOnce {
+                    was: false,
+                    count: 0,
+                },
+                g,
+                None,
+            ),
             ConKind::SometimeAfter(a, b) => (Mon::SometimeAfter { pending: false }, a, Some(b)),
-            ConKind::SometimeBefore(a, b) => (Mon::SometimeBefore { seen_b: false, ok: true }, a, Some(b)),
-            ConKind::AlwaysWithin(d, a, b) => (Mon::AlwaysWithin { d: *d, deadline: None, ok: true }, a, Some(b)),
-            ConKind::HoldDuring(t1, t2, g) => (Mon::HoldDuring { from: *t1, to: *t2, ok: true }, g, None),
+            ConKind::SometimeBefore(a, b) => (
+                Mon::SometimeBefore {
+                    seen_b: false,
+                    ok: true,
+                },
+                a,
+                Some(b),
+            ),
+            ConKind::AlwaysWithin(d, a, b) => (
+                Mon::AlwaysWithin {
+                    d: *d,
+                    deadline: None,
+                    ok: true,
+                },
+                a,
+                Some(b),
+            ),
+            ConKind::HoldDuring(t1, t2, g) => (
+                Mon::HoldDuring {
+                    from: *t1,
+                    to: *t2,
+                    ok: true,
+                },
+                g,
+                None,
+            ),
             ConKind::HoldAfter(t, g) => (Mon::HoldAfter { from: *t, ok: true }, g, None),
         };
-        let text = describe(ex, &c.kind, a, b, env);
-        self.items.push(Instance { pref, a, b, env: env.clone(), mon, text });
+        self.items.push(Instance {
+            pref,
+            a,
+            b,
+            env: env.clone(),
+            mon,
+            con: &c.kind,
+            cached: (false, false),
+            dirty: true,
+            registered: Vec::new(),
+        });
         Ok(())
     }
 
-    /// Observes the current state of `ex` at time `t`.
+    /// Observes the current state of `ex` at time `t`. Only instances that
+    /// read something the last happening changed are re-evaluated.
     pub fn observe(&mut self, ex: &mut Exec<'a, '_>, t: f64) -> R<()> {
-        for it in &mut self.items {
+        for a in &ex.changed_atoms {
+            if let Some(is) = self.deps.get(&(false, a.0)) {
+                for &i in is {
+                    if let Some(it) = self.items.get_mut(i) {
+                        it.dirty = true;
+                    }
+                }
+            }
+        }
+        for f in &ex.changed_fluents {
+            if let Some(is) = self.deps.get(&(true, f.0)) {
+                for &i in is {
+                    if let Some(it) = self.items.get_mut(i) {
+                        it.dirty = true;
+                    }
+                }
+            }
+        }
+        for (idx, it) in self.items.iter_mut().enumerate() {
             if matches!(it.mon, Mon::AtEnd) {
                 continue;
             }
-            let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
-            let va = ev.gd(it.a, &it.env).map_err(|e| stop(e, t))?;
-            let vb = match it.b {
-                Some(b) => ev.gd(b, &it.env).map_err(|e| stop(e, t))?,
-                None => false,
-            };
+            if it.dirty || self.always {
+                let mut reads = Reads::default();
+                let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra)
+                    .with_reads(&mut reads);
+                let va = ev.gd(it.a, &it.env).map_err(|e| stop(e, t))?;
+                let vb = match it.b {
+                    Some(b) => ev.gd(b, &it.env).map_err(|e| stop(e, t))?,
+                    None => false,
+                };
+                it.cached = (va, vb);
+                it.dirty = false;
+                let keys = reads
+                    .atoms
+                    .iter()
+                    .map(|a| (false, a.0))
+                    .chain(reads.fluents.iter().map(|f| (true, f.0)));
+                for k in keys {
+                    if !it.registered.contains(&k) {
+                        it.registered.push(k);
+                        self.deps.entry(k).or_default().push(idx);
+                    }
+                }
+            }
+            let (va, vb) = it.cached;
             match &mut it.mon {
                 Mon::AtEnd => {}
                 Mon::Always { ok } => *ok &= va,
@@ -170,8 +298,12 @@ impl<'a> Monitor<'a> {
         Ok(())
     }
 
-    /// Final verdicts: `(preference name or None, satisfied, text)` for every instance.
-    pub fn finish(&mut self, ex: &mut Exec<'a, '_>, t: f64) -> R<Vec<(Option<Symbol>, bool, String)>> {
+    /// Final verdicts: `(preference name or None, satisfied, text if violated)` for every instance.
+    pub fn finish(
+        &mut self,
+        ex: &mut Exec<'a, '_>,
+        t: f64,
+    ) -> R<Vec<(Option<Symbol>, bool, String)>> {
         let mut out = Vec::new();
         for it in &mut self.items {
             let ok = match &it.mon {
@@ -187,7 +319,12 @@ impl<'a> Monitor<'a> {
                 Mon::AlwaysWithin { deadline, ok, .. } => *ok && deadline.is_none(),
                 Mon::HoldDuring { ok, .. } | Mon::HoldAfter { ok, .. } => *ok,
             };
-            out.push((it.pref, ok, it.text.clone()));
+            let text = if ok {
+                String::new()
+            } else {
+                describe(ex, it.con, it.a, it.b, &it.env)
+            };
+            out.push((it.pref, ok, text));
         }
         Ok(out)
     }

@@ -18,10 +18,21 @@ pub fn satisfies(op: CompOp, d: f64, v: f64, tol: f64) -> bool {
 }
 
 /// Checks the duration constraints of step `i` at one of its time points.
-pub fn check(ex: &mut Exec<'_, '_>, durs: &[(CompOp, &NumExpr)], env: &Env, t: f64, i: usize, at_start: bool) -> R<()> {
+pub fn check(
+    ex: &mut Exec<'_, '_>,
+    durs: &[(CompOp, &NumExpr)],
+    env: &Env,
+    t: f64,
+    i: usize,
+    at_start: bool,
+) -> R<()> {
     let Some(d) = env.duration else { return Ok(()) };
     let n = i + 1;
-    let action = ex.steps.get(i).map(|s| s.info.action.clone()).unwrap_or_default();
+    let action = ex
+        .steps
+        .get(i)
+        .map(|s| s.info.action.clone())
+        .unwrap_or_default();
     if at_start && d < 0.0 {
         return Err(Stop::Fail(Box::new(Failure {
             kind: FailureKind::Duration,
@@ -35,7 +46,9 @@ pub fn check(ex: &mut Exec<'_, '_>, durs: &[(CompOp, &NumExpr)], env: &Env, t: f
     for &(op, e) in durs {
         let v = {
             let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
-            ev.num(e, env).map_err(|err| eval_stop(err, Some(t), vec![n], "evaluating the duration constraint"))?
+            ev.num(e, env).map_err(|err| {
+                eval_stop(err, Some(t), vec![n], "evaluating the duration constraint")
+            })?
         };
         if !satisfies(op, d, v, ex.opts.tolerance) {
             let text = crate::fmt::expr(&ex.w, e, env);
@@ -57,7 +70,11 @@ pub fn check(ex: &mut Exec<'_, '_>, durs: &[(CompOp, &NumExpr)], env: &Env, t: f
                 details: vec![format!(
                     "{text} = {} in the state {} the action; the tolerance is {}",
                     num(v),
-                    if at_start { "at the start of" } else { "at the end of" },
+                    if at_start {
+                        "at the start of"
+                    } else {
+                        "at the end of"
+                    },
                     num(ex.opts.tolerance)
                 )],
                 advice: vec![want],

@@ -32,7 +32,12 @@ impl EffBuf {
 }
 
 /// Collects the effects of `e` under `env` into `out`.
-pub fn collect(ev: &mut Eval<'_, '_>, e: &Effect, env: &mut Env, out: &mut EffBuf) -> Result<(), EvalError> {
+pub fn collect(
+    ev: &mut Eval<'_, '_>,
+    e: &Effect,
+    env: &mut Env,
+    out: &mut EffBuf,
+) -> Result<(), EvalError> {
     match &e.kind {
         EffectKind::And(es) => {
             for x in es {

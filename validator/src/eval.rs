@@ -22,7 +22,11 @@ pub struct Env {
 
 impl Env {
     pub fn get(&self, s: Symbol) -> Option<ObjId> {
-        self.vars.iter().rev().find(|(v, _)| *v == s).map(|(_, o)| *o)
+        self.vars
+            .iter()
+            .rev()
+            .find(|(v, _)| *v == s)
+            .map(|(_, o)| *o)
     }
 }
 
@@ -51,6 +55,8 @@ pub struct Extra {
     pub violations: FxHashMap<Symbol, f64>,
     /// Treat `<` / `>` as `<=` / `>=` (end points of an open interval under continuous change).
     pub relax_strict: bool,
+    /// Slack of numeric comparisons in conditions (VAL's tolerance).
+    pub cmp_tol: f64,
 }
 
 /// Per-state memo of derived atoms.
@@ -127,12 +133,7 @@ impl<'c, 'a> Eval<'c, 'a> {
     }
 
     /// The id of a ground atom (interned).
-    pub fn atom_id(
-        &mut self,
-        pred: Symbol,
-        args: &[Term],
-        env: &Env,
-    ) -> Result<AtomId, EvalError> {
+    pub fn atom_id(&mut self, pred: Symbol, args: &[Term], env: &Env) -> Result<AtomId, EvalError> {
         let k = self.key(pred, args, env)?;
         Ok(AtomId(self.w.atoms.intern(&k)))
     }
@@ -194,7 +195,12 @@ impl<'c, 'a> Eval<'c, 'a> {
                 continue;
             }
             let env = Env {
-                vars: r.params.iter().map(|p| p.name.sym).zip(args.iter().copied()).collect(),
+                vars: r
+                    .params
+                    .iter()
+                    .map(|p| p.name.sym)
+                    .zip(args.iter().copied())
+                    .collect(),
                 duration: None,
                 ct: None,
             };
@@ -237,13 +243,15 @@ impl<'c, 'a> Eval<'c, 'a> {
 
     fn gd_inner(&mut self, g: &Gd, env: &Env) -> Result<bool, EvalError> {
         match &g.kind {
+            // Every conjunct is evaluated (no short cut), as VAL does: an
+            // undefined value anywhere in a conjunction is an error even when
+            // another conjunct is false.
             GdKind::And(gs) => {
+                let mut all = true;
                 for x in gs {
-                    if !self.gd(x, env)? {
-                        return Ok(false);
-                    }
+                    all &= self.gd(x, env)?;
                 }
-                Ok(true)
+                Ok(all)
             }
             GdKind::Or(gs) => {
                 for x in gs {
@@ -265,7 +273,13 @@ impl<'c, 'a> Eval<'c, 'a> {
             GdKind::Compare(op, a, b) => {
                 let x = self.num(a, env)?;
                 let y = self.num(b, env)?;
-                Ok(compare(*op, x, y, self.extra.relax_strict))
+                Ok(compare(
+                    *op,
+                    x,
+                    y,
+                    self.extra.relax_strict,
+                    self.extra.cmp_tol,
+                ))
             }
             // Preferences are soft: they never make a condition false; their
             // violations are counted separately.
@@ -274,7 +288,13 @@ impl<'c, 'a> Eval<'c, 'a> {
     }
 
     /// `exists` (`any = true`) or `forall` over typed variables.
-    fn quant(&mut self, vars: &[Typed], body: &Gd, env: &Env, any: bool) -> Result<bool, EvalError> {
+    fn quant(
+        &mut self,
+        vars: &[Typed],
+        body: &Gd,
+        env: &Env,
+        any: bool,
+    ) -> Result<bool, EvalError> {
         let mut e = env.clone();
         let mut found = !any;
         self.for_each_binding(vars, &mut e, &mut |ev, e| {
@@ -325,7 +345,10 @@ impl<'c, 'a> Eval<'c, 'a> {
             }
             NumExprKind::Op(op, args) => {
                 let Some((first, rest)) = args.split_first() else {
-                    return Err(EvalError::Input(format!("({}) without operands", op.symbol())));
+                    return Err(EvalError::Input(format!(
+                        "({}) without operands",
+                        op.symbol()
+                    )));
                 };
                 let mut acc = self.num(first, env)?;
                 if rest.is_empty() && *op == BinOp::Sub {
@@ -358,13 +381,24 @@ impl<'c, 'a> Eval<'c, 'a> {
                 .extra
                 .total_time
                 .ok_or_else(|| EvalError::Input("total-time outside the metric".into())),
-            NumExprKind::IsViolated(n) => Ok(self.extra.violations.get(&n.sym).copied().unwrap_or(0.0)),
+            NumExprKind::IsViolated(n) => {
+                Ok(self.extra.violations.get(&n.sym).copied().unwrap_or(0.0))
+            }
         }
     }
 }
 
 /// A numeric comparison with rounding slack.
-pub fn compare(op: CompOp, x: f64, y: f64, relax_strict: bool) -> bool {
+pub fn compare(op: CompOp, x: f64, y: f64, relax_strict: bool, slack: f64) -> bool {
+    if slack > 0.0 {
+        return match op {
+            CompOp::Lt => x < y + slack,
+            CompOp::Le => x <= y + slack,
+            CompOp::Eq => (x - y).abs() < slack,
+            CompOp::Ge => x >= y - slack,
+            CompOp::Gt => x > y - slack,
+        };
+    }
     match op {
         CompOp::Lt if relax_strict => tol::le(x, y),
         CompOp::Gt if relax_strict => tol::ge(x, y),
@@ -375,4 +409,3 @@ pub fn compare(op: CompOp, x: f64, y: f64, relax_strict: bool) -> bool {
         CompOp::Gt => tol::gt(x, y),
     }
 }
-

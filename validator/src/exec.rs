@@ -78,6 +78,9 @@ pub struct Exec<'a, 'o> {
     pub prev_time: f64,
     /// Preference violations counted during execution (precondition preferences).
     pub pref_violations: FxHashMap<Symbol, f64>,
+    /// Atoms and fluents changed by the current happening (for incremental monitors).
+    pub changed_atoms: Vec<AtomId>,
+    pub changed_fluents: Vec<FluentId>,
 }
 
 pub fn eval_stop(e: EvalError, time: Option<f64>, steps: Vec<usize>, during: &str) -> Stop {
@@ -87,8 +90,12 @@ pub fn eval_stop(e: EvalError, time: Option<f64>, steps: Vec<usize>, during: &st
             time,
             steps,
             message: format!("attempt to access undefined expression {f} ({during})"),
-            details: vec![format!("{f} has no value: it is not set in :init and nothing assigned it before")],
-            advice: vec![format!("give {f} a value in :init, or assign it before it is read")],
+            details: vec![format!(
+                "{f} has no value: it is not set in :init and nothing assigned it before"
+            )],
+            advice: vec![format!(
+                "give {f} a value in :init, or assign it before it is read"
+            )],
         })),
         EvalError::DivZero(t) => Stop::Fail(Box::new(Failure {
             kind: FailureKind::DivisionByZero,
@@ -104,7 +111,12 @@ pub fn eval_stop(e: EvalError, time: Option<f64>, steps: Vec<usize>, during: &st
 }
 
 impl<'a, 'o> Exec<'a, 'o> {
-    pub fn new(w: World<'a>, opts: &'o Options, steps: Vec<Step<'a>>, timed: Vec<(f64, Timed<'a>)>) -> R<Exec<'a, 'o>> {
+    pub fn new(
+        w: World<'a>,
+        opts: &'o Options,
+        steps: Vec<Step<'a>>,
+        timed: Vec<(f64, Timed<'a>)>,
+    ) -> R<Exec<'a, 'o>> {
         let mut splits = FxHashMap::default();
         for a in &w.domain.durative_actions {
             splits.insert(a.name.sym, DurSplit::new(a)?);
@@ -119,7 +131,10 @@ impl<'a, 'o> Exec<'a, 'o> {
             splits,
             state: State::default(),
             cache: DerivedCache::default(),
-            extra: Extra::default(),
+            extra: Extra {
+                cmp_tol: opts.tolerance,
+                ..Extra::default()
+            },
             open: IndexMap::new(),
             atom_change: Vec::new(),
             fluent_change: Vec::new(),
@@ -128,6 +143,8 @@ impl<'a, 'o> Exec<'a, 'o> {
             current: 0,
             prev_time: 0.0,
             pref_violations: FxHashMap::default(),
+            changed_atoms: Vec::new(),
+            changed_fluents: Vec::new(),
         };
         ex.init()?;
         Ok(ex)
@@ -140,19 +157,29 @@ impl<'a, 'o> Exec<'a, 'o> {
             let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
             match &e.kind {
                 InitKind::Atom(a) => {
-                    let id = ev.atom_id(a.pred.sym, &a.args, &env).map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
+                    let id = ev
+                        .atom_id(a.pred.sym, &a.args, &env)
+                        .map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
                     self.state.set(id, true);
                 }
                 InitKind::NotAtom(a) => {
-                    let id = ev.atom_id(a.pred.sym, &a.args, &env).map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
+                    let id = ev
+                        .atom_id(a.pred.sym, &a.args, &env)
+                        .map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
                     self.state.set(id, false);
                 }
                 InitKind::NumAssign(f, v) => {
-                    let id = ev.fluent_id(f, &env).map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
+                    let id = ev
+                        .fluent_id(f, &env)
+                        .map_err(|e| eval_stop(e, None, vec![], "in :init"))?;
                     self.state.set_value(id, Some(*v));
                 }
                 InitKind::ObjAssign(f, _) => {
-                    return Err(ValidateError::unsupported(format!("object fluent ({} ...) in :init", f.func)).into())
+                    return Err(ValidateError::unsupported(format!(
+                        "object fluent ({} ...) in :init",
+                        f.func
+                    ))
+                    .into())
                 }
                 InitKind::At(_, _) => {}
             }
@@ -168,7 +195,11 @@ impl<'a, 'o> Exec<'a, 'o> {
                 format!("timed initial literal at {}", time(t))
             }
             _ => {
-                let s = self.steps.get(e.index).map(|s| s.info.action.as_str()).unwrap_or("?");
+                let s = self
+                    .steps
+                    .get(e.index)
+                    .map(|s| s.info.action.as_str())
+                    .unwrap_or("?");
                 let n = e.index + 1;
                 match e.kind {
                     EventKind::Start => format!("step {n} {s} start"),
@@ -184,7 +215,13 @@ impl<'a, 'o> Exec<'a, 'o> {
             return Env::default();
         };
         Env {
-            vars: s.schema.params().iter().map(|p| p.name.sym).zip(s.args.iter().copied()).collect(),
+            vars: s
+                .schema
+                .params()
+                .iter()
+                .map(|p| p.name.sym)
+                .zip(s.args.iter().copied())
+                .collect(),
             duration: s.duration,
             ct: None,
         }
@@ -204,6 +241,8 @@ impl<'a, 'o> Exec<'a, 'o> {
         let mut reads: Vec<Reads> = Vec::new();
         for hi in 0..self.haps.len() {
             self.current = hi;
+            self.changed_atoms.clear();
+            self.changed_fluents.clear();
             let t = self.haps[hi].time;
             self.advance(t)?;
             let events = self.haps[hi].events.clone();
@@ -220,7 +259,13 @@ impl<'a, 'o> Exec<'a, 'o> {
                 self.collect_event(e, t, &mut bufs[k], r)?;
             }
             if many {
-                crate::mutex::check(self, &events, &bufs[..events.len()], &reads[..events.len()], t)?;
+                crate::mutex::check(
+                    self,
+                    &events,
+                    &bufs[..events.len()],
+                    &reads[..events.len()],
+                    t,
+                )?;
             }
             self.apply(&events, &bufs[..events.len()], t)?;
             for e in &events {
@@ -228,7 +273,14 @@ impl<'a, 'o> Exec<'a, 'o> {
                     EventKind::Start => {
                         let env = self.step_env(e.index);
                         let start_conds = self.start_conds(e.index, &env, t)?;
-                        self.open.insert(e.index, Open { env, rates: Vec::new(), start_conds });
+                        self.open.insert(
+                            e.index,
+                            Open {
+                                env,
+                                rates: Vec::new(),
+                                start_conds,
+                            },
+                        );
                     }
                     EventKind::End => {
                         self.open.shift_remove(&e.index);
@@ -245,14 +297,19 @@ impl<'a, 'o> Exec<'a, 'o> {
 
     /// Truth at start of the (at start) conditions of conditional end effects.
     fn start_conds(&mut self, i: usize, env: &Env, t: f64) -> R<Vec<bool>> {
-        let Some(split) = self.split(i) else { return Ok(Vec::new()) };
+        let Some(split) = self.split(i) else {
+            return Ok(Vec::new());
+        };
         let conds: Vec<Vec<&'a Gd>> = split.eff_end.iter().map(|p| p.cond_start.clone()).collect();
         let mut out = Vec::with_capacity(conds.len());
         for cs in conds {
             let mut ok = true;
             for g in cs {
                 let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
-                if !ev.gd(g, env).map_err(|e| eval_stop(e, Some(t), vec![i + 1], "conditional effect"))? {
+                if !ev
+                    .gd(g, env)
+                    .map_err(|e| eval_stop(e, Some(t), vec![i + 1], "conditional effect"))?
+                {
                     ok = false;
                     break;
                 }
@@ -320,7 +377,11 @@ impl<'a, 'o> Exec<'a, 'o> {
     /// Continuous change and invariant checks over `(prev_time, t)`.
     fn advance(&mut self, t: f64) -> R<()> {
         let dt = t - self.prev_time;
-        let rates: Vec<(FluentId, f64)> = self.open.values().flat_map(|o| o.rates.iter().copied()).collect();
+        let rates: Vec<(FluentId, f64)> = self
+            .open
+            .values()
+            .flat_map(|o| o.rates.iter().copied())
+            .collect();
         if rates.is_empty() || dt <= 0.0 {
             return self.check_invariants(t, false);
         }
@@ -347,6 +408,7 @@ impl<'a, 'o> Exec<'a, 'o> {
                 ));
             };
             self.state.set_value(f, Some(v + r * dt));
+            self.changed_fluents.push(f);
         }
         self.cache.clear();
         Ok(())
@@ -370,7 +432,14 @@ impl<'a, 'o> Exec<'a, 'o> {
     }
 
     /// Checks condition parts; a false one becomes a failure with an explanation.
-    fn check_parts(&mut self, parts: &[CondPart<'a>], env: &Env, t: f64, step: usize, kind: FailureKind) -> R<()> {
+    fn check_parts(
+        &mut self,
+        parts: &[CondPart<'a>],
+        env: &Env,
+        t: f64,
+        step: usize,
+        kind: FailureKind,
+    ) -> R<()> {
         for p in parts {
             let mut failing: Option<Env> = None;
             {
@@ -392,13 +461,21 @@ impl<'a, 'o> Exec<'a, 'o> {
         Ok(())
     }
 
-    fn check_gd(&mut self, g: &Gd, env: &Env, t: f64, step: usize, reads: Option<&mut Reads>) -> R<()> {
+    fn check_gd(
+        &mut self,
+        g: &Gd,
+        env: &Env,
+        t: f64,
+        step: usize,
+        reads: Option<&mut Reads>,
+    ) -> R<()> {
         let ok = {
             let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
             if let Some(r) = reads {
                 ev = ev.with_reads(r);
             }
-            ev.gd(g, env).map_err(|e| eval_stop(e, Some(t), vec![step + 1], "checking a condition"))?
+            ev.gd(g, env)
+                .map_err(|e| eval_stop(e, Some(t), vec![step + 1], "checking a condition"))?
         };
         if ok {
             Ok(())
@@ -414,7 +491,9 @@ impl<'a, 'o> Exec<'a, 'o> {
             EventKind::Timed => Ok(()),
             EventKind::Instant => {
                 let env = self.step_env(i);
-                let Some(step) = self.steps.get(i) else { return Ok(()) };
+                let Some(step) = self.steps.get(i) else {
+                    return Ok(());
+                };
                 if let Schema::Instant(a) = step.schema {
                     if let Some(pre) = &a.precondition {
                         self.count_prefs(pre, &env, t, i)?;
@@ -425,7 +504,9 @@ impl<'a, 'o> Exec<'a, 'o> {
             }
             EventKind::Start | EventKind::End => {
                 let env = self.step_env(i);
-                let Some(split) = self.split(i) else { return Ok(()) };
+                let Some(split) = self.split(i) else {
+                    return Ok(());
+                };
                 let (parts, durs) = if e.kind == EventKind::Start {
                     (split.start.clone(), split.dur_start.clone())
                 } else {
@@ -445,14 +526,34 @@ impl<'a, 'o> Exec<'a, 'o> {
                     self.count_pref_part(p.name.map(|n| n.sym), &p.part, &env, t, i)?;
                 }
                 crate::duration::check(self, &durs, &env, t, i, e.kind == EventKind::Start)?;
+                // Every part is evaluated before a false one is reported, so an
+                // undefined value in a later part is an error (as in VAL).
+                let mut first_false: Option<(&'a Gd, Env)> = None;
                 for p in &parts {
-                    if p.vars.is_empty() {
-                        self.check_gd(p.gd, &env, t, i, reads.as_deref_mut())?;
-                    } else {
-                        self.check_parts(std::slice::from_ref(p), &env, t, i, FailureKind::Precondition)?;
+                    let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                    if let Some(r) = reads.as_deref_mut() {
+                        ev = ev.with_reads(r);
+                    }
+                    let mut e2 = env.clone();
+                    let gd = p.gd;
+                    let mut bad: Option<Env> = None;
+                    ev.for_each_binding(&p.vars, &mut e2, &mut |ev, e| {
+                        if !ev.gd(gd, e)? && bad.is_none() {
+                            bad = Some(e.clone());
+                        }
+                        Ok(true)
+                    })
+                    .map_err(|err| eval_stop(err, Some(t), vec![i + 1], "checking a condition"))?;
+                    if let (Some(b), None) = (bad, &first_false) {
+                        first_false = Some((gd, b));
                     }
                 }
-                Ok(())
+                match first_false {
+                    Some((g, b)) => {
+                        Err(self.condition_failure(g, &b, t, i, FailureKind::Precondition))
+                    }
+                    None => Ok(()),
+                }
             }
         }
     }
@@ -462,35 +563,61 @@ impl<'a, 'o> Exec<'a, 'o> {
         crate::prefs::count_in_gd(self, g, env, t, i)
     }
 
-    fn count_pref_part(&mut self, name: Option<Symbol>, p: &CondPart<'a>, env: &Env, t: f64, i: usize) -> R<()> {
+    fn count_pref_part(
+        &mut self,
+        name: Option<Symbol>,
+        p: &CondPart<'a>,
+        env: &Env,
+        t: f64,
+        i: usize,
+    ) -> R<()> {
         crate::prefs::count_part(self, name, p, env, t, i)
     }
 
     /// Collects one event's effects from the current state.
-    fn collect_event(&mut self, e: &Event, t: f64, out: &mut EffBuf, reads: Option<&mut Reads>) -> R<()> {
+    fn collect_event(
+        &mut self,
+        e: &Event,
+        t: f64,
+        out: &mut EffBuf,
+        reads: Option<&mut Reads>,
+    ) -> R<()> {
         let i = e.index;
         let mut dummy = Reads::default();
         let reads = reads.unwrap_or(&mut dummy);
         match e.kind {
             EventKind::Timed => {
-                let Some((_, timed)) = self.timed.get(i) else { return Ok(()) };
+                let Some((_, timed)) = self.timed.get(i) else {
+                    return Ok(());
+                };
                 let timed = timed.clone();
                 let env = Env::default();
                 let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
                 let r = match timed {
-                    Timed::Add(a) => ev.atom_id(a.pred.sym, &a.args, &env).map(|id| out.adds.push(id)),
-                    Timed::Del(a) => ev.atom_id(a.pred.sym, &a.args, &env).map(|id| out.dels.push(id)),
+                    Timed::Add(a) => ev
+                        .atom_id(a.pred.sym, &a.args, &env)
+                        .map(|id| out.adds.push(id)),
+                    Timed::Del(a) => ev
+                        .atom_id(a.pred.sym, &a.args, &env)
+                        .map(|id| out.dels.push(id)),
                     Timed::Num(f, v) => ev.fluent_id(f, &env).map(|fluent| {
-                        out.nums.push(effects::NumUpdate { fluent, op: AssignOp::Assign, value: v })
+                        out.nums.push(effects::NumUpdate {
+                            fluent,
+                            op: AssignOp::Assign,
+                            value: v,
+                        })
                     }),
                 };
                 r.map_err(|e| eval_stop(e, Some(t), vec![], "timed initial literal"))
             }
             EventKind::Instant => {
                 let mut env = self.step_env(i);
-                let Some(Schema::Instant(a)) = self.steps.get(i).map(|s| s.schema) else { return Ok(()) };
+                let Some(Schema::Instant(a)) = self.steps.get(i).map(|s| s.schema) else {
+                    return Ok(());
+                };
                 if let Some(eff) = &a.effect {
-                    let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra).with_reads(&mut *reads);
+                    let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra)
+                        .with_reads(&mut *reads);
                     effects::collect(&mut ev, eff, &mut env, out)
                         .map_err(|e| eval_stop(e, Some(t), vec![i + 1], "computing effects"))?;
                 }
@@ -498,20 +625,36 @@ impl<'a, 'o> Exec<'a, 'o> {
             }
             EventKind::Start | EventKind::End => {
                 let start = e.kind == EventKind::Start;
-                let Some(split) = self.split(i) else { return Ok(()) };
-                let parts = if start { split.eff_start.clone() } else { split.eff_end.clone() };
+                let Some(split) = self.split(i) else {
+                    return Ok(());
+                };
+                let parts = if start {
+                    split.eff_start.clone()
+                } else {
+                    split.eff_end.clone()
+                };
                 let mut env = if start {
                     self.step_env(i)
                 } else {
-                    self.open.get(&i).map(|o| o.env.clone()).unwrap_or_else(|| self.step_env(i))
+                    self.open
+                        .get(&i)
+                        .map(|o| o.env.clone())
+                        .unwrap_or_else(|| self.step_env(i))
                 };
-                let memo = self.open.get(&i).map(|o| o.start_conds.clone()).unwrap_or_default();
+                let memo = self
+                    .open
+                    .get(&i)
+                    .map(|o| o.start_conds.clone())
+                    .unwrap_or_default();
                 for (k, p) in parts.iter().enumerate() {
-                    let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra).with_reads(&mut *reads);
+                    let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra)
+                        .with_reads(&mut *reads);
                     let mut ok = if start {
                         let mut ok = true;
                         for g in &p.cond_start {
-                            if !ev.gd(g, &env).map_err(|e| eval_stop(e, Some(t), vec![i + 1], "conditional effect"))? {
+                            if !ev.gd(g, &env).map_err(|e| {
+                                eval_stop(e, Some(t), vec![i + 1], "conditional effect")
+                            })? {
                                 ok = false;
                             }
                         }
@@ -521,7 +664,9 @@ impl<'a, 'o> Exec<'a, 'o> {
                     };
                     if ok && !start {
                         for g in &p.cond_end {
-                            if !ev.gd(g, &env).map_err(|e| eval_stop(e, Some(t), vec![i + 1], "conditional effect"))? {
+                            if !ev.gd(g, &env).map_err(|e| {
+                                eval_stop(e, Some(t), vec![i + 1], "conditional effect")
+                            })? {
                                 ok = false;
                             }
                         }
@@ -576,13 +721,22 @@ impl<'a, 'o> Exec<'a, 'o> {
                     ));
                 };
                 self.state.set_value(u.fluent, Some(new));
+                self.changed_fluents.push(u.fluent);
                 if verbose || e.kind == EventKind::Timed {
                     let f = self.w.fluent_text(u.fluent);
                     let line = match (u.op, e.kind) {
                         (AssignOp::Assign, EventKind::Timed) => {
-                            format!("Updating {f} ({}) by {} assignment", old.map(num).unwrap_or_else(|| "undefined".into()), num(u.value))
+                            format!(
+                                "Updating {f} ({}) by {} assignment",
+                                old.map(num).unwrap_or_else(|| "undefined".into()),
+                                num(u.value)
+                            )
                         }
-                        _ => format!("{f} := {} (was {})", num(new), old.map(num).unwrap_or_else(|| "undefined".into())),
+                        _ => format!(
+                            "{f} := {} (was {})",
+                            num(new),
+                            old.map(num).unwrap_or_else(|| "undefined".into())
+                        ),
                     };
                     if verbose {
                         changes.push(line);
@@ -592,27 +746,49 @@ impl<'a, 'o> Exec<'a, 'o> {
                 if self.fluent_change.len() <= i {
                     self.fluent_change.resize(i + 1, None);
                 }
-                self.fluent_change[i] = Some(Change { time: t, event: *e, added: true, old });
+                self.fluent_change[i] = Some(Change {
+                    time: t,
+                    event: *e,
+                    added: true,
+                    old,
+                });
             }
         }
         self.cache.clear();
         if verbose {
             let events_text = events.iter().map(|e| self.event_text(e)).collect();
-            self.trace.push(TraceHappening { time: t, events: events_text, changes });
+            self.trace.push(TraceHappening {
+                time: t,
+                events: events_text,
+                changes,
+            });
         }
         Ok(())
     }
 
     fn record_atom(&mut self, a: AtomId, t: f64, e: Event, added: bool) {
+        self.changed_atoms.push(a);
         let i = a.0 as usize;
         if self.atom_change.len() <= i {
             self.atom_change.resize(i + 1, None);
         }
-        self.atom_change[i] = Some(Change { time: t, event: e, added, old: None });
+        self.atom_change[i] = Some(Change {
+            time: t,
+            event: e,
+            added,
+            old: None,
+        });
     }
 
     /// Builds the failure for a false condition, with culprits and advice.
-    pub fn condition_failure(&mut self, g: &Gd, env: &Env, t: f64, step: usize, kind: FailureKind) -> Stop {
+    pub fn condition_failure(
+        &mut self,
+        g: &Gd,
+        env: &Env,
+        t: f64,
+        step: usize,
+        kind: FailureKind,
+    ) -> Stop {
         let mut cs = Vec::new();
         {
             let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
@@ -621,23 +797,43 @@ impl<'a, 'o> Exec<'a, 'o> {
             }
         }
         let text = crate::fmt::gd(&self.w, g, env);
-        let action = self.steps.get(step).map(|s| s.info.action.clone()).unwrap_or_default();
+        let action = self
+            .steps
+            .get(step)
+            .map(|s| s.info.action.clone())
+            .unwrap_or_default();
         let n = step + 1;
         let message = match kind {
             FailureKind::Invariant => {
-                format!("invariant of step {n} {action} broken between {} and {}: {text}", time(self.prev_time), time(t))
+                format!(
+                    "invariant of step {n} {action} broken between {} and {}: {text}",
+                    time(self.prev_time),
+                    time(t)
+                )
             }
             _ => {
                 let which = self.current_event_kind(step);
-                format!("unsatisfied precondition of step {n} {action}{which} at {}: {text}", time(t))
+                format!(
+                    "unsatisfied precondition of step {n} {action}{which} at {}: {text}",
+                    time(t)
+                )
             }
         };
         let (details, advice) = crate::advice::for_culprits(self, &cs, t, step, kind);
-        Stop::Fail(Box::new(Failure { kind, time: Some(t), steps: vec![n], message, details, advice }))
+        Stop::Fail(Box::new(Failure {
+            kind,
+            time: Some(t),
+            steps: vec![n],
+            message,
+            details,
+            advice,
+        }))
     }
 
     fn current_event_kind(&self, step: usize) -> &'static str {
-        let Some(h) = self.haps.get(self.current) else { return "" };
+        let Some(h) = self.haps.get(self.current) else {
+            return "";
+        };
         for e in &h.events {
             if e.index == step {
                 return match e.kind {
@@ -688,5 +884,9 @@ impl<'a, 'o> Exec<'a, 'o> {
 
 /// 1-based step numbers of plan events.
 pub fn step_numbers(events: &[Event]) -> Vec<usize> {
-    events.iter().filter(|e| e.kind != EventKind::Timed).map(|e| e.index + 1).collect()
+    events
+        .iter()
+        .filter(|e| e.kind != EventKind::Timed)
+        .map(|e| e.index + 1)
+        .collect()
 }

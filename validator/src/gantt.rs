@@ -13,7 +13,10 @@ const CHART_W: f64 = 860.0;
 const TOP: f64 = 54.0;
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn truncate(s: &str, n: usize) -> String {
@@ -42,11 +45,17 @@ fn tick_step(span: f64) -> f64 {
 
 /// Timed-literal lanes: for each atom, the intervals in which it holds.
 fn til_lanes(r: &PlanReport, end: f64) -> Vec<(String, Vec<(f64, f64)>)> {
-    let mut lanes: Vec<(String, Vec<(f64, f64)>, Option<f64>)> = Vec::new();
-    let mut timed: Vec<&crate::report::TimedInfo> = r.timed.iter().filter(|t| t.kind == "til").collect();
+    type Lane = (String, Vec<(f64, f64)>, Option<f64>);
+    let mut lanes: Vec<Lane> = Vec::new();
+    let mut timed: Vec<&crate::report::TimedInfo> =
+        r.timed.iter().filter(|t| t.kind == "til").collect();
     timed.sort_by(|a, b| a.time.total_cmp(&b.time));
     for t in timed {
-        let (atom, on) = match t.text.strip_prefix("(not ").and_then(|s| s.strip_suffix(')')) {
+        let (atom, on) = match t
+            .text
+            .strip_prefix("(not ")
+            .and_then(|s| s.strip_suffix(')'))
+        {
             Some(a) => (a.to_string(), false),
             None => (t.text.clone(), true),
         };
@@ -91,7 +100,11 @@ pub fn render(r: &PlanReport, title: &str) -> String {
     let height = TOP + ROW * n_rows as f64 + 60.0;
     let width = LABEL_W + CHART_W + 30.0;
     let x = |t: f64| LABEL_W + (t / end) * CHART_W;
-    let failing: Vec<usize> = r.failure.as_ref().map(|f| f.steps.clone()).unwrap_or_default();
+    let failing: Vec<usize> = r
+        .failure
+        .as_ref()
+        .map(|f| f.steps.clone())
+        .unwrap_or_default();
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -118,13 +131,27 @@ pub fn render(r: &PlanReport, title: &str) -> String {
     // Axis and ticks.
     let axis_y = TOP - 6.0;
     let bottom = TOP + ROW * n_rows as f64;
-    let _ = writeln!(o, r##"<line x1="{:.1}" y1="{axis_y:.1}" x2="{:.1}" y2="{axis_y:.1}" stroke="#333"/>"##, x(0.0), x(end));
+    let _ = writeln!(
+        o,
+        r##"<line x1="{:.1}" y1="{axis_y:.1}" x2="{:.1}" y2="{axis_y:.1}" stroke="#333"/>"##,
+        x(0.0),
+        x(end)
+    );
     let step = tick_step(end);
     let mut t = 0.0;
     while t <= end + 1e-9 {
         let xt = x(t);
-        let _ = writeln!(o, r##"<line x1="{xt:.1}" y1="{:.1}" x2="{xt:.1}" y2="{bottom:.1}" stroke="#e4e4e4"/>"##, axis_y);
-        let _ = writeln!(o, r##"<text x="{xt:.1}" y="{:.1}" text-anchor="middle" fill="#333">{}</text>"##, axis_y - 4.0, num(t));
+        let _ = writeln!(
+            o,
+            r##"<line x1="{xt:.1}" y1="{:.1}" x2="{xt:.1}" y2="{bottom:.1}" stroke="#e4e4e4"/>"##,
+            axis_y
+        );
+        let _ = writeln!(
+            o,
+            r##"<text x="{xt:.1}" y="{:.1}" text-anchor="middle" fill="#333">{}</text>"##,
+            axis_y - 4.0,
+            num(t)
+        );
         t += step;
     }
     // Rows.
@@ -133,8 +160,11 @@ pub fn render(r: &PlanReport, title: &str) -> String {
         let y = TOP + ROW * row as f64;
         let bad = failing.contains(&s.number);
         let color = if bad { "#d62728" } else { "#1f77b4" };
-        if row % 2 == 0 {
-            let _ = writeln!(o, r##"<rect x="0" y="{y:.1}" width="{width:.0}" height="{ROW}" fill="#f7f7f7"/>"##);
+        if row.is_multiple_of(2) {
+            let _ = writeln!(
+                o,
+                r##"<rect x="0" y="{y:.1}" width="{width:.0}" height="{ROW}" fill="#f7f7f7"/>"##
+            );
         }
         let label = truncate(&format!("{}. {}", s.number, s.action), 52);
         let _ = writeln!(
@@ -177,8 +207,16 @@ pub fn render(r: &PlanReport, title: &str) -> String {
     }
     for (atom, ivs) in &lanes {
         let y = TOP + ROW * row as f64;
-        let _ = writeln!(o, r##"<rect x="0" y="{y:.1}" width="{width:.0}" height="{ROW}" fill="#fbf6e9"/>"##);
-        let _ = writeln!(o, r##"<text x="10" y="{:.1}" fill="#8a6d00">TIL {}</text>"##, y + 14.0, esc(&truncate(atom, 46)));
+        let _ = writeln!(
+            o,
+            r##"<rect x="0" y="{y:.1}" width="{width:.0}" height="{ROW}" fill="#fbf6e9"/>"##
+        );
+        let _ = writeln!(
+            o,
+            r##"<text x="10" y="{:.1}" fill="#8a6d00">TIL {}</text>"##,
+            y + 14.0,
+            esc(&truncate(atom, 46))
+        );
         for (a, b) in ivs {
             let (x0, x1) = (x(*a), x(*b));
             let _ = writeln!(
@@ -196,8 +234,15 @@ pub fn render(r: &PlanReport, title: &str) -> String {
     }
     if !tifs.is_empty() {
         let y = TOP + ROW * row as f64;
-        let _ = writeln!(o, r##"<rect x="0" y="{y:.1}" width="{width:.0}" height="{ROW}" fill="#eef6ee"/>"##);
-        let _ = writeln!(o, r##"<text x="10" y="{:.1}" fill="#2c7a2c">timed fluent updates</text>"##, y + 14.0);
+        let _ = writeln!(
+            o,
+            r##"<rect x="0" y="{y:.1}" width="{width:.0}" height="{ROW}" fill="#eef6ee"/>"##
+        );
+        let _ = writeln!(
+            o,
+            r##"<text x="10" y="{:.1}" fill="#2c7a2c">timed fluent updates</text>"##,
+            y + 14.0
+        );
         for t in &tifs {
             let cx = x(t.time);
             let cy = y + ROW / 2.0;
@@ -215,8 +260,16 @@ pub fn render(r: &PlanReport, title: &str) -> String {
     }
     if let Some(ft) = r.failure.as_ref().and_then(|f| f.time) {
         let xf = x(ft);
-        let _ = writeln!(o, r##"<line x1="{xf:.1}" y1="{axis_y:.1}" x2="{xf:.1}" y2="{bottom:.1}" stroke="#d62728" stroke-width="2" stroke-dasharray="5,3"/>"##);
-        let _ = writeln!(o, r##"<text x="{xf:.1}" y="{:.1}" fill="#d62728" text-anchor="middle">failure at {}</text>"##, bottom + 14.0, time(ft));
+        let _ = writeln!(
+            o,
+            r##"<line x1="{xf:.1}" y1="{axis_y:.1}" x2="{xf:.1}" y2="{bottom:.1}" stroke="#d62728" stroke-width="2" stroke-dasharray="5,3"/>"##
+        );
+        let _ = writeln!(
+            o,
+            r##"<text x="{xf:.1}" y="{:.1}" fill="#d62728" text-anchor="middle">failure at {}</text>"##,
+            bottom + 14.0,
+            time(ft)
+        );
     }
     let _ = writeln!(
         o,

@@ -79,7 +79,10 @@ pub fn resolve_steps<'a>(w: &World<'a>, plan: &Plan) -> Result<Vec<Step<'a>>, Fa
         let Some(schema) = w.schema(ps.action.sym) else {
             return Err(fail(
                 FailureKind::UnknownAction,
-                format!("step {number} {text}: the domain has no action `{}`", ps.action),
+                format!(
+                    "step {number} {text}: the domain has no action `{}`",
+                    ps.action
+                ),
                 vec![],
             ));
         };
@@ -110,7 +113,10 @@ pub fn resolve_steps<'a>(w: &World<'a>, plan: &Plan) -> Result<Vec<Step<'a>>, Fa
                     Some(pddl::ast::TypeRef::Single(n)) => n.to_string(),
                     Some(pddl::ast::TypeRef::Either(ns, _)) => format!(
                         "(either {})",
-                        ns.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(" ")
+                        ns.iter()
+                            .map(|n| n.to_string())
+                            .collect::<Vec<_>>()
+                            .join(" ")
                     ),
                     None => "object".into(),
                 };
@@ -163,10 +169,11 @@ pub fn resolve_steps<'a>(w: &World<'a>, plan: &Plan) -> Result<Vec<Step<'a>>, Fa
     Ok(steps)
 }
 
+/// The timed elements with their times, and their descriptions for the report.
+pub type TimedList<'a> = (Vec<(f64, Timed<'a>)>, Vec<TimedInfo>);
+
 /// Timed initial literals and fluents of the problem, in file order.
-pub fn timed_elements<'a>(
-    w: &World<'a>,
-) -> Result<(Vec<(f64, Timed<'a>)>, Vec<TimedInfo>), ValidateError> {
+pub fn timed_elements<'a>(w: &World<'a>) -> Result<TimedList<'a>, ValidateError> {
     let mut out = Vec::new();
     let mut info = Vec::new();
     for e in &w.problem.init {
@@ -180,7 +187,11 @@ pub fn timed_elements<'a>(
                 ),
                 InitKind::NumAssign(f, v) => (
                     Timed::Num(f, *v),
-                    format!("(= {} {})", atom_text(&f.func, &f.args), crate::text::num(*v)),
+                    format!(
+                        "(= {} {})",
+                        atom_text(&f.func, &f.args),
+                        crate::text::num(*v)
+                    ),
                     "tif",
                 ),
                 InitKind::ObjAssign(f, _) => {
@@ -275,7 +286,6 @@ pub fn events(steps: &[Step<'_>], timed: &[(f64, Timed<'_>)]) -> Vec<Event> {
     ev
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -291,7 +301,13 @@ mod tests {
     #[test]
     fn grouping_follows_vals_tenth_of_tolerance_window() {
         // VAL -t 0.001: gaps of 0.0002 and more separate, 0.0001 and 0 merge.
-        for (gap, separate) in [(0.0009, true), (0.0005, true), (0.0002, true), (0.0001, false), (0.0, false)] {
+        for (gap, separate) in [
+            (0.0009, true),
+            (0.0005, true),
+            (0.0002, true),
+            (0.0001, false),
+            (0.0, false),
+        ] {
             let base = 41.8308;
             let hs = group(vec![ev(base), ev(base + gap)], 0.001);
             assert_eq!(hs.len() == 2, separate, "gap {gap}");

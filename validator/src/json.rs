@@ -13,5 +13,9 @@ struct Named<'r> {
 
 /// One plan as a JSON value.
 pub fn to_value(r: &PlanReport, name: &str) -> serde_json::Value {
-    serde_json::to_value(Named { plan: name, report: r }).unwrap_or(serde_json::Value::Null)
+    serde_json::to_value(Named {
+        plan: name,
+        report: r,
+    })
+    .unwrap_or(serde_json::Value::Null)
 }

@@ -29,7 +29,10 @@ pub mod tol;
 mod world;
 
 pub use error::ValidateError;
-pub use report::{Failure, FailureKind, MetricInfo, PlanReport, PreferenceInfo, StepInfo, TimedInfo, TraceHappening, Verdict};
+pub use report::{
+    Failure, FailureKind, MetricInfo, PlanReport, PreferenceInfo, StepInfo, TimedInfo,
+    TraceHappening, Verdict,
+};
 
 use crate::eval::{Env, Eval, Extra};
 use crate::exec::{Exec, Stop};
@@ -93,9 +96,17 @@ fn verdict_of(f: &Failure) -> Verdict {
 ///
 /// `Err` only for input this validator cannot judge (an unsupported feature,
 /// a malformed domain); an invalid plan is an `Ok` report with a failure.
-pub fn validate_plan(domain: &Domain, problem: &Problem, plan: &Plan, opts: &Options) -> Result<PlanReport, ValidateError> {
+pub fn validate_plan(
+    domain: &Domain,
+    problem: &Problem,
+    plan: &Plan,
+    opts: &Options,
+) -> Result<PlanReport, ValidateError> {
     if !(opts.tolerance.is_finite() && opts.tolerance >= 0.0) {
-        return Err(ValidateError::input(format!("tolerance must be a non-negative number, got {}", opts.tolerance)));
+        return Err(ValidateError::input(format!(
+            "tolerance must be a non-negative number, got {}",
+            opts.tolerance
+        )));
     }
     let w = World::new(domain, problem)?;
     let mut report = base_report(opts, metric_info(problem, &w));
@@ -183,16 +194,21 @@ fn run(ex: &mut Exec<'_, '_>, report: &mut PlanReport, last_plan_time: f64) -> R
         prefs::count_goal(ex, goal)?;
         let ok = {
             let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
-            ev.gd(goal, &Env::default()).map_err(|e| exec::eval_stop(e, Some(end_time), vec![], "checking the goal"))?
+            ev.gd(goal, &Env::default())
+                .map_err(|e| exec::eval_stop(e, Some(end_time), vec![], "checking the goal"))?
         };
         if !ok {
             let cs = ex.goal_culprits(goal)?;
-            let (details, advice) = advice::for_culprits(ex, &cs, end_time, usize::MAX - 1, FailureKind::Goal);
+            let (details, advice) =
+                advice::for_culprits(ex, &cs, end_time, usize::MAX - 1, FailureKind::Goal);
             return Err(Stop::Fail(Box::new(Failure {
                 kind: FailureKind::Goal,
                 time: Some(end_time),
                 steps: vec![],
-                message: format!("the goal is not satisfied at the end of the plan ({})", text::time(end_time)),
+                message: format!(
+                    "the goal is not satisfied at the end of the plan ({})",
+                    text::time(end_time)
+                ),
                 details,
                 advice,
             })));
@@ -221,7 +237,10 @@ fn run(ex: &mut Exec<'_, '_>, report: &mut PlanReport, last_plan_time: f64) -> R
     let mut prefs: Vec<PreferenceInfo> = ex
         .pref_violations
         .iter()
-        .map(|(n, v)| PreferenceInfo { name: n.as_str().to_string(), violations: *v })
+        .map(|(n, v)| PreferenceInfo {
+            name: n.as_str().to_string(),
+            violations: *v,
+        })
         .collect();
     prefs.sort_by(|a, b| a.name.cmp(&b.name));
     report.preferences = prefs;
@@ -232,14 +251,25 @@ fn run(ex: &mut Exec<'_, '_>, report: &mut PlanReport, last_plan_time: f64) -> R
                 total_time: Some(last_plan_time),
                 violations: ex.pref_violations.clone(),
                 relax_strict: false,
+                cmp_tol: 0.0,
+            };
+            let total_time = if ex.w.declares_durative {
+                last_plan_time
+            } else {
+                report.steps.len() as f64
+            };
+            let extra = Extra {
+                total_time: Some(total_time),
+                ..extra
             };
             let st = snapshot.as_ref().unwrap_or(&ex.state).clone();
             ex.cache.clear();
             let mut ev = Eval::new(&mut ex.w, &st, &mut ex.cache, &extra);
-            ev.num(&m.expr, &Env::default()).map_err(|e| exec::eval_stop(e, Some(end_time), vec![], "computing the metric"))?
+            ev.num(&m.expr, &Env::default())
+                .map_err(|e| exec::eval_stop(e, Some(end_time), vec![], "computing the metric"))?
         }
-        None if ex.w.declares_durative => end_time,
-        None => ex.haps.len() as f64,
+        // No metric: VAL's default value is the number of plan steps.
+        None => report.steps.len() as f64,
     });
     report.verdict = Verdict::Valid;
     Ok(())

@@ -19,7 +19,13 @@ fn additive(op: AssignOp) -> bool {
 }
 
 /// Checks a happening; the first interference found is the failure.
-pub fn check(ex: &Exec<'_, '_>, events: &[Event], bufs: &[EffBuf], reads: &[Reads], t: f64) -> R<()> {
+pub fn check(
+    ex: &Exec<'_, '_>,
+    events: &[Event],
+    bufs: &[EffBuf],
+    reads: &[Reads],
+    t: f64,
+) -> R<()> {
     // atom -> events reading it
     let mut atom_readers: FxHashMap<u32, Vec<usize>> = FxHashMap::default();
     let mut fluent_readers: FxHashMap<u32, Vec<usize>> = FxHashMap::default();
@@ -48,7 +54,10 @@ pub fn check(ex: &Exec<'_, '_>, events: &[Event], bufs: &[EffBuf], reads: &[Read
             atom_writers.entry(a.0).or_default().push((k, false));
         }
         for u in &b.nums {
-            fluent_writers.entry(u.fluent.0).or_default().push((k, u.op));
+            fluent_writers
+                .entry(u.fluent.0)
+                .or_default()
+                .push((k, u.op));
         }
     }
     let mut keys: Vec<&u32> = atom_writers.keys().collect();
@@ -60,11 +69,35 @@ pub fn check(ex: &Exec<'_, '_>, events: &[Event], bufs: &[EffBuf], reads: &[Read
             if let Some(rs) = atom_readers.get(a) {
                 if let Some(&r) = rs.iter().find(|&&r| r != k) {
                     let verb = if add { "adds" } else { "deletes" };
-                    return Err(fail(ex, events, k, r, t, format!("{} {verb} {text}, which {} reads", ex.event_text(&events[k]), ex.event_text(&events[r]))));
+                    return Err(fail(
+                        ex,
+                        events,
+                        k,
+                        r,
+                        t,
+                        format!(
+                            "{} {verb} {text}, which {} reads",
+                            ex.event_text(&events[k]),
+                            ex.event_text(&events[r])
+                        ),
+                    ));
                 }
             }
             if let Some(&(k2, _)) = ws.iter().find(|&&(k2, add2)| k2 != k && add2 != add) {
-                return Err(fail(ex, events, k, k2, t, format!("{} {} {text} and {} {} it", ex.event_text(&events[k]), if add { "adds" } else { "deletes" }, ex.event_text(&events[k2]), if add { "deletes" } else { "adds" })));
+                return Err(fail(
+                    ex,
+                    events,
+                    k,
+                    k2,
+                    t,
+                    format!(
+                        "{} {} {text} and {} {} it",
+                        ex.event_text(&events[k]),
+                        if add { "adds" } else { "deletes" },
+                        ex.event_text(&events[k2]),
+                        if add { "deletes" } else { "adds" }
+                    ),
+                ));
             }
         }
     }
@@ -76,11 +109,39 @@ pub fn check(ex: &Exec<'_, '_>, events: &[Event], bufs: &[EffBuf], reads: &[Read
         for &(k, op) in ws {
             if let Some(rs) = fluent_readers.get(f) {
                 if let Some(&r) = rs.iter().find(|&&r| r != k) {
-                    return Err(fail(ex, events, k, r, t, format!("{} updates {text} ({}), which {} reads", ex.event_text(&events[k]), op.keyword(), ex.event_text(&events[r]))));
+                    return Err(fail(
+                        ex,
+                        events,
+                        k,
+                        r,
+                        t,
+                        format!(
+                            "{} updates {text} ({}), which {} reads",
+                            ex.event_text(&events[k]),
+                            op.keyword(),
+                            ex.event_text(&events[r])
+                        ),
+                    ));
                 }
             }
-            if let Some(&(k2, op2)) = ws.iter().find(|&&(k2, op2)| k2 != k && !(additive(op) && additive(op2))) {
-                return Err(fail(ex, events, k, k2, t, format!("{} ({}) and {} ({}) both update {text}", ex.event_text(&events[k]), op.keyword(), ex.event_text(&events[k2]), op2.keyword())));
+            if let Some(&(k2, op2)) = ws
+                .iter()
+                .find(|&&(k2, op2)| k2 != k && !(additive(op) && additive(op2)))
+            {
+                return Err(fail(
+                    ex,
+                    events,
+                    k,
+                    k2,
+                    t,
+                    format!(
+                        "{} ({}) and {} ({}) both update {text}",
+                        ex.event_text(&events[k]),
+                        op.keyword(),
+                        ex.event_text(&events[k2]),
+                        op2.keyword()
+                    ),
+                ));
             }
         }
     }
@@ -102,13 +163,21 @@ fn fail(ex: &Exec<'_, '_>, events: &[Event], a: usize, b: usize, t: f64, why: St
         num(tol / 10.0)
     ));
     let mut advice = Vec::new();
-    let (first, second) = if ea.time <= eb.time { (ea, eb) } else { (eb, ea) };
+    let (first, second) = if ea.time <= eb.time {
+        (ea, eb)
+    } else {
+        (eb, ea)
+    };
     if second.kind != EventKind::Timed {
         let what = match second.kind {
             EventKind::End => format!("end step {} (change its duration)", second.index + 1),
             _ => format!("move step {}", second.index + 1),
         };
-        advice.push(format!("separate them: {what} to {} or later ({} after the other)", time(first.time + tol), num(tol)));
+        advice.push(format!(
+            "separate them: {what} to {} or later ({} after the other)",
+            time(first.time + tol),
+            num(tol)
+        ));
     }
     if gap > 0.0 {
         advice.push(format!(
@@ -121,7 +190,12 @@ fn fail(ex: &Exec<'_, '_>, events: &[Event], a: usize, b: usize, t: f64, why: St
         kind: FailureKind::Mutex,
         time: Some(t),
         steps: step_numbers(&[ea, eb]),
-        message: format!("mutex violation at {}: {} and {} interfere", time(t), ex.event_text(&ea), ex.event_text(&eb)),
+        message: format!(
+            "mutex violation at {}: {} and {} interfere",
+            time(t),
+            ex.event_text(&ea),
+            ex.event_text(&eb)
+        ),
         details,
         advice,
     }))

@@ -69,7 +69,14 @@ pub fn contains_pref(g: &Gd) -> bool {
 }
 
 /// Counts a durative-condition preference (each violated binding counts one).
-pub fn count_part(ex: &mut Exec<'_, '_>, name: Option<Symbol>, p: &CondPart<'_>, env: &Env, t: f64, step: usize) -> R<()> {
+pub fn count_part(
+    ex: &mut Exec<'_, '_>,
+    name: Option<Symbol>,
+    p: &CondPart<'_>,
+    env: &Env,
+    t: f64,
+    step: usize,
+) -> R<()> {
     let mut violated = 0u32;
     {
         let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
@@ -82,7 +89,9 @@ pub fn count_part(ex: &mut Exec<'_, '_>, name: Option<Symbol>, p: &CondPart<'_>,
         })
         .map_err(|err| eval_stop(err, Some(t), vec![step + 1], "evaluating a preference"))?;
     }
-    *ex.pref_violations.entry(name.unwrap_or_else(anonymous)).or_insert(0.0) += f64::from(violated);
+    *ex.pref_violations
+        .entry(name.unwrap_or_else(anonymous))
+        .or_insert(0.0) += f64::from(violated);
     Ok(())
 }
 

@@ -3,8 +3,8 @@
 
 use crate::error::ValidateError;
 use pddl::ast::{
-    AssignOp, CompOp, DurEffect, DurEffectKind, DurGd, DurGdKind, DurationConstraint,
-    DurationKind, DurativeAction, Effect, FluentTerm, Gd, Name, NumExpr, TimeSpec, Typed,
+    AssignOp, CompOp, DurEffect, DurEffectKind, DurGd, DurGdKind, DurationConstraint, DurationKind,
+    DurativeAction, Effect, FluentTerm, Gd, Name, NumExpr, TimeSpec, Typed,
 };
 
 /// A condition under `forall` prefixes (all of them must hold).

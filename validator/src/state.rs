@@ -44,7 +44,6 @@ impl State {
         }
         self.values[i] = v;
     }
-
 }
 
 #[cfg(test)]

@@ -64,7 +64,12 @@ pub fn render(r: &PlanReport, title: &str, sources: Option<&SourceMap>) -> Strin
         Verdict::Valid => {
             let _ = writeln!(o, "Plan executed successfully - checking goal");
             for p in &r.preferences {
-                let _ = writeln!(o, "Preference {}: violated {} time(s)", p.name, num(p.violations));
+                let _ = writeln!(
+                    o,
+                    "Preference {}: violated {} time(s)",
+                    p.name,
+                    num(p.violations)
+                );
             }
             let _ = writeln!(o, "Plan valid");
             if let Some(v) = r.value {
@@ -113,6 +118,40 @@ pub fn render(r: &PlanReport, title: &str, sources: Option<&SourceMap>) -> Strin
     o
 }
 
+/// VAL's summary of several plans: the valid ones ranked by value in the
+/// metric's direction (minimise when there is no metric), then the failed ones.
+pub fn ranking(reports: &[(String, PlanReport)], problem: &pddl::ast::Problem) -> String {
+    let maximize = problem
+        .metric()
+        .is_some_and(|m| m.direction == pddl::ast::Optimization::Maximize);
+    let mut ok: Vec<&(String, PlanReport)> = reports.iter().filter(|(_, r)| r.is_valid()).collect();
+    ok.sort_by(|a, b| {
+        let (x, y) = (a.1.value.unwrap_or(f64::NAN), b.1.value.unwrap_or(f64::NAN));
+        if maximize {
+            y.total_cmp(&x)
+        } else {
+            x.total_cmp(&y)
+        }
+    });
+    let mut o = String::new();
+    if !ok.is_empty() {
+        let _ = writeln!(o, "Successful plans (best first):");
+        for (rank, (name, r)) in ok.iter().enumerate() {
+            let v = r.value.map(num).unwrap_or_else(|| "-".into());
+            let _ = writeln!(o, " {}. Value: {v}  {name}", rank + 1);
+        }
+    }
+    let failed: Vec<&(String, PlanReport)> =
+        reports.iter().filter(|(_, r)| !r.is_valid()).collect();
+    if !failed.is_empty() {
+        let _ = writeln!(o, "Failed plans:");
+        for (name, r) in failed {
+            let _ = writeln!(o, " {name}: {}", r.failure_summary().unwrap_or_default());
+        }
+    }
+    o
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,6 +163,6 @@ mod tests {
         assert_eq!(num(0.0005), "0.0005");
         assert_eq!(time(10.0), "10.000");
         assert_eq!(time(41.8305), "41.8305");
-        assert_eq!(time(48.831000000000003), "48.831");
+        assert_eq!(time(41.831 + 7.0), "48.831");
     }
 }

@@ -66,7 +66,6 @@ impl Interner {
     pub fn key(&self, id: u32) -> &[u32] {
         self.keys.get(id as usize).map(|k| &k[..]).unwrap_or(&[])
     }
-
 }
 
 /// Objects, types, schemas and interners of one (domain, problem) pair.
@@ -267,7 +266,12 @@ impl<'a> World<'a> {
             return "()".into();
         };
         let mut s = String::from("(");
-        s.push_str(self.heads.get(h as usize).map(|x| x.as_str()).unwrap_or("?"));
+        s.push_str(
+            self.heads
+                .get(h as usize)
+                .map(|x| x.as_str())
+                .unwrap_or("?"),
+        );
         for &a in args {
             s.push(' ');
             s.push_str(self.obj_name(ObjId(a)));
