@@ -1,6 +1,9 @@
 //! Parser throughput over the largest corpus files (`Throughput::Bytes`).
 //!
 //! Run: `CARGO_TARGET_DIR=target-parse cargo bench -p pddl --bench parse`.
+//! Two groups: `parse` measures wall time; `parse-cpu` measures the
+//! thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), which stays meaningful on
+//! a machine shared with other jobs.
 //! Inputs: the largest problem file of the corpus, a large TIL problem, and
 //! the largest domain file; when the corpus (`$TPLAN_CORPUS` or
 //! `../shared/benchmarks`) is absent the bench says so and measures nothing.
@@ -10,11 +13,36 @@ use pddl::parse::{parse_domain, parse_problem};
 use pddl::FileId;
 use std::hint::black_box;
 use std::path::PathBuf;
+use std::time::Duration;
+
+/// CPU time consumed by the calling thread.
+fn thread_cpu() -> Duration {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+fn parse_once(text: &str, is_domain: bool) -> bool {
+    if is_domain {
+        parse_domain(black_box(text), FileId(0)).is_ok()
+    } else {
+        parse_problem(black_box(text), FileId(0)).is_ok()
+    }
+}
 
 fn corpus() -> PathBuf {
     std::env::var("TPLAN_CORPUS")
         .map(PathBuf::from)
-        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/benchmarks")))
+        .unwrap_or_else(|_| {
+            PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../shared/benchmarks"
+            ))
+        })
 }
 
 /// (label, relative path, is_domain)
@@ -52,22 +80,39 @@ fn bench(c: &mut Criterion) {
         eprintln!("corpus absent at {}: nothing to measure", root.display());
         return;
     }
+    let inputs: Vec<(&str, String, bool)> = INPUTS
+        .iter()
+        .filter_map(
+            |(label, rel, is_domain)| match std::fs::read_to_string(root.join(rel)) {
+                Ok(text) => {
+                    assert!(parse_once(&text, *is_domain), "{rel} does not parse");
+                    Some((*label, text, *is_domain))
+                }
+                Err(_) => {
+                    eprintln!("{rel} absent: skipped");
+                    None
+                }
+            },
+        )
+        .collect();
     let mut g = c.benchmark_group("parse");
-    for (label, rel, is_domain) in INPUTS {
-        let Ok(text) = std::fs::read_to_string(root.join(rel)) else {
-            eprintln!("{rel} absent: skipped");
-            continue;
-        };
+    for (label, text, is_domain) in &inputs {
         g.throughput(Throughput::Bytes(text.len() as u64));
-        if *is_domain {
-            g.bench_function(*label, |b| {
-                b.iter(|| parse_domain(black_box(&text), FileId(0)).is_ok())
-            });
-        } else {
-            g.bench_function(*label, |b| {
-                b.iter(|| parse_problem(black_box(&text), FileId(0)).is_ok())
-            });
-        }
+        g.bench_function(*label, |b| b.iter(|| parse_once(text, *is_domain)));
+    }
+    g.finish();
+    let mut g = c.benchmark_group("parse-cpu");
+    for (label, text, is_domain) in &inputs {
+        g.throughput(Throughput::Bytes(text.len() as u64));
+        g.bench_function(*label, |b| {
+            b.iter_custom(|iters| {
+                let start = thread_cpu();
+                for _ in 0..iters {
+                    black_box(parse_once(text, *is_domain));
+                }
+                thread_cpu().saturating_sub(start)
+            })
+        });
     }
     g.finish();
 }

@@ -25,13 +25,20 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[];
 fn corpus_dir() -> PathBuf {
     std::env::var("TPLAN_CORPUS")
         .map(PathBuf::from)
-        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/benchmarks")))
+        .unwrap_or_else(|_| {
+            PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../shared/benchmarks"
+            ))
+        })
 }
 
 fn oracle_dir() -> PathBuf {
     std::env::var("TPLAN_ORACLE")
         .map(PathBuf::from)
-        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/oracle")))
+        .unwrap_or_else(|_| {
+            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/oracle"))
+        })
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -143,7 +150,10 @@ fn corpus_parses_and_round_trips() {
     let before = files.len();
     plan_files(&oracle, &mut files);
     if files.len() == before {
-        println!("oracle plans absent at {}: skipping plans", oracle.display());
+        println!(
+            "oracle plans absent at {}: skipping plans",
+            oracle.display()
+        );
     }
     let files: Vec<_> = files.into_iter().collect();
     let results: Vec<(String, Result<(), String>)> = files
@@ -174,6 +184,11 @@ fn corpus_parses_and_round_trips() {
         "{} of {} files failed:\n{}",
         failures.len(),
         files.len(),
-        failures.iter().take(40).cloned().collect::<Vec<_>>().join("\n")
+        failures
+            .iter()
+            .take(40)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
     );
 }

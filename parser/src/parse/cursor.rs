@@ -8,7 +8,7 @@ use crate::ast::Name;
 use crate::diagnostic::Diagnostic;
 use crate::span::{FileId, Span};
 use crate::symbol::Symbol;
-use rustc_hash::FxHashSet;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 /// Marker: an error has been recorded in [`Parser::diags`]; the caller
 /// either recovers or passes it up.
@@ -34,6 +34,8 @@ pub(crate) struct Parser<'a> {
     pub object_functions: FxHashSet<Symbol>,
     /// Functions declared numeric (untyped or `- number`).
     pub numeric_functions: FxHashSet<Symbol>,
+    /// Names already interned in this parse, by source text.
+    names: FxHashMap<&'a str, (Symbol, Symbol)>,
 }
 
 impl<'a> Parser<'a> {
@@ -50,6 +52,7 @@ impl<'a> Parser<'a> {
             fatal: false,
             object_functions: FxHashSet::default(),
             numeric_functions: FxHashSet::default(),
+            names: FxHashMap::default(),
         }
     }
 
@@ -89,7 +92,9 @@ impl<'a> Parser<'a> {
 
     #[inline]
     pub fn text_of(&self, t: Token) -> &'a str {
-        self.text.get(t.start as usize..t.end as usize).unwrap_or("")
+        self.text
+            .get(t.start as usize..t.end as usize)
+            .unwrap_or("")
     }
 
     #[inline]
@@ -126,9 +131,11 @@ impl<'a> Parser<'a> {
         self.tok.kind == TokKind::Word && self.text_of(self.tok).eq_ignore_ascii_case(kw)
     }
 
-    /// The current word, lowercased only if needed, for keyword matching.
-    pub fn head_lower(&self) -> Option<String> {
-        (self.tok.kind == TokKind::Word).then(|| self.text_of(self.tok).to_ascii_lowercase())
+    /// The current word lowercased (on the stack), for keyword matching;
+    /// `None` if the current token is not a word.
+    #[inline]
+    pub fn head_lower(&self) -> Option<Lower> {
+        (self.tok.kind == TokKind::Word).then(|| Lower::new(self.text_of(self.tok)))
     }
 
     /// How the current token reads in a message.
@@ -259,6 +266,13 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// Consumes the current word as a name; the caller has checked it is one.
+    #[inline]
+    pub fn take_name(&mut self) -> Name {
+        let t = self.advance();
+        self.make_name(t)
+    }
+
     /// Consumes a name (an object, type, predicate, function or action name).
     pub fn name(&mut self, what: &str) -> PResult<Name> {
         if self.tok.kind == TokKind::Word && is_name(self.text_of(self.tok)) {
@@ -323,14 +337,9 @@ impl<'a> Parser<'a> {
 
     /// Interns a name token, lowercasing for the canonical symbol.
     #[inline]
-    pub fn make_name(&self, t: Token) -> Name {
+    pub fn make_name(&mut self, t: Token) -> Name {
         let text = self.text_of(t);
-        let orig = Symbol::intern(text);
-        let sym = if text.bytes().any(|b| b.is_ascii_uppercase()) {
-            Symbol::intern_lower(text)
-        } else {
-            orig
-        };
+        let (sym, orig) = self.intern_pair(text);
         Name {
             sym,
             orig,
@@ -339,20 +348,32 @@ impl<'a> Parser<'a> {
     }
 
     /// Interns a variable token without its `?` (the span keeps the `?`).
-    pub fn make_var(&self, t: Token) -> Name {
+    pub fn make_var(&mut self, t: Token) -> Name {
         let text = self.text_of(t);
         let body = text.get(1..).unwrap_or("");
-        let orig = Symbol::intern(body);
-        let sym = if body.bytes().any(|b| b.is_ascii_uppercase()) {
-            Symbol::intern_lower(body)
-        } else {
-            orig
-        };
+        let (sym, orig) = self.intern_pair(body);
         Name {
             sym,
             orig,
             span: self.span(t),
         }
+    }
+
+    /// (canonical, original) symbols of a source word, through a per-parse
+    /// cache keyed by the source text (one hash lookup per name read).
+    #[inline]
+    fn intern_pair(&mut self, text: &'a str) -> (Symbol, Symbol) {
+        if let Some(&pair) = self.names.get(text) {
+            return pair;
+        }
+        let orig = Symbol::intern(text);
+        let sym = if text.bytes().any(|b| b.is_ascii_uppercase()) {
+            Symbol::intern_lower(text)
+        } else {
+            orig
+        };
+        self.names.insert(text, (sym, orig));
+        (sym, orig)
     }
 
     // ----- errors -------------------------------------------------------
@@ -383,16 +404,16 @@ impl<'a> Parser<'a> {
         }
         let found = self.describe(t);
         let text = self.text_of(t);
-        let code = if what.contains("number") {
-            codes::NUMBER
-        } else if t.kind == TokKind::Word && looks_numeric(text) && parse_number(text).is_none() {
+        let malformed =
+            t.kind == TokKind::Word && looks_numeric(text) && parse_number(text).is_none();
+        let code = if what.contains("number") || malformed {
             codes::NUMBER
         } else {
             codes::EXPECTED
         };
         let mut d = Diagnostic::error(code, format!("{what} expected, found {found}"))
             .at(self.span(t), format!("expected {what}"));
-        if t.kind == TokKind::Word && looks_numeric(text) && parse_number(text).is_none() {
+        if malformed {
             d = d.note(format!("`{text}` is not a valid number"));
         }
         self.fail(d)
@@ -425,11 +446,17 @@ impl<'a> Parser<'a> {
             format!("unterminated list: file ends inside `{head}` opened at {l}:{c}"),
         )
         .at(self.span_from(end, end), "file ends here")
-        .also(self.span_from(open, open + 1), format!("`{head}` opened here"));
+        .also(
+            self.span_from(open, open + 1),
+            format!("`{head}` opened here"),
+        );
         if self.opens.len() > 2 {
             if let Some(&section) = self.opens.get(1) {
                 let sh = self.list_head(section);
-                d = d.also(self.span_from(section, section + 1), format!("inside `{sh}`"));
+                d = d.also(
+                    self.span_from(section, section + 1),
+                    format!("inside `{sh}`"),
+                );
             }
         }
         let missing = self.opens.len();
@@ -455,6 +482,33 @@ impl<'a> Parser<'a> {
             .map_or(offset - line_start, |s| s.chars().count())
             + 1;
         (line, col)
+    }
+}
+
+/// A word lowercased into a small stack buffer. Words longer than the
+/// buffer (never keywords) read as the empty string.
+pub(crate) struct Lower {
+    buf: [u8; 24],
+    len: usize,
+}
+
+impl Lower {
+    #[inline]
+    pub fn new(text: &str) -> Lower {
+        let mut buf = [0u8; 24];
+        let b = text.as_bytes();
+        if b.len() > buf.len() {
+            return Lower { buf, len: 0 };
+        }
+        for (d, s) in buf.iter_mut().zip(b) {
+            *d = s.to_ascii_lowercase();
+        }
+        Lower { buf, len: b.len() }
+    }
+
+    #[inline]
+    pub fn as_str(&self) -> &str {
+        std::str::from_utf8(self.buf.get(..self.len).unwrap_or(&[])).unwrap_or("")
     }
 }
 

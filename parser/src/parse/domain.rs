@@ -54,7 +54,11 @@ pub(crate) fn define_header(p: &mut Parser<'_>, kind: &str) -> PResult<(u32, Nam
     let open = p.open("`(define`")?;
     p.keyword("define")?;
     let hopen = p.open(&format!("`({kind} name)`"))?;
-    let other = if kind == "domain" { "problem" } else { "domain" };
+    let other = if kind == "domain" {
+        "problem"
+    } else {
+        "domain"
+    };
     if p.at_word(other) {
         let t = p.peek();
         let d = Diagnostic::error(
@@ -113,10 +117,16 @@ pub(crate) fn sections<'a>(
     if t.kind != TokKind::Eof {
         let d = Diagnostic::error(
             codes::TRAILING,
-            format!("unexpected {} after the end of the `(define` form", p.describe(t)),
+            format!(
+                "unexpected {} after the end of the `(define` form",
+                p.describe(t)
+            ),
         )
         .at(p.span(t), "nothing may follow the definition")
-        .also(p.span_from(define_open, define_open + 1), "the definition opened here ends before");
+        .also(
+            p.span_from(define_open, define_open + 1),
+            "the definition opened here ends before",
+        );
         p.push_diag(d);
         return None;
     }
@@ -162,7 +172,9 @@ const DOMAIN_SECTIONS: [&str; 9] = [
     ":derived",
 ];
 
-const PROBLEM_ONLY: [&str; 6] = [":objects", ":init", ":goal", ":metric", ":domain", ":length"];
+const PROBLEM_ONLY: [&str; 6] = [
+    ":objects", ":init", ":goal", ":metric", ":domain", ":length",
+];
 
 /// Parses a whole domain file.
 pub(crate) fn domain(p: &mut Parser<'_>) -> Option<Domain> {
@@ -185,7 +197,12 @@ pub(crate) fn domain(p: &mut Parser<'_>) -> Option<Domain> {
         let key = p.text_of(kw).to_ascii_lowercase();
         let once = matches!(
             key.as_str(),
-            ":requirements" | ":types" | ":constants" | ":predicates" | ":functions" | ":constraints"
+            ":requirements"
+                | ":types"
+                | ":constants"
+                | ":predicates"
+                | ":functions"
+                | ":constraints"
         );
         if once && seen.contains(&key) {
             return duplicate(p, kw);
@@ -233,7 +250,10 @@ pub(crate) fn domain(p: &mut Parser<'_>) -> Option<Domain> {
             k if PROBLEM_ONLY.contains(&k) => {
                 let e = Diagnostic::error(
                     codes::WRONG_KIND,
-                    format!("`{}` belongs in a problem file, not in a domain", p.text_of(kw)),
+                    format!(
+                        "`{}` belongs in a problem file, not in a domain",
+                        p.text_of(kw)
+                    ),
                 )
                 .at(p.span(kw), "problem section in a domain");
                 return p.fail(e);
@@ -269,7 +289,9 @@ fn functions(p: &mut Parser<'_>, out: &mut Vec<FunctionDecl>) -> PResult<()> {
     let mut pending = 0usize;
     while !p.at_close() {
         let attached = p.peek().kind == TokKind::Word
-            && p.text_of(p.peek()).strip_prefix('-').is_some_and(super::cursor::is_name);
+            && p.text_of(p.peek())
+                .strip_prefix('-')
+                .is_some_and(super::cursor::is_name);
         if p.at_word("-") || attached {
             let dash = p.peek();
             if attached {
@@ -278,8 +300,10 @@ fn functions(p: &mut Parser<'_>, out: &mut Vec<FunctionDecl>) -> PResult<()> {
                 p.word("`-`")?;
             }
             if pending == 0 {
-                let d = Diagnostic::error(codes::EXPECTED, "`-` with no function before it")
-                    .at(p.span(dash), "a type must follow one or more function declarations");
+                let d = Diagnostic::error(codes::EXPECTED, "`-` with no function before it").at(
+                    p.span(dash),
+                    "a type must follow one or more function declarations",
+                );
                 return p.fail(d);
             }
             let ty = if p.at_word("number") {
@@ -403,7 +427,10 @@ fn durative_action(p: &mut Parser<'_>, open: u32) -> PResult<DurativeAction> {
             codes::EXPECTED,
             format!("durative action `{}` has no `:duration`", name.orig),
         )
-        .at(p.span(close_tok), "expected `:duration (= ?duration ...)` before this `)`")
+        .at(
+            p.span(close_tok),
+            "expected `:duration (= ?duration ...)` before this `)`",
+        )
         .also(name.span, "action declared here");
         return p.fail(d);
     };

@@ -63,7 +63,7 @@ pub(crate) fn effect(p: &mut Parser<'_>) -> PResult<Effect> {
             p.word("`not`")?;
             EffectKind::Del(atom(p)?)
         }
-        _ => match assign_op(&lower) {
+        _ => match assign_op(lower.as_str()) {
             Some(op) => {
                 p.word("assignment operator")?;
                 assignment(p, op)?
@@ -179,7 +179,11 @@ fn timed_expected<T>(p: &mut Parser<'_>, what: &str) -> PResult<T> {
         codes::EXPECTED,
         format!(
             "a durative {what} must be timed: expected `at start`, `at end`{}, found {}",
-            if what == "condition" { " or `over all`" } else { "" },
+            if what == "condition" {
+                " or `over all`"
+            } else {
+                ""
+            },
             p.describe(t)
         ),
     )
@@ -225,7 +229,7 @@ pub(crate) fn dur_effect(p: &mut Parser<'_>) -> PResult<DurEffect> {
             let cond = dur_gd(p)?;
             DurEffectKind::When(cond, Box::new(dur_effect(p)?))
         }
-        _ => match assign_op(&lower) {
+        _ => match assign_op(lower.as_str()) {
             Some(op) => {
                 p.word("assignment operator")?;
                 let target = fluent_term(p)?;
@@ -254,6 +258,7 @@ pub(crate) fn duration(p: &mut Parser<'_>) -> PResult<DurationConstraint> {
     let Some(lower) = p.head_lower() else {
         return p.expected("`(= ?duration ...)`");
     };
+    let lower = lower.as_str();
     let kind = if lower == "and" {
         p.word("`and`")?;
         let mut parts = Vec::new();
@@ -265,7 +270,7 @@ pub(crate) fn duration(p: &mut Parser<'_>) -> PResult<DurationConstraint> {
         p.word("`at`")?;
         let spec = time_spec(p)?;
         DurationKind::At(spec, Box::new(duration(p)?))
-    } else if let Some(op) = comp_op(&lower) {
+    } else if let Some(op) = comp_op(lower) {
         p.word("comparison")?;
         if !p.at_duration() {
             return p.expected("`?duration`");
@@ -345,7 +350,7 @@ pub(crate) fn con(p: &mut Parser<'_>) -> PResult<Con> {
             p.word("operator")?;
             let a = gd(p)?;
             let b = gd(p)?;
-            if lower == "sometime-after" {
+            if lower.as_str() == "sometime-after" {
                 ConKind::SometimeAfter(a, b)
             } else {
                 ConKind::SometimeBefore(a, b)

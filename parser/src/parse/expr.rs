@@ -66,15 +66,16 @@ pub(crate) fn type_ref(p: &mut Parser<'_>) -> PResult<TypeRef> {
 }
 
 /// A term: `?x`, `name`, or an object-fluent application `(f t1 ...)`.
+#[inline]
 pub(crate) fn term(p: &mut Parser<'_>) -> PResult<Term> {
     let t = p.peek();
     match t.kind {
         TokKind::Word => {
             let text = p.text_of(t);
-            if p.at_var() {
+            if is_name(text) {
+                Ok(Term::Const(p.take_name()))
+            } else if p.at_var() {
                 Ok(Term::Var(p.var("variable")?))
-            } else if is_name(text) {
-                Ok(Term::Const(p.name("name")?))
             } else if parse_number(text).is_some() {
                 let d = Diagnostic::error(
                     codes::MISPLACED,
@@ -357,7 +358,10 @@ fn side_to_num(p: &mut Parser<'_>, s: Side) -> PResult<NumExpr> {
         Side::Term(Term::Var(v)) => {
             let d = Diagnostic::error(
                 codes::MISPLACED,
-                format!("`?{}` is an object variable and cannot be compared with a number", v.orig),
+                format!(
+                    "`?{}` is an object variable and cannot be compared with a number",
+                    v.orig
+                ),
             )
             .at(v.span, "object variable in a numeric comparison");
             p.fail(d)
@@ -408,9 +412,9 @@ pub(crate) fn gd(p: &mut Parser<'_>) -> PResult<Gd> {
     if head.kind != TokKind::Word {
         return p.expected("connective or predicate name");
     }
-    let text = p.text_of(head);
-    let lower = text.to_ascii_lowercase();
-    let kind = match lower.as_str() {
+    let lower = super::cursor::Lower::new(p.text_of(head));
+    let lower = lower.as_str();
+    let kind = match lower {
         "and" | "or" => {
             p.word("connective")?;
             let mut parts = Vec::new();
@@ -461,7 +465,7 @@ pub(crate) fn gd(p: &mut Parser<'_>) -> PResult<Gd> {
         }
         "<" | "<=" | ">" | ">=" => {
             p.word("comparison")?;
-            let op = comp_op(&lower).unwrap_or(CompOp::Eq);
+            let op = comp_op(lower).unwrap_or(CompOp::Eq);
             let a = num_expr(p)?;
             let b = num_expr(p)?;
             GdKind::Compare(op, a, b)

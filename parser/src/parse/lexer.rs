@@ -272,9 +272,16 @@ mod tests {
         assert_eq!(parse_number("-3e2"), Some(-300.0));
         assert_eq!(parse_number("1.5E+3"), Some(1500.0));
         assert_eq!(parse_number("0.723"), Some(0.723));
-        for bad in ["", "-", ".", "inf", "nan", "1e", "1e+", "--1", "1.2.3", "1x", "1e999"] {
+        for bad in [
+            "", "-", ".", "inf", "nan", "1e", "1e+", "--1", "1.2.3", "1x", "1e999",
+        ] {
             assert_eq!(parse_number(bad), None, "{bad}");
         }
-        assert!(looks_numeric("1x") && looks_numeric("-.5") && !looks_numeric("-") && !looks_numeric("a1"));
+        assert!(
+            looks_numeric("1x")
+                && looks_numeric("-.5")
+                && !looks_numeric("-")
+                && !looks_numeric("a1")
+        );
     }
 }

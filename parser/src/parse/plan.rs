@@ -91,7 +91,12 @@ pub fn parse_plans(text: &str, file: FileId) -> Result<Vec<Plan>, Diagnostics> {
 }
 
 /// One line: `None` when it holds no step (blank or comment only).
-fn step(line: &str, base: usize, lineno: usize, file: FileId) -> Result<Option<PlanStep>, Diagnostic> {
+fn step(
+    line: &str,
+    base: usize,
+    lineno: usize,
+    file: FileId,
+) -> Result<Option<PlanStep>, Diagnostic> {
     let mut lex = Lexer::new(line);
     let mut toks: Vec<Token> = Vec::new();
     loop {
@@ -106,7 +111,11 @@ fn step(line: &str, base: usize, lineno: usize, file: FileId) -> Result<Option<P
     }
     let text = |t: &Token| line.get(t.start as usize..t.end as usize).unwrap_or("");
     let span = |t: &Token| Span::new(file, base + t.start as usize, base + t.end as usize);
-    let col = |t: &Token| line.get(..t.start as usize).map_or(0, |s| s.chars().count()) + 1;
+    let col = |t: &Token| {
+        line.get(..t.start as usize)
+            .map_or(0, |s| s.chars().count())
+            + 1
+    };
     let err = |t: &Token, what: &str| {
         let found = match t.kind {
             TokKind::Open => "`(`".to_string(),
@@ -119,7 +128,9 @@ fn step(line: &str, base: usize, lineno: usize, file: FileId) -> Result<Option<P
             format!("line {lineno}:{}: {what}, found {found}", col(t)),
         )
         .at(span(t), format!("expected {what}"))
-        .note("a plan step reads `time: (action arg ...) [duration]`; time and duration are optional")
+        .note(
+            "a plan step reads `time: (action arg ...) [duration]`; time and duration are optional",
+        )
     };
     let mut i = 0;
     let mut time = None;
@@ -209,7 +220,9 @@ mod tests {
 
     #[test]
     fn temporal_and_sequential_steps() {
-        let ps = plans("; c\n0.000: (fly origin s1s)  [12.000]\n\n1.5 : (Op A)\n(move a b) ; x\n2:(x)[ 3 ]\n");
+        let ps = plans(
+            "; c\n0.000: (fly origin s1s)  [12.000]\n\n1.5 : (Op A)\n(move a b) ; x\n2:(x)[ 3 ]\n",
+        );
         assert_eq!(ps.len(), 1);
         let s = &ps[0].steps;
         assert_eq!(s.len(), 4);
@@ -243,8 +256,20 @@ mod tests {
         let e = parse_plans("0.0: (a) [1]\n  hello world\n", FileId(0)).unwrap_err();
         assert_eq!(e.0.len(), 1);
         assert_eq!(e.0[0].code, codes::PLAN_LINE);
-        assert!(e.0[0].message.starts_with("line 2:3:"), "{}", e.0[0].message);
-        for bad in ["0.0 (a)", "(a", "(a) [x]", "(a) 3", "(? b)", "0.0: (a b) [1] junk", "(a \"b\")"] {
+        assert!(
+            e.0[0].message.starts_with("line 2:3:"),
+            "{}",
+            e.0[0].message
+        );
+        for bad in [
+            "0.0 (a)",
+            "(a",
+            "(a) [x]",
+            "(a) 3",
+            "(? b)",
+            "0.0: (a b) [1] junk",
+            "(a \"b\")",
+        ] {
             assert!(parse_plans(bad, FileId(0)).is_err(), "{bad}");
         }
     }

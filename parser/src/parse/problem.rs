@@ -139,7 +139,10 @@ pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
             k if DOMAIN_ONLY.contains(&k) => {
                 let e = Diagnostic::error(
                     codes::WRONG_KIND,
-                    format!("`{}` belongs in a domain file, not in a problem", p.text_of(kw)),
+                    format!(
+                        "`{}` belongs in a domain file, not in a problem",
+                        p.text_of(kw)
+                    ),
                 )
                 .at(p.span(kw), "domain section in a problem");
                 return p.fail(e);
@@ -172,10 +175,7 @@ pub(crate) fn init_elem(p: &mut Parser<'_>) -> PResult<InitElem> {
         return p.expected("predicate name, `not`, `=` or `at`");
     }
     let text = p.text_of(head);
-    let kind = if text.eq_ignore_ascii_case("not") {
-        p.word("`not`")?;
-        InitKind::NotAtom(atom(p)?)
-    } else if text == "=" {
+    let kind = if text == "=" {
         p.word("`=`")?;
         let target = fluent_term(p)?;
         let v = p.peek();
@@ -190,6 +190,9 @@ pub(crate) fn init_elem(p: &mut Parser<'_>) -> PResult<InitElem> {
         } else {
             return p.expected("number or object name");
         }
+    } else if text.eq_ignore_ascii_case("not") {
+        p.word("`not`")?;
+        InitKind::NotAtom(atom(p)?)
     } else if text.eq_ignore_ascii_case("at")
         && parse_number(p.text_of(p.peek_nth(1))).is_some()
         && p.peek_nth(1).kind == TokKind::Word

@@ -128,7 +128,14 @@ impl Display for NumExpr {
 }
 
 fn quantified(f: &mut Formatter<'_>, q: &str, vars: &[Typed], body: &dyn Display) -> fmt::Result {
-    write!(f, "({q} ({}) {body})", TypedList { items: vars, vars: true })
+    write!(
+        f,
+        "({q} ({}) {body})",
+        TypedList {
+            items: vars,
+            vars: true
+        }
+    )
 }
 
 fn preference(f: &mut Formatter<'_>, name: &Option<Name>, body: &dyn Display) -> fmt::Result {
@@ -253,7 +260,10 @@ impl Display for Metric {
 /// usual `0.000` look), otherwise the shortest exact form.
 pub(crate) fn plan_num(v: f64) -> String {
     let three = format!("{v:.3}");
-    if three.parse::<f64>().is_ok_and(|x| x.to_bits() == v.to_bits()) {
+    if three
+        .parse::<f64>()
+        .is_ok_and(|x| x.to_bits() == v.to_bits())
+    {
         three
     } else {
         let mut s = String::new();

@@ -51,17 +51,38 @@ fn write_domain(s: &mut String, d: &Domain) -> std::fmt::Result {
     writeln!(s, "(define (domain {})", d.name)?;
     requirements(s, &d.requirements)?;
     if !d.types.is_empty() {
-        writeln!(s, "  (:types {})", TypedList { items: &d.types, vars: false })?;
+        writeln!(
+            s,
+            "  (:types {})",
+            TypedList {
+                items: &d.types,
+                vars: false
+            }
+        )?;
     }
     if !d.constants.is_empty() {
-        writeln!(s, "  (:constants {})", TypedList { items: &d.constants, vars: false })?;
+        writeln!(
+            s,
+            "  (:constants {})",
+            TypedList {
+                items: &d.constants,
+                vars: false
+            }
+        )?;
     }
     if !d.predicates.is_empty() {
         s.push_str("  (:predicates");
         for p in &d.predicates {
             write!(s, "\n    ({}", p.name)?;
             if !p.params.is_empty() {
-                write!(s, " {}", TypedList { items: &p.params, vars: true })?;
+                write!(
+                    s,
+                    " {}",
+                    TypedList {
+                        items: &p.params,
+                        vars: true
+                    }
+                )?;
             }
             s.push(')');
         }
@@ -76,7 +97,14 @@ fn write_domain(s: &mut String, d: &Domain) -> std::fmt::Result {
         for (i, f) in d.functions.iter().enumerate() {
             write!(s, "\n    ({}", f.name)?;
             if !f.params.is_empty() {
-                write!(s, " {}", TypedList { items: &f.params, vars: true })?;
+                write!(
+                    s,
+                    " {}",
+                    TypedList {
+                        items: &f.params,
+                        vars: true
+                    }
+                )?;
             }
             s.push(')');
             match &f.ty {
@@ -98,13 +126,27 @@ fn write_domain(s: &mut String, d: &Domain) -> std::fmt::Result {
     for dp in &d.derived {
         write!(s, "  (:derived ({}", dp.pred)?;
         if !dp.params.is_empty() {
-            write!(s, " {}", TypedList { items: &dp.params, vars: true })?;
+            write!(
+                s,
+                " {}",
+                TypedList {
+                    items: &dp.params,
+                    vars: true
+                }
+            )?;
         }
         writeln!(s, ")\n    {})", dp.body)?;
     }
     for a in &d.actions {
         writeln!(s, "  (:action {}", a.name)?;
-        writeln!(s, "    :parameters ({})", TypedList { items: &a.params, vars: true })?;
+        writeln!(
+            s,
+            "    :parameters ({})",
+            TypedList {
+                items: &a.params,
+                vars: true
+            }
+        )?;
         if let Some(pre) = &a.precondition {
             writeln!(s, "    :precondition {pre}")?;
         }
@@ -115,7 +157,14 @@ fn write_domain(s: &mut String, d: &Domain) -> std::fmt::Result {
     }
     for a in &d.durative_actions {
         writeln!(s, "  (:durative-action {}", a.name)?;
-        writeln!(s, "    :parameters ({})", TypedList { items: &a.params, vars: true })?;
+        writeln!(
+            s,
+            "    :parameters ({})",
+            TypedList {
+                items: &a.params,
+                vars: true
+            }
+        )?;
         writeln!(s, "    :duration {}", a.duration)?;
         if let Some(c) = &a.condition {
             writeln!(s, "    :condition {c}")?;
@@ -134,7 +183,14 @@ fn write_problem(s: &mut String, p: &Problem) -> std::fmt::Result {
     writeln!(s, "  (:domain {})", p.domain)?;
     requirements(s, &p.requirements)?;
     if !p.objects.is_empty() {
-        writeln!(s, "  (:objects {})", TypedList { items: &p.objects, vars: false })?;
+        writeln!(
+            s,
+            "  (:objects {})",
+            TypedList {
+                items: &p.objects,
+                vars: false
+            }
+        )?;
     }
     s.push_str("  (:init");
     for e in &p.init {
