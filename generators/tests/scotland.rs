@@ -1,19 +1,33 @@
-//! The built-in Scotland map and a whole mission on it.
+//! The built-in Scotland map and whole missions on it: problems parse and
+//! check, windows bracket the particles' arrival times, generation is
+//! deterministic.
 
-use generators::map::{scotland, Terrain};
-use generators::sat::emit::problem_text;
-use generators::sat::mission::{generate, MissionConfig, Vehicle};
+use generators::map::{scotland, Map, Terrain};
+use generators::sat::emit::{domain_text, problem_text};
+use generators::sat::mission::{generate, Mission, MissionConfig, PdSource, Vehicle};
+use generators::sat::picture::render_svg;
+use pddl::FileId;
+
+fn map() -> Map {
+    scotland().expect("built-in map parses")
+}
+
+fn mission(v: Vehicle, pd: PdSource, particles: usize) -> Mission {
+    let mut cfg = MissionConfig::new(v);
+    cfg.particles = particles;
+    cfg.pd = pd;
+    generate(&map(), &cfg).expect("mission")
+}
 
 #[test]
 fn builtin_map_loads_with_sensible_terrain() {
-    let map = scotland().expect("built-in map parses");
-    assert_eq!(
-        map.most_populous(3)
-            .iter()
-            .map(|p| p.name.as_str())
-            .collect::<Vec<_>>(),
-        ["Glasgow", "Edinburgh", "Aberdeen"]
-    );
+    let map = map();
+    let top: Vec<&str> = map
+        .most_populous(3)
+        .iter()
+        .map(|p| p.name.as_str())
+        .collect();
+    assert_eq!(top, ["Glasgow", "Edinburgh", "Aberdeen"]);
     assert!(map.place("Meikle Earnock").is_none());
     let pm = generators::map::PlaneMap::new(&map, generators::geom::Projection::new(56.0, -4.0));
     let at = |lat: f64, lon: f64| pm.terrain_at(pm.projection.forward(lat, lon));
@@ -30,13 +44,112 @@ fn builtin_map_loads_with_sensible_terrain() {
     assert!(map.attribution.iter().any(|a| a.contains("GeoNames")));
 }
 
+fn assert_parses_and_checks(v: Vehicle, problem: &str) {
+    let dom = pddl::parse::parse_domain(domain_text(v), FileId(0))
+        .unwrap_or_else(|d| panic!("{v:?} domain: {d:?}"));
+    let prob = pddl::parse::parse_problem(problem, FileId(1))
+        .unwrap_or_else(|d| panic!("{v:?} problem: {d:?}"));
+    let dd = pddl::check::check_domain(&dom);
+    assert!(!dd.has_errors(), "{v:?} domain: {dd:?}");
+    let pd = pddl::check::check_problem(&dom, &prob);
+    assert!(!pd.has_errors(), "{v:?} problem: {pd:?}");
+}
+
 #[test]
-fn uav_mission_on_scotland() {
-    let map = scotland().unwrap();
-    let mut cfg = MissionConfig::new(Vehicle::Uav);
-    cfg.particles = 2000;
-    let m = generate(&map, &cfg).expect("mission");
-    let text = problem_text(&m, "test");
-    println!("{text}");
-    assert!(m.candidates.len() >= 3, "{}", m.candidates.len());
+fn every_vehicle_and_pd_emits_a_problem_that_parses_and_checks() {
+    for v in [Vehicle::Uav, Vehicle::QuadOperate, Vehicle::QuadRecharge] {
+        for pd in [PdSource::Mcs, PdSource::Heuristic] {
+            let m = mission(v, pd, 2000);
+            assert!(
+                m.candidates.len() >= 2,
+                "{v:?} {pd:?}: {} candidates",
+                m.candidates.len()
+            );
+            assert!(m.candidates.len() <= m.config.max_patterns);
+            // The pattern at the LKP is always there and open from the start.
+            assert!(m
+                .candidates
+                .iter()
+                .any(|c| c.checkpoint == Some(0) && c.active.0 <= 0.0));
+            for c in &m.candidates {
+                assert!(
+                    c.reward > 0.0 && c.reward <= 1.0,
+                    "{}: {}",
+                    c.name,
+                    c.reward
+                );
+                assert!(c.active.0 < c.active.1);
+                assert!(c.duration >= 1.0);
+                assert_eq!(c.steps.len(), 4);
+                assert!(c.steps.iter().all(|s| s.1 > 0.0 && s.1 <= c.reward + 1e-9));
+                if v.is_quadcopter() {
+                    assert!(c.battery > 0.0 && c.confusion >= 0.0);
+                }
+            }
+            assert_parses_and_checks(v, &problem_text(&m, "test"));
+        }
+    }
+}
+
+#[test]
+fn windows_bracket_the_particles_arrival_times() {
+    let m = mission(Vehicle::Uav, PdSource::Mcs, 500);
+    let sim = &m.simulation;
+    let mut seen = 0;
+    for j in 0..500 {
+        let tr = sim.particle(m.config.seed, j);
+        let path = &sim.destinations[tr.destination].path;
+        for c in &m.candidates {
+            for (k, n) in path.iter().enumerate() {
+                let cell = m.graph.node_cell[*n as usize] as usize;
+                if c.covered.contains(&cell) {
+                    let t = tr.enter[k];
+                    assert!(
+                        t >= c.presence.0 - 1e-6 && t <= c.presence.1 + 1e-6,
+                        "{}: particle {j} at {t}, window {:?}",
+                        c.name,
+                        c.presence
+                    );
+                    // A search ending in the active window can overlap the passage.
+                    assert!(t >= c.active.0 - 1.0 && t <= c.active.1 - c.duration + 1.0);
+                    seen += 1;
+                }
+            }
+        }
+    }
+    assert!(seen > 1000, "only {seen} particle passages");
+}
+
+#[test]
+fn same_seed_gives_identical_files() {
+    let a = mission(Vehicle::QuadRecharge, PdSource::Mcs, 3000);
+    let b = mission(Vehicle::QuadRecharge, PdSource::Mcs, 3000);
+    assert_eq!(problem_text(&a, "x"), problem_text(&b, "x"));
+    assert_eq!(render_svg(&a, None).unwrap(), render_svg(&b, None).unwrap());
+    let mut cfg = MissionConfig::new(Vehicle::QuadRecharge);
+    cfg.particles = 3000;
+    cfg.seed = 2;
+    let c = generate(&map(), &cfg).unwrap();
+    assert_ne!(a.marginals, c.marginals);
+}
+
+#[test]
+fn candidate_summary_snapshot() {
+    let m = mission(Vehicle::Uav, PdSource::Mcs, 10_000);
+    let mut s = String::new();
+    for c in &m.candidates {
+        s.push_str(&format!(
+            "{:<9} {:<15} {:?} k={:<4} dur={:<5} active=[{}, {}] reward={:.4} steps={:?}\n",
+            c.name,
+            m.pddl_type(c),
+            c.size,
+            c.checkpoint.map_or("-".to_string(), |k| k.to_string()),
+            c.duration,
+            c.active.0,
+            c.active.1,
+            c.reward,
+            c.steps.iter().map(|x| x.1).collect::<Vec<_>>()
+        ));
+    }
+    insta::assert_snapshot!(s);
 }

@@ -396,15 +396,26 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
         }
         let shape = patterns::contour(&ob.polygon, p.contour_margin, lkp);
         let cov = reward::covered_cells(&graph.grid, &shape);
-        let mass: f64 = match (&marginals, &heur) {
-            (Some(m), _) => cov
-                .iter()
-                .map(|&c| graph.cell_node[c])
-                .filter(|&n| n != u32::MAX)
-                .map(|n| (0..times.len()).map(|k| m.probability(k, n)).sum::<f64>())
-                .sum(),
-            (None, Some(w)) => cov.iter().map(|&c| w[c]).sum(),
-            _ => 0.0,
+        if shape.length() > 4.0 * p.large_side {
+            continue;
+        }
+        // The share of targets whose route passes the obstacle (MCS), or
+        // the heuristic weight round it.
+        let mass: f64 = match &heur {
+            None => {
+                let nodes: std::collections::HashSet<u32> = cov
+                    .iter()
+                    .map(|&c| graph.cell_node[c])
+                    .filter(|&n| n != u32::MAX)
+                    .collect();
+                simulation
+                    .destinations
+                    .iter()
+                    .filter(|d| d.path.iter().any(|n| nodes.contains(n)))
+                    .map(|d| d.prior)
+                    .sum()
+            }
+            Some(w) => cov.iter().map(|&c| w[c]).sum(),
         };
         if mass > 0.0 {
             contours.push((mass, shape));
@@ -479,13 +490,14 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
         return Err(MissionError::NoCandidate);
     }
     let f = raws.iter().map(|r| r.sum_rw).fold(0.0, f64::max).max(1e-12);
-    // Keep the most rewarding, always keeping the pattern at the LKP.
+    // Keep the pattern at the LKP, then the contours, then the most rewarding.
     let score = |r: &Raw| r.p_d * r.sum_rw / f;
     let mut order: Vec<usize> = (0..raws.len()).collect();
     order.sort_by(|&a, &b| {
         let (ra, rb) = (&raws[a], &raws[b]);
-        (rb.k == Some(0))
-            .cmp(&(ra.k == Some(0)))
+        let rank = |r: &Raw| (r.k == Some(0), r.shape.kind == PatternKind::Contour);
+        rank(rb)
+            .cmp(&rank(ra))
             .then(score(rb).total_cmp(&score(ra)))
             .then(a.cmp(&b))
     });

@@ -52,6 +52,9 @@ fn size(m: &Mission) -> (u32, u32) {
     )
 }
 
+const OBSTACLE: RGBColor = RGBColor(110, 70, 160);
+const PATTERN_AREA: RGBColor = RGBColor(235, 190, 0);
+
 fn terrain_colour(t: Terrain) -> RGBColor {
     match t {
         Terrain::Rough => RGBColor(236, 240, 220),
@@ -148,19 +151,13 @@ fn draw<DB: DrawingBackend>(
     }
     for o in &m.map.obstacles {
         let mut pts: Vec<(f64, f64)> = o.polygon.iter().map(|p| (p.x, p.y)).collect();
-        area.draw(&Polygon::new(
-            pts.clone(),
-            RGBColor(120, 160, 210).mix(0.6).filled(),
-        ))
-        .map_err(draw_err)?;
+        area.draw(&Polygon::new(pts.clone(), OBSTACLE.mix(0.35).filled()))
+            .map_err(draw_err)?;
         if let Some(&f) = pts.first() {
             pts.push(f);
         }
-        area.draw(&PathElement::new(
-            pts,
-            RGBColor(40, 70, 140).stroke_width(1),
-        ))
-        .map_err(draw_err)?;
+        area.draw(&PathElement::new(pts, OBSTACLE.stroke_width(1)))
+            .map_err(draw_err)?;
     }
     for class in [RoadClass::BRoad, RoadClass::ARoad, RoadClass::Motorway] {
         for r in m.map.roads.iter().filter(|r| r.class == class) {
@@ -230,6 +227,12 @@ fn draw<DB: DrawingBackend>(
         } else {
             RGBColor(40, 40, 40).mix(0.85).stroke_width(1)
         };
+        let mut outline: Vec<(f64, f64)> = c.shape.area.iter().map(|p| (p.x, p.y)).collect();
+        if let Some(&f) = outline.first() {
+            outline.push(f);
+        }
+        area.draw(&PathElement::new(outline, PATTERN_AREA.stroke_width(2)))
+            .map_err(draw_err)?;
         area.draw(&PathElement::new(pts, style)).map_err(draw_err)?;
         let label = if flown > 0 {
             format!("{} x{}", c.name, flown)
@@ -335,12 +338,28 @@ fn draw<DB: DrawingBackend>(
     }
     y += 30;
     legend
+        .draw(&Rectangle::new(
+            [(10, y), (34, y + 14)],
+            OBSTACLE.mix(0.35).filled(),
+        ))
+        .map_err(draw_err)?;
+    line("obstacle (loch, hills)", y)?;
+    y += 20;
+    legend
+        .draw(&PathElement::new(
+            vec![(10, y + 7), (34, y + 7)],
+            PATTERN_AREA.stroke_width(2),
+        ))
+        .map_err(draw_err)?;
+    line("candidate pattern area", y)?;
+    y += 20;
+    legend
         .draw(&PathElement::new(
             vec![(10, y + 7), (34, y + 7)],
             RGBColor(40, 40, 40).stroke_width(1),
         ))
         .map_err(draw_err)?;
-    line("candidate pattern", y)?;
+    line("its flight path", y)?;
     if plan.is_some() {
         y += 20;
         legend
