@@ -44,6 +44,8 @@ mod lexer;
 pub mod plan;
 mod problem;
 pub mod strip;
+#[cfg(test)]
+mod tests;
 
 use crate::ast::{Domain, Plan, Problem};
 use crate::diagnostic::Diagnostics;
