@@ -232,7 +232,7 @@ proptest! {
     #![proptest_config(Config {
         cases: 256,
         failure_persistence: None,
-        rng_seed: RngSeed::Fixed(0x7_1a_2026),
+        rng_seed: RngSeed::Fixed(0x071a_2026),
         ..Config::default()
     })]
 
