@@ -300,6 +300,13 @@ fn side(p: &mut Parser<'_>) -> PResult<Side> {
                 let n = p.make_name(t);
                 if p.numeric_functions.contains(&n.sym) {
                     Ok(Side::Num(num_expr(p)?))
+                } else if p.object_functions.contains(&n.sym) {
+                    p.name("name")?;
+                    Ok(Side::Term(Term::Function(FluentTerm {
+                        func: n,
+                        args: Vec::new(),
+                        span: n.span,
+                    })))
                 } else {
                     p.name("name")?;
                     Ok(Side::Term(Term::Const(n)))

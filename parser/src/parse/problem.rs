@@ -68,8 +68,27 @@ pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
             }
             ":init" => {
                 p.word("keyword")?;
+                // An error in one element is reported and the element skipped,
+                // so independent mistakes in a long `:init` all show at once.
+                let depth = p.depth();
+                let mut failed = false;
                 while !p.at_close() {
-                    pr.init.push(init_elem(p)?);
+                    let before = p.peek();
+                    match init_elem(p) {
+                        Ok(e) => pr.init.push(e),
+                        Err(f) if p.fatal => return Err(f),
+                        Err(_) => {
+                            failed = true;
+                            p.recover_to(depth);
+                            if p.peek() == before {
+                                p.skip_element();
+                            }
+                        }
+                    }
+                }
+                if failed {
+                    p.close(sopen)?;
+                    return Err(super::cursor::Fail);
                 }
             }
             ":goal" => {
@@ -101,14 +120,9 @@ pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
             }
             ":length" => {
                 p.word("keyword")?;
-                let end_tok;
                 let mut serial = None;
                 let mut parallel = None;
-                loop {
-                    if p.at_close() {
-                        end_tok = p.peek();
-                        break;
-                    }
+                while !p.at_close() {
                     let lopen = p.open("`(:serial n)` or `(:parallel n)`")?;
                     let which = if p.at_word(":serial") {
                         &mut serial
@@ -131,7 +145,6 @@ pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
                     p.close(lopen)?;
                 }
                 let end = p.close(sopen)?;
-                let _ = end_tok;
                 pr.length = Some((serial, parallel, p.span_from(sopen, end)));
                 seen.push(key);
                 return Ok(());

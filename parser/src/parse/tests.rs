@@ -548,6 +548,17 @@ fn variables_written_with_a_space_and_attached_dash_types() {
 }
 
 #[test]
+fn errors_in_init_elements_are_reported_one_by_one() {
+    let e = parse_problem(
+        "(define (problem p) (:domain d) (:init (p a) (= (f) abc def) (q 5) (r b)) (:goal (p a)))",
+        F,
+    )
+    .unwrap_err();
+    assert_eq!(e.0.len(), 2, "{e}");
+    assert_eq!(e.0[1].code, codes::MISPLACED);
+}
+
+#[test]
 fn problem_without_domain_is_an_error() {
     let e = parse_problem("(define (problem p) (:init))", F).unwrap_err();
     assert!(e.0[0].message.contains("does not name its domain"));
