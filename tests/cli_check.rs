@@ -5,7 +5,11 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn fixture(rel: &str) -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/parser/tests/fixtures")).join(rel)
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/parser/tests/fixtures"
+    ))
+    .join(rel)
 }
 
 fn tplan(args: &[&str]) -> Output {
@@ -35,13 +39,23 @@ fn valid_domain_problem_and_plan_exit_0_with_summary() {
     let stdout = text(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "stderr: {}", text(&out.stderr));
     assert!(stdout.contains("domain: uav-mini"), "{stdout}");
-    assert!(stdout.contains("actions: 3 (1 instantaneous, 2 durative)"), "{stdout}");
+    assert!(
+        stdout.contains("actions: 3 (1 instantaneous, 2 durative)"),
+        "{stdout}"
+    );
     assert!(stdout.contains("timed initial literals: 2"), "{stdout}");
     assert!(stdout.contains("timed initial fluents: 1"), "{stdout}");
-    assert!(stdout.contains("metric: maximize (total-reward)"), "{stdout}");
+    assert!(
+        stdout.contains("metric: maximize (total-reward)"),
+        "{stdout}"
+    );
     assert!(stdout.contains("#1: 4 steps"), "{stdout}");
     assert!(stdout.trim_end().ends_with("ok"), "{stdout}");
-    assert!(out.stderr.is_empty(), "no diagnostics expected: {}", text(&out.stderr));
+    assert!(
+        out.stderr.is_empty(),
+        "no diagnostics expected: {}",
+        text(&out.stderr)
+    );
 }
 
 #[test]
@@ -63,7 +77,10 @@ fn errors_exit_3_with_file_line_col() {
     let out = tplan(&["check", &case]);
     assert_eq!(out.status.code(), Some(3));
     let stderr = text(&out.stderr);
-    assert!(stderr.contains("error[E0202]: undeclared predicate `vistied`"), "{stderr}");
+    assert!(
+        stderr.contains("error[E0202]: undeclared predicate `vistied`"),
+        "{stderr}"
+    );
     assert!(stderr.contains(&format!("{case}:27:27")), "{stderr}");
     assert!(stderr.contains("did you mean `visited`?"), "{stderr}");
     assert!(stderr.contains("failed: 1 error, 0 warnings"), "{stderr}");
@@ -80,7 +97,10 @@ fn syntax_error_and_missing_file_exit_3() {
     let out = tplan(&["check", &missing]);
     assert_eq!(out.status.code(), Some(3));
     let stderr = text(&out.stderr);
-    assert!(stderr.contains("error[E0001]") && stderr.contains("does-not-exist.pddl"), "{stderr}");
+    assert!(
+        stderr.contains("error[E0001]") && stderr.contains("does-not-exist.pddl"),
+        "{stderr}"
+    );
 }
 
 #[test]
@@ -124,7 +144,12 @@ fn json_summary_is_structured() {
 
 #[test]
 fn color_only_when_asked() {
-    let out = tplan(&["check", "--color", "always", &path("domain/undeclared_type.pddl")]);
+    let out = tplan(&[
+        "check",
+        "--color",
+        "always",
+        &path("domain/undeclared_type.pddl"),
+    ]);
     assert_eq!(out.status.code(), Some(3));
     assert!(text(&out.stderr).contains('\u{1b}'));
 }

@@ -135,3 +135,97 @@ fn corpus_checks_without_errors() {
     );
     assert!(checked > 0, "the corpus at {} has no pairs", root.display());
 }
+
+fn oracle() -> PathBuf {
+    match std::env::var("TPLAN_ORACLE") {
+        Ok(p) => PathBuf::from(p),
+        Err(_) => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/oracle")),
+    }
+}
+
+/// Every plan of the oracle (OPTIC's plans and their single-edit mutants)
+/// parses and passes `check_plan` without errors: the mutants change
+/// times, durations, order and same-typed arguments, all of which are the
+/// validator's business, not the checker's.
+#[test]
+fn oracle_plans_check_without_errors() {
+    let (root, plans_root) = (corpus(), oracle().join("plans"));
+    if !root.is_dir() || !plans_root.is_dir() {
+        eprintln!("corpus or oracle absent: skipping the oracle plan check test");
+        return;
+    }
+    let mut failures = Vec::new();
+    let mut checked = 0usize;
+    for (folder, rows) in pairs(&root) {
+        let (Some(group), Some(name)) = (
+            folder.parent().and_then(|g| g.file_name()),
+            folder.file_name(),
+        ) else {
+            continue;
+        };
+        let plan_dir = plans_root.join(group).join(name);
+        if !plan_dir.is_dir() {
+            continue;
+        }
+        for (prob, dom) in rows {
+            let stem = Path::new(&prob)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let dir = plan_dir.join(&stem);
+            let Ok(entries) = std::fs::read_dir(&dir) else {
+                continue;
+            };
+            let mut files: Vec<PathBuf> =
+                entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+            files.sort();
+            let mut sources = SourceMap::new();
+            let dpath = folder.join(&dom);
+            let ppath = folder.join(&prob);
+            let dtext = std::fs::read_to_string(&dpath).unwrap_or_default();
+            let ptext = std::fs::read_to_string(&ppath).unwrap_or_default();
+            let did = sources.add(dpath.display().to_string(), dtext.clone());
+            let pid = sources.add(ppath.display().to_string(), ptext.clone());
+            let (Ok(domain), Ok(problem)) = (parse_domain(&dtext, did), parse_problem(&ptext, pid))
+            else {
+                failures.push(format!(
+                    "{}: domain or problem does not parse",
+                    ppath.display()
+                ));
+                continue;
+            };
+            for f in files
+                .iter()
+                .filter(|f| f.extension().is_some_and(|x| x == "plan"))
+            {
+                let text = std::fs::read_to_string(f).unwrap_or_default();
+                let fid = sources.add(f.display().to_string(), text.clone());
+                let mut diags = Diagnostics::default();
+                match pddl::parse::parse_plans(&text, fid) {
+                    Ok(plans) => {
+                        for plan in &plans {
+                            diags.extend(pddl::check::check_plan(&domain, &problem, plan));
+                        }
+                    }
+                    Err(e) => diags.extend(e),
+                }
+                checked += 1;
+                if diags.has_errors() {
+                    failures.push(render(&diags, &sources));
+                }
+            }
+        }
+    }
+    eprintln!("checked {checked} oracle plan files");
+    assert!(
+        failures.is_empty(),
+        "{} oracle plans have errors:\n{}",
+        failures.len(),
+        failures
+            .iter()
+            .take(5)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}

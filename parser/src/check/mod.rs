@@ -73,3 +73,6 @@ pub fn analyze_domain(d: &Domain) -> Analysis {
 pub fn analyze_problem(d: &Domain, p: &Problem) -> Analysis {
     problem::analyze(d, p)
 }
+
+#[cfg(test)]
+mod tests;
