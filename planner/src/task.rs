@@ -7,7 +7,9 @@
 //! numeric functions are folded away by the grounder, so every number that
 //! does not change over the plan is a constant in a [`LinExpr`].
 
+use indexmap::IndexMap;
 pub use pddl::ast::{AssignOp, CompOp, Optimization};
+pub use pddl::Symbol;
 
 /// A ground atom (propositional fact).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -147,7 +149,10 @@ pub struct Effects {
 
 impl Effects {
     pub fn is_empty(&self) -> bool {
-        self.add.is_empty() && self.del.is_empty() && self.num.is_empty() && self.conditional.is_empty()
+        self.add.is_empty()
+            && self.del.is_empty()
+            && self.num.is_empty()
+            && self.conditional.is_empty()
     }
 }
 
@@ -241,6 +246,25 @@ pub struct Metric {
     pub expr: LinExpr,
 }
 
+/// A ground atom or ground numeric fluent as a structured key: the predicate
+/// (or function) and its argument objects, canonical (lowercase) symbols.
+/// Never a concatenated string, so `(p o aob)` and `(p oa ob)` stay apart.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GroundKey {
+    pub head: Symbol,
+    pub args: Vec<Symbol>,
+}
+
+impl GroundKey {
+    /// Builds a key from names (lowercased, as PDDL names are case-insensitive).
+    pub fn new(head: &str, args: &[&str]) -> GroundKey {
+        GroundKey {
+            head: Symbol::intern_lower(head),
+            args: args.iter().map(|a| Symbol::intern_lower(a)).collect(),
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Task {
     pub domain_name: String,
@@ -255,9 +279,28 @@ pub struct Task {
     pub axiom_strata: Vec<Vec<Axiom>>,
     pub goal: Condition,
     pub metric: Option<Metric>,
+    /// The ground atom of every fact (`fact_index[k]` is the fact with id `k`).
+    pub fact_index: IndexMap<GroundKey, FactId>,
+    /// The ground fluent of every numeric variable, in id order.
+    pub var_index: IndexMap<GroundKey, VarId>,
 }
 
 impl Task {
+    /// The fact of a ground atom, if the task has it (`task.fact_id("at", &["uav", "s1"])`).
+    pub fn fact_id(&self, pred: &str, args: &[&str]) -> Option<FactId> {
+        self.fact_index.get(&GroundKey::new(pred, args)).copied()
+    }
+
+    /// The action with this display name (`(fly origin s1s)`), if any.
+    pub fn action_named(&self, name: &str) -> Option<&GroundAction> {
+        self.actions.iter().find(|a| a.display_name() == name)
+    }
+
+    /// The numeric variable of a ground fluent, if it is one (static functions are folded).
+    pub fn var_id(&self, func: &str, args: &[&str]) -> Option<VarId> {
+        self.var_index.get(&GroundKey::new(func, args)).copied()
+    }
+
     pub fn init_values(&self) -> Vec<Option<f64>> {
         self.vars.iter().map(|v| v.init).collect()
     }

@@ -1,1 +1,258 @@
-//! Normalisation and reachability grounding of PDDL into a ground `Task` (being written).
+//! The grounder: PDDL domain and problem to a ground temporal [`Task`].
+//!
+//! Phases, each timed in [`GroundStats`]:
+//! 1. `normalise`: objects and types to domains; conditions to negation
+//!    normal form with variables as slots; effects flattened into
+//!    (forall variables, condition, literals) groups; unsupported features
+//!    refused by name; predicates and functions no effect and no timed
+//!    literal/fluent touches marked static.
+//! 2. `reach`: relaxed reachability over lifted rules by a semi-naive
+//!    join-based fixpoint (Fast Downward's translator is the model); yields
+//!    the candidate actions and derived-clause instances.
+//! 3. `instantiate`: candidates to ground actions with static predicates,
+//!    equality and static functions folded (durations become numbers);
+//!    statically false ones are dropped. Quantifiers are expanded over typed
+//!    objects; disjunctions that remain are kept as `Condition::complex`
+//!    formulas (not split into several actions: a split would duplicate the
+//!    action under one name in the plan). Conditional effects stay with their
+//!    snap part.
+//! 4. `refine`: exact delete-relaxed reachability over the ground actions,
+//!    axioms and timed literals; goals unreachable here make the task
+//!    [`GroundError::Unsolvable`].
+//! 5. `finish`: dead actions and effects dropped, conditions simplified,
+//!    facts and variables renumbered in sorted order.
+
+mod axioms;
+mod cond;
+pub mod dump;
+mod error;
+mod finish;
+mod instantiate;
+mod lifted;
+mod linear;
+mod normalise;
+mod reach;
+mod refine;
+mod types;
+
+pub use error::GroundError;
+pub use linear::{holds, EPS};
+
+use crate::task::Task;
+use serde::Serialize;
+use std::time::{Duration, Instant};
+
+/// Limits of one grounding run.
+#[derive(Clone, Debug, Default)]
+pub struct GroundOptions {
+    /// Stop with [`GroundError::TimeLimit`] once this instant has passed.
+    pub deadline: Option<Instant>,
+    /// Stop with [`GroundError::TooLarge`] when the reachability fixpoint
+    /// finds more than this many atoms and actions, or instantiation more than
+    /// this many ground actions.
+    pub max_ground_actions: Option<usize>,
+}
+
+/// A deadline checked in the loops of every phase.
+#[derive(Clone, Copy, Debug)]
+pub struct Deadline(Option<Instant>);
+
+impl Deadline {
+    /// `Err(TimeLimit)` when the deadline has passed.
+    pub fn check(&self, phase: &'static str) -> Result<(), GroundError> {
+        match self.0 {
+            Some(d) if Instant::now() >= d => Err(GroundError::TimeLimit { phase }),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Per-phase durations (seconds) and counts of one grounding run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct GroundStats {
+    pub normalise_s: f64,
+    pub reach_s: f64,
+    pub instantiate_s: f64,
+    pub refine_s: f64,
+    pub finish_s: f64,
+    pub total_s: f64,
+    pub objects: usize,
+    pub schemas: usize,
+    pub static_predicates: usize,
+    pub fluent_predicates: usize,
+    pub derived_predicates: usize,
+    pub static_functions: usize,
+    pub fluent_functions: usize,
+    /// Atoms of real predicates (static ones included) the lifted fixpoint reached.
+    pub lifted_atoms: usize,
+    /// Action instantiations the lifted fixpoint reached: "before pruning".
+    pub candidate_actions: usize,
+    /// Candidates dropped before instantiation because an atom of their
+    /// conditions (invariant and end included) was not lifted-reachable.
+    pub dead_end_candidates: usize,
+    /// Candidates left after folding statics (statically false conditions,
+    /// impossible durations, undefined static values removed).
+    pub actions_after_statics: usize,
+    /// Actions in the task: those the ground relaxed reachability keeps.
+    pub actions: usize,
+    pub durative_actions: usize,
+    pub conditional_effects: usize,
+    pub facts: usize,
+    pub numeric_vars: usize,
+    pub timed_literals: usize,
+    pub timed_fluents: usize,
+    pub timeline_events: usize,
+    pub axioms: usize,
+    pub axiom_strata: usize,
+}
+
+/// The ground task and how it was obtained.
+#[derive(Clone, Debug)]
+pub struct Grounded {
+    pub task: Task,
+    pub stats: GroundStats,
+}
+
+fn secs(d: Duration) -> f64 {
+    d.as_secs_f64()
+}
+
+/// Grounds `problem` over `domain`.
+pub fn ground(
+    domain: &pddl::ast::Domain,
+    problem: &pddl::ast::Problem,
+    opts: &GroundOptions,
+) -> Result<Grounded, GroundError> {
+    let t0 = Instant::now();
+    let deadline = Deadline(opts.deadline);
+    let mut stats = GroundStats::default();
+    let mut u = types::Universe::new(domain, problem)?;
+    let l = normalise::normalise(domain, problem, &mut u)?;
+    let strata = axioms::strata(&l)?;
+    stats.objects = u.count();
+    stats.schemas = l.schemas.len();
+    for p in &l.preds {
+        match p.kind {
+            lifted::PredKind::Static => stats.static_predicates += 1,
+            lifted::PredKind::Fluent => stats.fluent_predicates += 1,
+            lifted::PredKind::Derived => stats.derived_predicates += 1,
+        }
+    }
+    stats.static_functions = l.funcs.iter().filter(|f| f.is_static).count();
+    stats.fluent_functions = l.funcs.len() - stats.static_functions;
+    for t in &l.timed {
+        match t {
+            lifted::LTimed::Assign(..) => stats.timed_fluents += 1,
+            _ => stats.timed_literals += 1,
+        }
+    }
+    let t1 = Instant::now();
+    stats.normalise_s = secs(t1 - t0);
+    deadline.check("normalisation")?;
+
+    let reached = reach::reach(&l, &u, &deadline, opts.max_ground_actions)?;
+    stats.lifted_atoms = reached.atoms;
+    stats.candidate_actions = reached.actions.len();
+    let t2 = Instant::now();
+    stats.reach_s = secs(t2 - t1);
+
+    let mut inst = instantiate::Inst::new(&l, &u, &reached.seen);
+    let mut actions = Vec::new();
+    for (i, (si, args)) in reached.actions.iter().enumerate() {
+        inst.tick(i, &deadline)?;
+        if let Some(a) = inst.action(*si, args)? {
+            actions.push(a);
+            if let Some(cap) = opts.max_ground_actions {
+                if actions.len() > cap {
+                    return Err(GroundError::TooLarge {
+                        what: "actions",
+                        limit: cap,
+                    });
+                }
+            }
+        }
+    }
+    stats.actions_after_statics = actions.len();
+    stats.dead_end_candidates = inst.dead_ends;
+    let mut axioms = Vec::new();
+    for (i, (ci, vals)) in reached.clauses.iter().enumerate() {
+        inst.tick(i, &deadline)?;
+        if let Some(ax) = inst.axiom(*ci, vals)? {
+            let pred = l.derived.get(*ci).map_or(0, |c| c.pred as usize);
+            axioms.push((pred, ax));
+        }
+    }
+    let goal = match inst.goal()? {
+        Some(g) => g,
+        None => {
+            return Err(GroundError::Unsolvable {
+                goal: "the goal (statically false)".into(),
+            })
+        }
+    };
+    let init = inst.init_facts();
+    let timeline = inst.timeline();
+    let metric = inst.metric()?;
+    let t3 = Instant::now();
+    stats.instantiate_s = secs(t3 - t2);
+
+    let ax_only: Vec<crate::task::Axiom> = axioms.iter().map(|(_, a)| a.clone()).collect();
+    let name = |f: crate::task::FactId| {
+        inst.facts
+            .keys
+            .get(f.index())
+            .map(|k| {
+                let head = l
+                    .preds
+                    .get(k[0] as usize)
+                    .map_or("?", |p| p.name.orig.as_str());
+                finish::render(head, &k[1..], &u)
+            })
+            .unwrap_or_else(|| "?".into())
+    };
+    let refined = refine::refine(
+        inst.facts.len(),
+        &init,
+        &timeline,
+        &actions,
+        &ax_only,
+        &goal,
+        &deadline,
+        &name,
+    )?;
+    let t4 = Instant::now();
+    stats.refine_s = secs(t4 - t3);
+
+    let prov = finish::Provisional {
+        actions,
+        axioms,
+        init,
+        timeline,
+        goal,
+        metric,
+    };
+    let task = finish::finish(
+        prov,
+        &refined,
+        &inst,
+        &strata,
+        domain.name.orig.as_str().to_string(),
+        problem.name.orig.as_str().to_string(),
+    );
+    let t5 = Instant::now();
+    stats.finish_s = secs(t5 - t4);
+    stats.total_s = secs(t5 - t0);
+    stats.actions = task.actions.len();
+    stats.durative_actions = task.actions.iter().filter(|a| a.durative).count();
+    stats.conditional_effects = task
+        .actions
+        .iter()
+        .map(|a| a.start_eff.conditional.len() + a.end_eff.conditional.len())
+        .sum();
+    stats.facts = task.facts.len();
+    stats.numeric_vars = task.vars.len();
+    stats.timeline_events = task.timeline.len();
+    stats.axioms = task.axiom_strata.iter().map(Vec::len).sum();
+    stats.axiom_strata = task.axiom_strata.len();
+    Ok(Grounded { task, stats })
+}

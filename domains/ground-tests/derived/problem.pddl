@@ -1,0 +1,5 @@
+(define (problem derived-lite-1)
+  (:domain derived-lite)
+  (:objects n1 n2 n3 - node)
+  (:init (at n1) (edge n1 n2) (edge n2 n3))
+  (:goal (visited n3)))

@@ -1,0 +1,5 @@
+(define (problem unstratifiable-1)
+  (:domain unstratifiable)
+  (:objects a)
+  (:init (r a))
+  (:goal (r a)))

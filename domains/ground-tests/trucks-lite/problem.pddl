@@ -1,0 +1,11 @@
+;; l4 and l5 are connected to each other but unreachable; t2 is nowhere.
+(define (problem trucks-lite-1)
+  (:domain trucks-lite)
+  (:objects l1 l2 l3 l4 l5 - location p1 - package t1 t2 - truck)
+  (:init (at t1 l1) (pat p1 l1)
+         (road l1 l2) (road l2 l1) (road l2 l3) (road l3 l2) (road l4 l5)
+         (= (distance l1 l2) 10) (= (distance l2 l1) 10)
+         (= (distance l2 l3) 7) (= (distance l3 l2) 7) (= (distance l4 l5) 3)
+         (= (fuel t1) 100) (= (fuel t2) 100) (= (fuel-used) 0))
+  (:goal (pat p1 l3))
+  (:metric minimize (+ (* 2 (total-time)) (fuel-used))))

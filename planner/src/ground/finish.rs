@@ -1,0 +1,379 @@
+//! The last phase: drop what the ground reachability pass found dead,
+//! simplify conditions with it, and renumber facts and variables densely in
+//! sorted order (predicate or function declaration order, then argument
+//! objects in declaration order), so ids never depend on hashing or on the
+//! order of instantiation.
+
+use super::instantiate::{fand, for_, to_condition, Inst};
+use super::lifted::PredKind;
+use super::refine::Refined;
+use crate::task::*;
+
+/// Everything instantiated, with provisional ids.
+pub struct Provisional {
+    pub actions: Vec<GroundAction>,
+    pub axioms: Vec<(usize, Axiom)>,
+    pub init: Vec<FactId>,
+    pub timeline: Timeline,
+    pub goal: Condition,
+    pub metric: Option<Metric>,
+}
+
+fn simplify_formula(f: Formula, r: &[bool]) -> Formula {
+    let live = |x: FactId| r.get(x.index()).copied().unwrap_or(false);
+    match f {
+        Formula::Fact(x) if !live(x) => Formula::False,
+        Formula::NotFact(x) if !live(x) => Formula::True,
+        Formula::And(v) => fand(v.into_iter().map(|g| simplify_formula(g, r)).collect()),
+        Formula::Or(v) => for_(v.into_iter().map(|g| simplify_formula(g, r)).collect()),
+        f => f,
+    }
+}
+
+/// `c` with literals on unreachable facts decided; `None` when it became false.
+fn simplify(c: Condition, r: &[bool]) -> Option<Condition> {
+    let mut parts: Vec<Formula> = Vec::new();
+    parts.extend(c.pos.into_iter().map(Formula::Fact));
+    parts.extend(c.neg.into_iter().map(Formula::NotFact));
+    parts.extend(c.num.into_iter().map(Formula::Num));
+    parts.extend(c.complex);
+    to_condition(simplify_formula(fand(parts), r))
+}
+
+fn prune_effects(e: &mut Effects, fired: &[bool], r: &[bool]) {
+    let live = |x: &FactId| r.get(x.index()).copied().unwrap_or(false);
+    e.del.retain(live);
+    let ces = std::mem::take(&mut e.conditional);
+    for (i, mut ce) in ces.into_iter().enumerate() {
+        if !fired.get(i).copied().unwrap_or(false) {
+            continue;
+        }
+        ce.del.retain(live);
+        let Some(cond) = simplify(ce.cond, r) else {
+            continue;
+        };
+        ce.cond = cond;
+        if ce.cond.is_empty() {
+            e.add.extend(ce.add);
+            e.del.extend(ce.del);
+            e.num.extend(ce.num);
+        } else if !(ce.add.is_empty() && ce.del.is_empty() && ce.num.is_empty()) {
+            e.conditional.push(ce);
+        }
+    }
+    e.add.sort_unstable();
+    e.add.dedup();
+    e.del.sort_unstable();
+    e.del.dedup();
+}
+
+struct Map {
+    facts: Vec<u32>,
+    vars: Vec<u32>,
+}
+
+const NONE: u32 = u32::MAX;
+
+impl Map {
+    fn fact(&self, f: FactId) -> Option<FactId> {
+        self.facts
+            .get(f.index())
+            .copied()
+            .filter(|&x| x != NONE)
+            .map(FactId)
+    }
+    fn facts(&self, v: &mut Vec<FactId>) {
+        *v = v.iter().filter_map(|&f| self.fact(f)).collect();
+        v.sort_unstable();
+        v.dedup();
+    }
+    fn var(&self, v: VarId) -> VarId {
+        VarId(self.vars.get(v.index()).copied().unwrap_or(NONE))
+    }
+    fn lin(&self, e: &mut LinExpr) {
+        for t in &mut e.terms {
+            t.0 = self.var(t.0);
+        }
+        e.terms.sort_by_key(|t| t.0);
+    }
+    fn formula(&self, f: &mut Formula) {
+        match f {
+            Formula::Fact(x) => *f = self.fact(*x).map_or(Formula::False, Formula::Fact),
+            Formula::NotFact(x) => *f = self.fact(*x).map_or(Formula::True, Formula::NotFact),
+            Formula::Num(n) => self.lin(&mut n.expr),
+            Formula::And(v) | Formula::Or(v) => v.iter_mut().for_each(|g| self.formula(g)),
+            Formula::True | Formula::False => {}
+        }
+    }
+    fn cond(&self, c: &mut Condition) {
+        self.facts(&mut c.pos);
+        self.facts(&mut c.neg);
+        c.num.iter_mut().for_each(|n| self.lin(&mut n.expr));
+        c.complex.iter_mut().for_each(|f| self.formula(f));
+    }
+    fn effects(&self, e: &mut Effects) {
+        self.facts(&mut e.add);
+        self.facts(&mut e.del);
+        for n in &mut e.num {
+            n.var = self.var(n.var);
+            self.lin(&mut n.expr);
+        }
+        for ce in &mut e.conditional {
+            self.cond(&mut ce.cond);
+            self.facts(&mut ce.add);
+            self.facts(&mut ce.del);
+            for n in &mut ce.num {
+                n.var = self.var(n.var);
+                self.lin(&mut n.expr);
+            }
+        }
+    }
+}
+
+fn mark_lin(e: &LinExpr, used: &mut [bool]) {
+    for t in &e.terms {
+        if let Some(u) = used.get_mut(t.0.index()) {
+            *u = true;
+        }
+    }
+}
+
+fn mark_formula(f: &Formula, used: &mut [bool]) {
+    match f {
+        Formula::Num(n) => mark_lin(&n.expr, used),
+        Formula::And(v) | Formula::Or(v) => v.iter().for_each(|g| mark_formula(g, used)),
+        _ => {}
+    }
+}
+
+fn mark_cond(c: &Condition, used: &mut [bool]) {
+    c.num.iter().for_each(|n| mark_lin(&n.expr, used));
+    c.complex.iter().for_each(|f| mark_formula(f, used));
+}
+
+fn mark_effects(e: &Effects, used: &mut [bool]) {
+    let num = |n: &NumEffect, used: &mut [bool]| {
+        if let Some(u) = used.get_mut(n.var.index()) {
+            *u = true;
+        }
+        mark_lin(&n.expr, used);
+    };
+    e.num.iter().for_each(|n| num(n, used));
+    for ce in &e.conditional {
+        mark_cond(&ce.cond, used);
+        ce.num.iter().for_each(|n| num(n, used));
+    }
+}
+
+/// Builds the final task; returns it with the number of provisional actions dropped.
+pub fn finish(
+    mut p: Provisional,
+    refined: &Refined,
+    inst: &Inst<'_>,
+    strata: &[usize],
+    domain_name: String,
+    problem_name: String,
+) -> Task {
+    let r = &refined.reached;
+    let mut actions = Vec::new();
+    for (i, mut a) in std::mem::take(&mut p.actions).into_iter().enumerate() {
+        if !refined.alive.get(i).copied().unwrap_or(false) {
+            continue;
+        }
+        let (Some(s), Some(v), Some(e)) = (
+            simplify(std::mem::take(&mut a.start_cond), r),
+            simplify(std::mem::take(&mut a.inv), r),
+            simplify(std::mem::take(&mut a.end_cond), r),
+        ) else {
+            continue;
+        };
+        a.start_cond = s;
+        a.inv = v;
+        a.end_cond = e;
+        prune_effects(
+            &mut a.start_eff,
+            refined.start_ce.get(i).map_or(&[], |v| v.as_slice()),
+            r,
+        );
+        prune_effects(
+            &mut a.end_eff,
+            refined.end_ce.get(i).map_or(&[], |v| v.as_slice()),
+            r,
+        );
+        actions.push(a);
+    }
+    let mut axioms: Vec<(usize, Axiom)> = Vec::new();
+    for (i, (pred, mut ax)) in std::mem::take(&mut p.axioms).into_iter().enumerate() {
+        if !refined.axioms.get(i).copied().unwrap_or(false) {
+            continue;
+        }
+        let Some(body) = simplify(ax.body, r) else {
+            continue;
+        };
+        ax.body = body;
+        axioms.push((pred, ax));
+    }
+    for ev in &mut p.timeline {
+        ev.effects
+            .del
+            .retain(|f| r.get(f.index()).copied().unwrap_or(false));
+    }
+    let goal = simplify(std::mem::take(&mut p.goal), r).unwrap_or_default();
+
+    // Renumber facts: reached ones, sorted by key.
+    let mut fact_ids: Vec<u32> = (0..inst.facts.len() as u32)
+        .filter(|&f| r.get(f as usize).copied().unwrap_or(false))
+        .collect();
+    fact_ids.sort_by(|&a, &b| inst.facts.keys[a as usize].cmp(&inst.facts.keys[b as usize]));
+    let mut map = Map {
+        facts: vec![NONE; inst.facts.len()],
+        vars: vec![NONE; inst.vars.len()],
+    };
+    for (new, &old) in fact_ids.iter().enumerate() {
+        map.facts[old as usize] = new as u32;
+    }
+    // Variables: those the final task reads or writes.
+    let mut used = vec![false; inst.vars.len()];
+    for a in &actions {
+        for c in [&a.start_cond, &a.inv, &a.end_cond] {
+            mark_cond(c, &mut used);
+        }
+        mark_effects(&a.start_eff, &mut used);
+        mark_effects(&a.end_eff, &mut used);
+        a.duration
+            .min
+            .iter()
+            .chain(&a.duration.max)
+            .for_each(|e| mark_lin(e, &mut used));
+        for c in &a.continuous {
+            if let Some(u) = used.get_mut(c.var.index()) {
+                *u = true;
+            }
+            mark_lin(&c.rate, &mut used);
+        }
+    }
+    p.timeline
+        .iter()
+        .for_each(|ev| mark_effects(&ev.effects, &mut used));
+    axioms
+        .iter()
+        .for_each(|(_, ax)| mark_cond(&ax.body, &mut used));
+    mark_cond(&goal, &mut used);
+    if let Some(m) = &p.metric {
+        mark_lin(&m.expr, &mut used);
+    }
+    let mut var_ids: Vec<u32> = (0..inst.vars.len() as u32)
+        .filter(|&v| used[v as usize])
+        .collect();
+    var_ids.sort_by(|&a, &b| inst.vars.keys[a as usize].cmp(&inst.vars.keys[b as usize]));
+    for (new, &old) in var_ids.iter().enumerate() {
+        map.vars[old as usize] = new as u32;
+    }
+
+    let mut task = Task {
+        domain_name,
+        problem_name,
+        ..Task::default()
+    };
+    for a in &mut actions {
+        map.cond(&mut a.start_cond);
+        map.cond(&mut a.inv);
+        map.cond(&mut a.end_cond);
+        map.effects(&mut a.start_eff);
+        map.effects(&mut a.end_eff);
+        a.duration
+            .min
+            .iter_mut()
+            .chain(a.duration.max.iter_mut())
+            .for_each(|e| map.lin(e));
+        for c in &mut a.continuous {
+            c.var = map.var(c.var);
+            map.lin(&mut c.rate);
+        }
+    }
+    task.actions = actions;
+    for ev in &mut p.timeline {
+        map.effects(&mut ev.effects);
+    }
+    task.timeline = p.timeline;
+    let n_strata = axioms
+        .iter()
+        .map(|(pred, _)| strata.get(*pred).copied().unwrap_or(0) + 1)
+        .max()
+        .unwrap_or(0);
+    task.axiom_strata = vec![Vec::new(); n_strata];
+    for (pred, mut ax) in axioms {
+        map.cond(&mut ax.body);
+        let Some(head) = map.fact(ax.head) else {
+            continue;
+        };
+        ax.head = head;
+        let s = strata.get(pred).copied().unwrap_or(0);
+        if let Some(st) = task.axiom_strata.get_mut(s) {
+            st.push(ax);
+        }
+    }
+    task.axiom_strata.retain(|s| !s.is_empty());
+    let mut goal = goal;
+    map.cond(&mut goal);
+    task.goal = goal;
+    let mut init = p.init;
+    map.facts(&mut init);
+    task.init = init;
+    if let Some(mut m) = p.metric {
+        map.lin(&mut m.expr);
+        task.metric = Some(m);
+    }
+    let l = inst.l;
+    let u = inst.u;
+    for (new, &old) in fact_ids.iter().enumerate() {
+        let key = &inst.facts.keys[old as usize];
+        let pred = key.first().copied().unwrap_or(0) as usize;
+        let info = l.preds.get(pred);
+        let head = info.map_or("?", |i| i.name.orig.as_str());
+        let args = key.get(1..).unwrap_or(&[]);
+        task.facts.push(Fact {
+            name: render(head, args, u),
+            derived: info.is_some_and(|i| i.kind == PredKind::Derived),
+        });
+        task.fact_index.insert(
+            GroundKey {
+                head: info.map_or_else(|| Symbol::intern("?"), |i| i.name.sym),
+                args: args.iter().map(|&o| u.sym(o)).collect(),
+            },
+            FactId(new as u32),
+        );
+    }
+    for (new, &old) in var_ids.iter().enumerate() {
+        let key = &inst.vars.keys[old as usize];
+        let func = key.first().copied().unwrap_or(0) as usize;
+        let info = l.funcs.get(func);
+        let head = info.map_or("?", |i| i.name.orig.as_str());
+        let args = key.get(1..).unwrap_or(&[]);
+        task.vars.push(NumVar {
+            name: render(head, args, u),
+            init: inst.var_init.get(key).copied(),
+        });
+        task.var_index.insert(
+            GroundKey {
+                head: info.map_or_else(|| Symbol::intern("?"), |i| i.name.sym),
+                args: args.iter().map(|&o| u.sym(o)).collect(),
+            },
+            VarId(new as u32),
+        );
+    }
+    task
+}
+
+/// `(head a b)`.
+pub fn render(head: &str, args: &[u32], u: &super::types::Universe) -> String {
+    let mut s = String::with_capacity(2 + head.len() + args.len() * 8);
+    s.push('(');
+    s.push_str(head);
+    for &a in args {
+        s.push(' ');
+        s.push_str(u.name(a));
+    }
+    s.push(')');
+    s
+}

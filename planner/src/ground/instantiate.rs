@@ -1,0 +1,693 @@
+//! Instantiation: reachable schema bindings to ground actions, axioms, goal,
+//! timeline and metric, with static predicates and functions folded.
+//! Fact and variable ids here are provisional (interning order); `finish`
+//! renumbers them in a sorted, deterministic order.
+
+use super::lifted::{LAtom, LCond, LEffect, LFluent, LTerm, LTimed, Lifted, PredKind, Schema};
+use super::linear::{holds, linearise, Lin, Value, EPS};
+use super::types::{ObjId, Universe};
+use super::{Deadline, GroundError};
+use crate::task::*;
+use pddl::ast::CompOp;
+use pddl::Span;
+use rustc_hash::{FxHashMap, FxHashSet};
+
+/// Interns ground keys `[head, args...]` to dense provisional ids.
+#[derive(Default, Debug)]
+pub struct Interner {
+    map: FxHashMap<Box<[u32]>, u32>,
+    pub keys: Vec<Box<[u32]>>,
+}
+
+impl Interner {
+    pub fn intern(&mut self, key: &[u32]) -> u32 {
+        if let Some(&id) = self.map.get(key) {
+            return id;
+        }
+        let id = self.keys.len() as u32;
+        self.map.insert(key.into(), id);
+        self.keys.push(key.into());
+        id
+    }
+
+    pub fn len(&self) -> usize {
+        self.keys.len()
+    }
+}
+
+/// Largest quantifier expansion (objects ^ variables) accepted in one formula.
+const MAX_EXPANSION: usize = 10_000_000;
+
+/// A callback over quantifier assignments: returns false to stop.
+pub type Visit<'f, 'a> = dyn FnMut(&mut Inst<'a>, &mut Vec<ObjId>) -> Result<bool, GroundError> + 'f;
+
+/// Grounding state shared by all instantiations.
+pub struct Inst<'a> {
+    pub l: &'a Lifted,
+    pub u: &'a Universe,
+    statics: FxHashSet<Box<[u32]>>,
+    static_values: FxHashMap<Box<[u32]>, f64>,
+    pub facts: Interner,
+    pub vars: Interner,
+    pub var_init: FxHashMap<Box<[u32]>, f64>,
+    key: Vec<u32>,
+    /// Atoms the lifted fixpoint reached.
+    reached: &'a FxHashMap<Box<[u32]>, u32>,
+    /// Per schema: the top-level positive atoms of all its conditions.
+    schema_atoms: Vec<Vec<LAtom>>,
+    /// Candidates dropped because an atom of their invariant or end
+    /// condition is not even lifted-reachable.
+    pub dead_ends: usize,
+}
+
+pub(crate) fn fand(parts: Vec<Formula>) -> Formula {
+    let mut out = Vec::with_capacity(parts.len());
+    for p in parts {
+        match p {
+            Formula::True => {}
+            Formula::False => return Formula::False,
+            Formula::And(v) => out.extend(v),
+            p => out.push(p),
+        }
+    }
+    match out.len() {
+        0 => Formula::True,
+        1 => out.pop().unwrap_or(Formula::True),
+        _ => Formula::And(out),
+    }
+}
+
+pub(crate) fn for_(parts: Vec<Formula>) -> Formula {
+    let mut out = Vec::with_capacity(parts.len());
+    for p in parts {
+        match p {
+            Formula::False => {}
+            Formula::True => return Formula::True,
+            Formula::Or(v) => out.extend(v),
+            p => out.push(p),
+        }
+    }
+    match out.len() {
+        0 => Formula::False,
+        1 => out.pop().unwrap_or(Formula::False),
+        _ => Formula::Or(out),
+    }
+}
+
+/// Splits a formula's top-level conjunction into a [`Condition`]; `None` when false.
+pub fn to_condition(f: Formula) -> Option<Condition> {
+    let mut c = Condition::default();
+    let parts = match f {
+        Formula::True => Vec::new(),
+        Formula::False => return None,
+        Formula::And(v) => v,
+        f => vec![f],
+    };
+    for p in parts {
+        match p {
+            Formula::Fact(x) => c.pos.push(x),
+            Formula::NotFact(x) => c.neg.push(x),
+            Formula::Num(n) => c.num.push(n),
+            Formula::True => {}
+            Formula::False => return None,
+            other => c.complex.push(other),
+        }
+    }
+    c.pos.sort_unstable();
+    c.pos.dedup();
+    c.neg.sort_unstable();
+    c.neg.dedup();
+    if c.pos.iter().any(|p| c.neg.binary_search(p).is_ok()) {
+        return None;
+    }
+    Some(c)
+}
+
+impl<'a> Inst<'a> {
+    pub fn new(
+        l: &'a Lifted,
+        u: &'a Universe,
+        reached: &'a FxHashMap<Box<[u32]>, u32>,
+    ) -> Inst<'a> {
+        let mut statics = FxHashSet::default();
+        for (p, args) in &l.init_atoms {
+            if l.preds
+                .get(*p as usize)
+                .is_some_and(|i| i.kind == PredKind::Static)
+            {
+                let mut k = vec![*p];
+                k.extend_from_slice(args);
+                statics.insert(k.into_boxed_slice());
+            }
+        }
+        let mut static_values = FxHashMap::default();
+        let mut var_init = FxHashMap::default();
+        for (f, args, v) in &l.init_values {
+            let mut k = vec![*f];
+            k.extend_from_slice(args);
+            if l.funcs.get(*f as usize).is_some_and(|i| i.is_static) {
+                static_values.insert(k.into_boxed_slice(), *v);
+            } else {
+                var_init.insert(k.into_boxed_slice(), *v);
+            }
+        }
+        Inst {
+            l,
+            u,
+            statics,
+            static_values,
+            facts: Interner::default(),
+            vars: Interner::default(),
+            var_init,
+            key: Vec::new(),
+            reached,
+            schema_atoms: l
+                .schemas
+                .iter()
+                .map(|s| {
+                    [&s.start, &s.inv, &s.end]
+                        .iter()
+                        .flat_map(|c| c.top_atoms())
+                        .cloned()
+                        .collect()
+                })
+                .collect(),
+            dead_ends: 0,
+        }
+    }
+
+    fn atom_key(&mut self, a: &LAtom, b: &[ObjId]) {
+        self.key.clear();
+        self.key.push(a.pred);
+        for t in &a.args {
+            self.key.push(match *t {
+                LTerm::Obj(o) => o,
+                LTerm::Var(v) => b.get(v as usize).copied().unwrap_or(0),
+            });
+        }
+    }
+
+    /// The provisional fact of a ground atom of a fluent or derived predicate.
+    fn fact(&mut self, a: &LAtom, b: &[ObjId]) -> FactId {
+        self.atom_key(a, b);
+        let key = std::mem::take(&mut self.key);
+        let id = self.facts.intern(&key);
+        self.key = key;
+        FactId(id)
+    }
+
+    fn fluent(&mut self, f: &LFluent, b: &[ObjId]) -> Value {
+        self.key.clear();
+        self.key.push(f.func);
+        for t in &f.args {
+            self.key.push(match *t {
+                LTerm::Obj(o) => o,
+                LTerm::Var(v) => b.get(v as usize).copied().unwrap_or(0),
+            });
+        }
+        let is_static = self
+            .l
+            .funcs
+            .get(f.func as usize)
+            .is_some_and(|i| i.is_static);
+        if is_static {
+            match self.static_values.get(self.key.as_slice()) {
+                Some(&v) => Value::Lin(Lin {
+                    expr: LinExpr::constant(v),
+                    total_time: 0.0,
+                }),
+                None => Value::Undefined,
+            }
+        } else {
+            let key = std::mem::take(&mut self.key);
+            let id = self.vars.intern(&key);
+            self.key = key;
+            Value::Lin(Lin {
+                expr: LinExpr::var(VarId(id)),
+                total_time: 0.0,
+            })
+        }
+    }
+
+    /// A variable to assign; `None` when the function is static (never for a
+    /// well-classified input).
+    fn target(&mut self, f: &LFluent, b: &[ObjId]) -> Option<VarId> {
+        match self.fluent(f, b) {
+            Value::Lin(l) => l.expr.terms.first().map(|t| t.0),
+            Value::Undefined => None,
+        }
+    }
+
+    pub fn num(
+        &mut self,
+        e: &super::lifted::LNum,
+        b: &[ObjId],
+        span: Span,
+    ) -> Result<Value, GroundError> {
+        let mut f = |fl: &LFluent| self.fluent(fl, b);
+        linearise(e, &mut f, span, 0)
+    }
+
+    /// Grounds a condition under binding `b` (quantified slots are written into `b`).
+    pub fn cond(&mut self, c: &LCond, b: &mut Vec<ObjId>) -> Result<Formula, GroundError> {
+        Ok(match c {
+            LCond::True => Formula::True,
+            LCond::False => Formula::False,
+            LCond::Lit { atom, pos } => {
+                let kind = self.l.preds.get(atom.pred as usize).map(|p| p.kind);
+                if kind == Some(PredKind::Static) {
+                    self.atom_key(atom, b);
+                    if self.statics.contains(self.key.as_slice()) == *pos {
+                        Formula::True
+                    } else {
+                        Formula::False
+                    }
+                } else {
+                    let f = self.fact(atom, b);
+                    if *pos {
+                        Formula::Fact(f)
+                    } else {
+                        Formula::NotFact(f)
+                    }
+                }
+            }
+            LCond::Eq { a, b: y, pos } => {
+                let get = |t: &LTerm| match *t {
+                    LTerm::Obj(o) => o,
+                    LTerm::Var(v) => b.get(v as usize).copied().unwrap_or(u32::MAX),
+                };
+                if (get(a) == get(y)) == *pos {
+                    Formula::True
+                } else {
+                    Formula::False
+                }
+            }
+            LCond::Cmp { op, lhs, rhs, span } => {
+                let l = self.num(lhs, b, *span)?;
+                let r = self.num(rhs, b, *span)?;
+                match (l, r) {
+                    (Value::Lin(l), Value::Lin(r)) => {
+                        let d = l.add(r.scale(-1.0));
+                        if d.is_constant() {
+                            if holds(*op, d.expr.constant) {
+                                Formula::True
+                            } else {
+                                Formula::False
+                            }
+                        } else {
+                            Formula::Num(NumCond {
+                                expr: d.expr,
+                                op: *op,
+                            })
+                        }
+                    }
+                    _ => Formula::False,
+                }
+            }
+            LCond::And(parts) => {
+                let mut out = Vec::with_capacity(parts.len());
+                for p in parts {
+                    let f = self.cond(p, b)?;
+                    if f == Formula::False {
+                        return Ok(Formula::False);
+                    }
+                    out.push(f);
+                }
+                fand(out)
+            }
+            LCond::Or(parts) => {
+                let mut out = Vec::with_capacity(parts.len());
+                for p in parts {
+                    let f = self.cond(p, b)?;
+                    if f == Formula::True {
+                        return Ok(Formula::True);
+                    }
+                    out.push(f);
+                }
+                for_(out)
+            }
+            LCond::Forall(vars, body) | LCond::Exists(vars, body) => {
+                let forall = matches!(c, LCond::Forall(..));
+                let mut out = Vec::new();
+                let mut budget = MAX_EXPANSION;
+                self.expand(vars, 0, b, &mut budget, &mut |me, b| {
+                    let f = me.cond(body, b)?;
+                    let stop = if forall {
+                        f == Formula::False
+                    } else {
+                        f == Formula::True
+                    };
+                    out.push(f);
+                    Ok(!stop)
+                })?;
+                if forall {
+                    fand(out)
+                } else {
+                    for_(out)
+                }
+            }
+        })
+    }
+
+    /// Calls `f` for every assignment of `vars` (in `b`); `f` returns false to stop.
+    pub fn expand(
+        &mut self,
+        vars: &[(u16, u32)],
+        k: usize,
+        b: &mut Vec<ObjId>,
+        budget: &mut usize,
+        f: &mut Visit<'_, 'a>,
+    ) -> Result<bool, GroundError> {
+        let Some(&(slot, dom)) = vars.get(k) else {
+            if *budget == 0 {
+                return Err(GroundError::TooLarge {
+                    what: "quantifier instances in one formula",
+                    limit: MAX_EXPANSION,
+                });
+            }
+            *budget -= 1;
+            return f(self, b);
+        };
+        if b.len() <= slot as usize {
+            b.resize(slot as usize + 1, 0);
+        }
+        let u = self.u;
+        for &o in u.members(dom) {
+            b[slot as usize] = o;
+            if !self.expand(vars, k + 1, b, budget, f)? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    fn effects(
+        &mut self,
+        groups: &[LEffect],
+        b: &mut Vec<ObjId>,
+        span: Span,
+    ) -> Result<Option<Effects>, GroundError> {
+        let mut eff = Effects::default();
+        let mut ok = true;
+        for g in groups {
+            let mut budget = MAX_EXPANSION;
+            self.expand(&g.vars, 0, b, &mut budget, &mut |me, b| {
+                let cond = me.cond(&g.cond, b)?;
+                let Some(cond) = to_condition(cond) else {
+                    return Ok(true);
+                };
+                let mut ce = ConditionalEffect {
+                    cond,
+                    ..ConditionalEffect::default()
+                };
+                for a in &g.adds {
+                    ce.add.push(me.fact(a, b));
+                }
+                for a in &g.dels {
+                    ce.del.push(me.fact(a, b));
+                }
+                for n in &g.nums {
+                    let (Some(var), Value::Lin(v)) =
+                        (me.target(&n.target, b), me.num(&n.expr, b, n.target.span)?)
+                    else {
+                        ok = false;
+                        return Ok(false);
+                    };
+                    ce.num.push(NumEffect {
+                        var,
+                        op: n.op,
+                        expr: v.expr,
+                    });
+                }
+                if ce.cond.is_empty() {
+                    eff.add.extend(ce.add);
+                    eff.del.extend(ce.del);
+                    eff.num.extend(ce.num);
+                } else {
+                    ce.add.sort_unstable();
+                    ce.add.dedup();
+                    ce.del.sort_unstable();
+                    ce.del.dedup();
+                    eff.conditional.push(ce);
+                }
+                Ok(true)
+            })?;
+            if !ok {
+                return Ok(None);
+            }
+        }
+        let _ = span;
+        eff.add.sort_unstable();
+        eff.add.dedup();
+        eff.del.sort_unstable();
+        eff.del.dedup();
+        Ok(Some(eff))
+    }
+
+    /// Grounds schema `si` with parameters `args`; `None` when statically impossible.
+    pub fn action(
+        &mut self,
+        si: usize,
+        args: &[ObjId],
+    ) -> Result<Option<GroundAction>, GroundError> {
+        let Some(s) = self.l.schemas.get(si) else {
+            return Ok(None);
+        };
+        let s: &Schema = s;
+        let mut b: Vec<ObjId> = vec![0; s.n_slots.max(args.len())];
+        b[..args.len()].copy_from_slice(args);
+        let atoms = std::mem::take(&mut self.schema_atoms[si]);
+        let mut dead = false;
+        for a in &atoms {
+            self.atom_key(a, &b);
+            if !self.reached.contains_key(self.key.as_slice()) {
+                dead = true;
+                break;
+            }
+        }
+        self.schema_atoms[si] = atoms;
+        if dead {
+            self.dead_ends += 1;
+            return Ok(None);
+        }
+        let mut conds = Vec::with_capacity(3);
+        for c in [&s.start, &s.inv, &s.end] {
+            let f = self.cond(c, &mut b)?;
+            match to_condition(f) {
+                Some(c) => conds.push(c),
+                None => return Ok(None),
+            }
+        }
+        let mut duration = DurationBounds::default();
+        for d in &s.duration {
+            let Value::Lin(v) = self.num(&d.expr, &b, d.span)? else {
+                return Ok(None);
+            };
+            match d.op {
+                CompOp::Eq => {
+                    duration.min.push(v.expr.clone());
+                    duration.max.push(v.expr);
+                }
+                CompOp::Le | CompOp::Lt => duration.max.push(v.expr),
+                CompOp::Ge | CompOp::Gt => duration.min.push(v.expr),
+            }
+        }
+        let lo = duration
+            .min
+            .iter()
+            .filter(|e| e.is_constant())
+            .map(|e| e.constant)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let hi = duration
+            .max
+            .iter()
+            .filter(|e| e.is_constant())
+            .map(|e| e.constant)
+            .fold(f64::INFINITY, f64::min);
+        if lo > hi + EPS || hi < -EPS {
+            return Ok(None);
+        }
+        let Some(start_eff) = self.effects(&s.start_eff, &mut b, s.span)? else {
+            return Ok(None);
+        };
+        let Some(end_eff) = self.effects(&s.end_eff, &mut b, s.span)? else {
+            return Ok(None);
+        };
+        let mut continuous = Vec::new();
+        for c in &s.continuous {
+            let mut budget = MAX_EXPANSION;
+            let mut ok = true;
+            self.expand(&c.vars, 0, &mut b, &mut budget, &mut |me, b| {
+                match (me.target(&c.target, b), me.num(&c.rate, b, c.target.span)?) {
+                    (Some(var), Value::Lin(rate)) => continuous.push(ContinuousEffect {
+                        var,
+                        rate: rate.expr,
+                    }),
+                    _ => ok = false,
+                }
+                Ok(ok)
+            })?;
+            if !ok {
+                return Ok(None);
+            }
+        }
+        let mut it = conds.into_iter();
+        let (start_cond, inv, end_cond) = (
+            it.next().unwrap_or_default(),
+            it.next().unwrap_or_default(),
+            it.next().unwrap_or_default(),
+        );
+        Ok(Some(GroundAction {
+            schema: s.name.orig.as_str().to_string(),
+            args: args.iter().map(|&o| self.u.name(o).to_string()).collect(),
+            durative: s.durative,
+            start_cond,
+            start_eff,
+            inv,
+            end_cond,
+            end_eff,
+            duration,
+            continuous,
+        }))
+    }
+
+    /// Grounds derived clause `ci` with its variables bound to `vals`.
+    pub fn axiom(&mut self, ci: usize, vals: &[ObjId]) -> Result<Option<Axiom>, GroundError> {
+        let Some(c) = self.l.derived.get(ci) else {
+            return Ok(None);
+        };
+        let mut b: Vec<ObjId> = vec![0; c.n_slots];
+        for (&(slot, _), &v) in c.vars.iter().zip(vals) {
+            if let Some(x) = b.get_mut(slot as usize) {
+                *x = v;
+            }
+        }
+        let f = self.cond(&c.body, &mut b)?;
+        let Some(body) = to_condition(f) else {
+            return Ok(None);
+        };
+        let head = self.fact(
+            &LAtom {
+                pred: c.pred,
+                args: c.head.clone(),
+            },
+            &b,
+        );
+        Ok(Some(Axiom { head, body }))
+    }
+
+    /// The initial facts (fluent predicates only; static ones are folded).
+    pub fn init_facts(&mut self) -> Vec<FactId> {
+        let l = self.l;
+        let mut out = Vec::new();
+        for (p, args) in &l.init_atoms {
+            if l.preds
+                .get(*p as usize)
+                .is_some_and(|i| i.kind == PredKind::Fluent)
+            {
+                let atom = LAtom {
+                    pred: *p,
+                    args: args.iter().map(|&o| LTerm::Obj(o)).collect(),
+                };
+                out.push(self.fact(&atom, &[]));
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// Timed initial literals and fluents, one event per distinct time.
+    pub fn timeline(&mut self) -> Timeline {
+        let l = self.l;
+        let mut events: Vec<(f64, usize)> = l
+            .timed
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let time = match t {
+                    LTimed::Add(t, ..) | LTimed::Del(t, ..) | LTimed::Assign(t, ..) => *t,
+                };
+                (time, i)
+            })
+            .collect();
+        events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut out: Timeline = Vec::new();
+        for (time, i) in events {
+            let new = out
+                .last()
+                .is_none_or(|e: &TimedEvent| (e.time - time).abs() > EPS);
+            if new {
+                out.push(TimedEvent {
+                    time,
+                    effects: Effects::default(),
+                });
+            }
+            let Some(ev) = out.last_mut() else { continue };
+            let as_atom = |p: u32, args: &[ObjId]| LAtom {
+                pred: p,
+                args: args.iter().map(|&o| LTerm::Obj(o)).collect(),
+            };
+            match &l.timed[i] {
+                LTimed::Add(_, p, args) => ev.effects.add.push(self.fact(&as_atom(*p, args), &[])),
+                LTimed::Del(_, p, args) => ev.effects.del.push(self.fact(&as_atom(*p, args), &[])),
+                LTimed::Assign(_, f, args, v) => {
+                    let fl = LFluent {
+                        func: *f,
+                        args: args.iter().map(|&o| LTerm::Obj(o)).collect(),
+                        span: Span::DUMMY,
+                    };
+                    if let Some(var) = self.target(&fl, &[]) {
+                        ev.effects.num.push(NumEffect {
+                            var,
+                            op: pddl::ast::AssignOp::Assign,
+                            expr: LinExpr::constant(*v),
+                        });
+                    }
+                }
+            }
+        }
+        for ev in &mut out {
+            ev.effects.add.sort_unstable();
+            ev.effects.add.dedup();
+            ev.effects.del.sort_unstable();
+            ev.effects.del.dedup();
+        }
+        out
+    }
+
+    /// The goal; `None` when statically false.
+    pub fn goal(&mut self) -> Result<Option<Condition>, GroundError> {
+        let mut b = vec![0; self.l.goal_slots];
+        let l = self.l;
+        let f = self.cond(&l.goal, &mut b)?;
+        Ok(to_condition(f))
+    }
+
+    /// The metric.
+    pub fn metric(&mut self) -> Result<Option<Metric>, GroundError> {
+        let l = self.l;
+        let Some((direction, e, span)) = &l.metric else {
+            return Ok(None);
+        };
+        match self.num(e, &[], *span)? {
+            Value::Lin(v) => Ok(Some(Metric {
+                direction: *direction,
+                total_time: v.total_time,
+                expr: v.expr,
+            })),
+            Value::Undefined => Err(GroundError::Invalid {
+                what: "the metric reads a function :init leaves undefined".into(),
+                span: *span,
+            }),
+        }
+    }
+
+    /// Checks the deadline every 1024 calls.
+    pub fn tick(&self, i: usize, deadline: &Deadline) -> Result<(), GroundError> {
+        if i.is_multiple_of(1024) {
+            deadline.check("instantiation")?;
+        }
+        Ok(())
+    }
+}

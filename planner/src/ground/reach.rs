@@ -1,0 +1,597 @@
+//! Relaxed reachability over lifted schemas, as Fast Downward's translator
+//! does it: every schema becomes Datalog-like rules (action atom from its
+//! precondition atoms, effect atoms from the action atom and effect
+//! conditions, derived atoms from their bodies), and a semi-naive fixpoint
+//! joins each new atom with the atoms found before it, using indexes on bound
+//! arguments. Only variables no body atom binds are enumerated over their
+//! type. Negative and numeric conditions are relaxed away here; the ground
+//! pass (`refine`) checks what this over-approximation lets through.
+
+use super::lifted::{LAtom, LTerm, Lifted, PredKind, Slot};
+use super::types::{DomId, ObjId, Universe};
+use super::{Deadline, GroundError};
+use rustc_hash::FxHashMap;
+
+const UNBOUND: u32 = u32::MAX;
+/// Body atoms joined per rule; further atoms are left to the ground pass.
+const MAX_JOIN: usize = 24;
+
+#[derive(Debug)]
+struct Rule {
+    doms: Vec<Option<DomId>>,
+    body: Vec<LAtom>,
+    heads: Vec<LAtom>,
+    eqs: Vec<(LTerm, LTerm, bool)>,
+    /// Variables no body atom binds (enumerated over their domain).
+    free: Vec<Slot>,
+    /// For each trigger position, the order to join the other body atoms.
+    plans: Vec<Vec<usize>>,
+}
+
+/// What the fixpoint found.
+#[derive(Debug, Default)]
+pub struct Reached {
+    /// Action instantiations `(schema, args)`, sorted.
+    pub actions: Vec<(usize, Vec<ObjId>)>,
+    /// Derived-clause instantiations `(clause, values of its vars)`, sorted.
+    pub clauses: Vec<(usize, Vec<ObjId>)>,
+    /// Reached atoms of real predicates (static ones included).
+    pub atoms: usize,
+    /// Every reached key `[pred, args...]` (pseudo-predicates of actions and clauses included).
+    pub seen: FxHashMap<Box<[u32]>, u32>,
+}
+
+#[derive(Default)]
+struct Store {
+    pred: Vec<u32>,
+    start: Vec<u32>,
+    args: Vec<ObjId>,
+    seen: FxHashMap<Box<[u32]>, u32>,
+    by_pred: Vec<Vec<u32>>,
+    index: FxHashMap<(u32, u32, ObjId), Vec<u32>>,
+    /// Per predicate: the argument positions some join looks up (indexed).
+    lookup: Vec<Vec<bool>>,
+    /// Per predicate: whether some join scans all its atoms.
+    scan: Vec<bool>,
+}
+
+impl Store {
+    fn args_of(&self, a: u32) -> &[ObjId] {
+        let s = self.start[a as usize] as usize;
+        let e = self
+            .start
+            .get(a as usize + 1)
+            .map_or(self.args.len(), |&x| x as usize);
+        &self.args[s..e]
+    }
+
+    fn insert(&mut self, key: &[u32]) -> bool {
+        if self.seen.contains_key(key) {
+            return false;
+        }
+        let id = self.pred.len() as u32;
+        self.seen.insert(key.into(), id);
+        self.pred.push(key[0]);
+        self.start.push(self.args.len() as u32);
+        self.args.extend_from_slice(&key[1..]);
+        true
+    }
+
+    fn make_visible(&mut self, a: u32) {
+        let p = self.pred[a as usize];
+        if self.scan.get(p as usize).copied().unwrap_or(false) {
+            if let Some(v) = self.by_pred.get_mut(p as usize) {
+                v.push(a);
+            }
+        }
+        let n = self.args_of(a).len();
+        for pos in 0..n {
+            let wanted = self
+                .lookup
+                .get(p as usize)
+                .and_then(|m| m.get(pos))
+                .copied()
+                .unwrap_or(false);
+            if wanted {
+                let o = self.args_of(a)[pos];
+                self.index.entry((p, pos as u32, o)).or_default().push(a);
+            }
+        }
+    }
+}
+
+fn add_vars(atoms: &[LAtom], seen: &mut [bool]) {
+    for a in atoms {
+        for t in &a.args {
+            if let LTerm::Var(v) = t {
+                if let Some(s) = seen.get_mut(*v as usize) {
+                    *s = true;
+                }
+            }
+        }
+    }
+}
+
+fn make_rule(
+    n_slots: usize,
+    vars: &[(Slot, DomId)],
+    mut body: Vec<LAtom>,
+    heads: Vec<LAtom>,
+    eqs: Vec<(LTerm, LTerm, bool)>,
+) -> Rule {
+    body.truncate(MAX_JOIN);
+    let mut doms = vec![None; n_slots];
+    for &(s, d) in vars {
+        if let Some(x) = doms.get_mut(s as usize) {
+            *x = Some(d);
+        }
+    }
+    let mut in_body = vec![false; n_slots];
+    add_vars(&body, &mut in_body);
+    let mut used = vec![false; n_slots];
+    add_vars(&heads, &mut used);
+    for &(a, b, _) in &eqs {
+        for t in [a, b] {
+            if let LTerm::Var(v) = t {
+                if let Some(u) = used.get_mut(v as usize) {
+                    *u = true;
+                }
+            }
+        }
+    }
+    for &(s, _) in vars {
+        if let Some(u) = used.get_mut(s as usize) {
+            *u = true;
+        }
+    }
+    let free = (0..n_slots)
+        .filter(|&v| used[v] && !in_body[v])
+        .map(|v| v as Slot)
+        .collect();
+    let plans = (0..body.len())
+        .map(|i| join_order(&body, i, n_slots))
+        .collect();
+    Rule {
+        doms,
+        body,
+        heads,
+        eqs,
+        free,
+        plans,
+    }
+}
+
+/// Greedy join order: next the atom with the most bound variables.
+fn join_order(body: &[LAtom], first: usize, n_slots: usize) -> Vec<usize> {
+    let mut bound = vec![false; n_slots];
+    add_vars(std::slice::from_ref(&body[first]), &mut bound);
+    let mut left: Vec<usize> = (0..body.len()).filter(|&i| i != first).collect();
+    let mut order = Vec::new();
+    while !left.is_empty() {
+        let score = |i: usize| {
+            let a = &body[i];
+            let b = a
+                .args
+                .iter()
+                .filter(|t| match t {
+                    LTerm::Obj(_) => true,
+                    LTerm::Var(v) => bound.get(*v as usize).copied().unwrap_or(false),
+                })
+                .count();
+            (b, usize::MAX - a.args.len())
+        };
+        let (k, _) = left
+            .iter()
+            .enumerate()
+            .max_by_key(|&(k, &i)| (score(i), usize::MAX - k))
+            .unwrap_or((0, &0));
+        let i = left.remove(k);
+        add_vars(std::slice::from_ref(&body[i]), &mut bound);
+        order.push(i);
+    }
+    order
+}
+
+/// Builds the rules and runs the fixpoint.
+pub fn reach(
+    l: &Lifted,
+    u: &Universe,
+    deadline: &Deadline,
+    cap: Option<usize>,
+) -> Result<Reached, GroundError> {
+    let np = l.preds.len() as u32;
+    let ns = l.schemas.len() as u32;
+    let nc = l.derived.len() as u32;
+    let is_static = |a: &&LAtom| {
+        l.preds
+            .get(a.pred as usize)
+            .is_some_and(|p| p.kind == PredKind::Static)
+    };
+    let mut rules = Vec::new();
+    for (si, s) in l.schemas.iter().enumerate() {
+        let np_s = s.params.len();
+        let vars: Vec<(Slot, DomId)> = s
+            .params
+            .iter()
+            .enumerate()
+            .map(|(i, &d)| (i as Slot, d))
+            .collect();
+        let params: Vec<LTerm> = (0..np_s).map(|i| LTerm::Var(i as Slot)).collect();
+        let act = LAtom {
+            pred: np + si as u32,
+            args: params.clone(),
+        };
+        // A durative action's start (`start`) and its whole execution (`act`):
+        // the end also needs the invariant and end condition.
+        let start = if s.durative {
+            LAtom {
+                pred: np + ns + nc + si as u32,
+                args: params,
+            }
+        } else {
+            act.clone()
+        };
+        let mut body: Vec<LAtom> = s.start.top_atoms().into_iter().cloned().collect();
+        let mut eqs = s.start.top_equalities();
+        for c in [&s.inv, &s.end] {
+            body.extend(c.top_atoms().into_iter().filter(is_static).cloned());
+            eqs.extend(c.top_equalities());
+        }
+        rules.push(make_rule(np_s, &vars, body, vec![start.clone()], eqs));
+        if s.durative {
+            let mut body = vec![start.clone()];
+            for c in [&s.inv, &s.end] {
+                body.extend(c.top_atoms().into_iter().filter(|a| !is_static(a)).cloned());
+            }
+            rules.push(make_rule(np_s, &vars, body, vec![act.clone()], Vec::new()));
+        }
+        for (effs, from) in [(&s.start_eff, &start), (&s.end_eff, &act)] {
+            for e in effs.iter().filter(|e| !e.adds.is_empty()) {
+                let mut body = vec![from.clone()];
+                let mut eqs = Vec::new();
+                body.extend(e.cond.top_atoms().into_iter().cloned());
+                eqs.extend(e.cond.top_equalities());
+                let mut vs = vars.clone();
+                vs.extend(e.vars.iter().copied());
+                rules.push(make_rule(s.n_slots, &vs, body, e.adds.clone(), eqs));
+            }
+        }
+    }
+    for (ci, c) in l.derived.iter().enumerate() {
+        let head = LAtom {
+            pred: c.pred,
+            args: c.head.clone(),
+        };
+        let inst = LAtom {
+            pred: np + ns + ci as u32,
+            args: c.vars.iter().map(|&(s, _)| LTerm::Var(s)).collect(),
+        };
+        let body = c.body.top_atoms().into_iter().cloned().collect();
+        rules.push(make_rule(
+            c.n_slots,
+            &c.vars,
+            body,
+            vec![head, inst],
+            c.body.top_equalities(),
+        ));
+    }
+    let n_preds = (np + 2 * ns + nc) as usize;
+    let mut f = Fixpoint {
+        rules: &rules,
+        u,
+        store: Store {
+            by_pred: vec![Vec::new(); n_preds],
+            ..Store::default()
+        },
+        cap,
+        deadline,
+    };
+    let mut out = Out::default();
+    let mut key = Vec::new();
+    for (p, args) in &l.init_atoms {
+        key.clear();
+        key.push(*p);
+        key.extend_from_slice(args);
+        f.store.insert(&key);
+    }
+    for t in &l.timed {
+        if let super::lifted::LTimed::Add(_, p, args) = t {
+            key.clear();
+            key.push(*p);
+            key.extend_from_slice(args);
+            f.store.insert(&key);
+        }
+    }
+    f.store.scan = vec![false; n_preds];
+    f.store.lookup = vec![Vec::new(); n_preds];
+    for r in &rules {
+        let n_vars = r.doms.len();
+        for (i, plan) in r.plans.iter().enumerate() {
+            let mut bound = vec![false; n_vars];
+            add_vars(std::slice::from_ref(&r.body[i]), &mut bound);
+            for &k in plan {
+                let a = &r.body[k];
+                let mask = &mut f.store.lookup[a.pred as usize];
+                if mask.len() < a.args.len() {
+                    mask.resize(a.args.len(), false);
+                }
+                let mut any = false;
+                for (pos, t) in a.args.iter().enumerate() {
+                    let b = match t {
+                        LTerm::Obj(_) => true,
+                        LTerm::Var(v) => bound.get(*v as usize).copied().unwrap_or(false),
+                    };
+                    if b {
+                        mask[pos] = true;
+                        any = true;
+                    }
+                }
+                if !any {
+                    f.store.scan[a.pred as usize] = true;
+                }
+                add_vars(std::slice::from_ref(a), &mut bound);
+            }
+        }
+    }
+    let mut triggers: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n_preds];
+    for (ri, r) in rules.iter().enumerate() {
+        for (i, a) in r.body.iter().enumerate() {
+            if let Some(t) = triggers.get_mut(a.pred as usize) {
+                t.push((ri, i));
+            }
+        }
+        if r.body.is_empty() {
+            let mut b = vec![UNBOUND; r.doms.len()];
+            f.leaf(ri, &mut b, &mut out)?;
+        }
+    }
+    f.flush(&mut out)?;
+    let max_vars = rules.iter().map(|r| r.doms.len()).max().unwrap_or(0);
+    let mut bind = vec![UNBOUND; max_vars];
+    let mut cursor = 0u32;
+    while (cursor as usize) < f.store.pred.len() {
+        if cursor.is_multiple_of(1024) {
+            deadline.check("reachability fixpoint")?;
+        }
+        let a = cursor;
+        cursor += 1;
+        f.store.make_visible(a);
+        let p = f.store.pred[a as usize] as usize;
+        for &(ri, i) in triggers.get(p).map(|v| v.as_slice()).unwrap_or(&[]) {
+            let rule = &rules[ri];
+            let b = &mut bind[..rule.doms.len()];
+            if f.unify(ri, &rule.body[i], f.store.args_of(a), b, &mut out.trail) {
+                f.join(ri, i, 0, b, &mut out)?;
+            }
+            out.undo(0, b);
+        }
+        f.flush(&mut out)?;
+    }
+    let mut res = Reached::default();
+    for a in 0..f.store.pred.len() as u32 {
+        let p = f.store.pred[a as usize];
+        let args = f.store.args_of(a).to_vec();
+        if p < np {
+            res.atoms += 1;
+        } else if p < np + ns {
+            res.actions.push(((p - np) as usize, args));
+        } else if p < np + ns + nc {
+            res.clauses.push(((p - np - ns) as usize, args));
+        }
+    }
+    res.seen = std::mem::take(&mut f.store.seen);
+    res.actions.sort();
+    res.clauses.sort();
+    Ok(res)
+}
+
+struct Fixpoint<'a> {
+    rules: &'a [Rule],
+    u: &'a Universe,
+    store: Store,
+    cap: Option<usize>,
+    deadline: &'a Deadline,
+}
+
+/// Head atoms found while joining (length-prefixed), inserted after.
+#[derive(Default)]
+struct Out {
+    buf: Vec<u32>,
+    emitted: u64,
+    /// Variables bound since the last mark, to undo.
+    trail: Vec<Slot>,
+}
+
+impl Out {
+    fn undo(&mut self, mark: usize, b: &mut [u32]) {
+        while self.trail.len() > mark {
+            if let Some(v) = self.trail.pop() {
+                b[v as usize] = UNBOUND;
+            }
+        }
+    }
+}
+
+impl Fixpoint<'_> {
+    /// Binds the variables of `pattern` to `args`; false on a mismatch.
+    fn unify(
+        &self,
+        ri: usize,
+        pattern: &LAtom,
+        args: &[ObjId],
+        b: &mut [u32],
+        trail: &mut Vec<Slot>,
+    ) -> bool {
+        let rule = &self.rules[ri];
+        if pattern.args.len() != args.len() {
+            return false;
+        }
+        for (t, &o) in pattern.args.iter().zip(args) {
+            match *t {
+                LTerm::Obj(c) => {
+                    if c != o {
+                        return false;
+                    }
+                }
+                LTerm::Var(v) => {
+                    let Some(slot) = b.get_mut(v as usize) else {
+                        return false;
+                    };
+                    if *slot == UNBOUND {
+                        if let Some(Some(d)) = rule.doms.get(v as usize) {
+                            if !self.u.in_domain(*d, o) {
+                                return false;
+                            }
+                        }
+                        *slot = o;
+                        trail.push(v);
+                    } else if *slot != o {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    fn join(
+        &self,
+        ri: usize,
+        trigger: usize,
+        k: usize,
+        b: &mut [u32],
+        out: &mut Out,
+    ) -> Result<(), GroundError> {
+        let rule = &self.rules[ri];
+        let Some(&next) = rule.plans[trigger].get(k) else {
+            return self.leaf(ri, b, out);
+        };
+        let pat = &rule.body[next];
+        // The smallest index bucket among the bound positions.
+        let mut best: Option<&[u32]> = None;
+        for (pos, t) in pat.args.iter().enumerate() {
+            let o = match *t {
+                LTerm::Obj(c) => c,
+                LTerm::Var(v) => match b.get(v as usize) {
+                    Some(&x) if x != UNBOUND => x,
+                    _ => continue,
+                },
+            };
+            let bucket: &[u32] = self
+                .store
+                .index
+                .get(&(pat.pred, pos as u32, o))
+                .map_or(&[], |v| v.as_slice());
+            if best.is_none_or(|x| bucket.len() < x.len()) {
+                best = Some(bucket);
+            }
+        }
+        let cands: &[u32] = match best {
+            Some(v) => v,
+            None => self
+                .store
+                .by_pred
+                .get(pat.pred as usize)
+                .map_or(&[], |v| v.as_slice()),
+        };
+        for &c in cands {
+            let mark = out.trail.len();
+            if self.unify(ri, pat, self.store.args_of(c), b, &mut out.trail) {
+                self.join(ri, trigger, k + 1, b, out)?;
+            }
+            out.undo(mark, b);
+        }
+        Ok(())
+    }
+
+    fn term(b: &[u32], t: LTerm) -> u32 {
+        match t {
+            LTerm::Obj(o) => o,
+            LTerm::Var(v) => b.get(v as usize).copied().unwrap_or(UNBOUND),
+        }
+    }
+
+    /// All body atoms matched: enumerate free variables, filter, emit heads.
+    fn leaf(&self, ri: usize, b: &mut [u32], out: &mut Out) -> Result<(), GroundError> {
+        let rule = &self.rules[ri];
+        for &(x, y, pos) in &rule.eqs {
+            let (x, y) = (Self::term(b, x), Self::term(b, y));
+            if x != UNBOUND && y != UNBOUND && (x == y) != pos {
+                return Ok(());
+            }
+        }
+        self.enumerate(ri, 0, b, out)
+    }
+
+    fn enumerate(
+        &self,
+        ri: usize,
+        k: usize,
+        b: &mut [u32],
+        out: &mut Out,
+    ) -> Result<(), GroundError> {
+        let rule = &self.rules[ri];
+        if let Some(&v) = rule.free.get(k) {
+            let dom = rule.doms.get(v as usize).copied().flatten();
+            let members: &[ObjId] = match dom {
+                Some(d) => self.u.members(d),
+                None => &[],
+            };
+            for &o in members {
+                b[v as usize] = o;
+                self.enumerate(ri, k + 1, b, out)?;
+            }
+            b[v as usize] = UNBOUND;
+            return Ok(());
+        }
+        for &(x, y, pos) in &rule.eqs {
+            if (Self::term(b, x) == Self::term(b, y)) != pos {
+                return Ok(());
+            }
+        }
+        out.emitted += 1;
+        if out.emitted.is_multiple_of(65536) {
+            self.deadline.check("reachability fixpoint")?;
+            if let Some(cap) = self.cap {
+                if out.buf.len() > cap.saturating_mul(4) {
+                    return Err(GroundError::TooLarge {
+                        what: "atoms and actions",
+                        limit: cap,
+                    });
+                }
+            }
+        }
+        for h in &rule.heads {
+            out.buf.push(1 + h.args.len() as u32);
+            out.buf.push(h.pred);
+            for t in &h.args {
+                out.buf.push(Self::term(b, *t));
+            }
+        }
+        Ok(())
+    }
+
+    /// Inserts the buffered head atoms.
+    fn flush(&mut self, out: &mut Out) -> Result<(), GroundError> {
+        let mut i = 0;
+        while let Some(&len) = out.buf.get(i) {
+            let end = (i + 1 + len as usize).min(out.buf.len());
+            let key = &out.buf[i + 1..end];
+            i = end;
+            if key.is_empty() || key.contains(&UNBOUND) {
+                continue;
+            }
+            self.store.insert(key);
+            if let Some(cap) = self.cap {
+                if self.store.pred.len() > cap {
+                    return Err(GroundError::TooLarge {
+                        what: "atoms and actions",
+                        limit: cap,
+                    });
+                }
+            }
+        }
+        out.buf.clear();
+        Ok(())
+    }
+}
