@@ -121,6 +121,19 @@ pub fn for_culprits(
                 let is = if *wanted { "false" } else { "true" };
                 details.push(format!("{text} is {is}: {}", ex.atom_history(*id)));
                 if kind == FailureKind::Goal {
+                    let last = ex.atom_change.get(id.0 as usize).copied().flatten();
+                    let makespan = ex.steps.iter().map(|s| s.info.end()).fold(0.0, f64::max);
+                    if let Some(c) =
+                        last.filter(|c| c.event.kind == EventKind::Timed && c.time > makespan)
+                    {
+                        advice.push(format!(
+                            "{} changes {text} at {}, after the last step ends ({}): the goal is checked after every timed literal, so reach the goal in another way or keep the plan's effects from being undone",
+                            ex.event_text(&c.event),
+                            time(c.time),
+                            time(makespan)
+                        ));
+                        continue;
+                    }
                     match achiever(ex, *id, *wanted, 0, usize::MAX) {
                         Some(_) => advice.push(format!(
                             "{text} is made {} earlier but undone afterwards ({})",
@@ -214,10 +227,48 @@ pub fn for_culprits(
                         }
                         None => details.push(format!("{ft} is undefined")),
                     }
+                    if let Some((tt, val)) = next_tif(ex, *f, t - tol / 10.0) {
+                        let same = tt <= t + tol / 10.0;
+                        details.push(format!(
+                            "a timed initial fluent sets {ft} to {} at {}{}",
+                            num(val),
+                            time(tt),
+                            if same { ", in this same happening: the new value is not visible to this step" } else { "" }
+                        ));
+                        if kind == FailureKind::Precondition {
+                            advice.push(format!(
+                                "if step {n} needs the new value, start it at {} or later",
+                                time(tt + tol)
+                            ));
+                        }
+                    }
                 }
             }
             Culprit::Other(s) => details.push(s.clone()),
         }
     }
     (details, advice)
+}
+
+/// The first timed fluent update of `f` at or after `from`: `(time, value)`.
+fn next_tif(ex: &mut Exec<'_, '_>, f: crate::world::FluentId, from: f64) -> Option<(f64, f64)> {
+    let timed: Vec<(f64, &pddl::ast::FluentTerm, f64)> = ex
+        .timed
+        .iter()
+        .filter_map(|(t, x)| match x {
+            Timed::Num(ft, v) => Some((*t, *ft, *v)),
+            _ => None,
+        })
+        .collect();
+    let mut best: Option<(f64, f64)> = None;
+    for (t, ft, v) in timed {
+        if t < from {
+            continue;
+        }
+        let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
+        if ev.fluent_id(ft, &Env::default()).ok() == Some(f) && best.is_none_or(|(bt, _)| t < bt) {
+            best = Some((t, v));
+        }
+    }
+    best
 }

@@ -64,6 +64,8 @@ pub struct Instance<'a> {
     cached: (bool, bool),
     dirty: bool,
     registered: Vec<(bool, u32)>,
+    /// Time of the first state where the constraint became violated.
+    first_bad: Option<f64>,
 }
 
 /// All constraints of a domain and problem.
@@ -194,6 +196,7 @@ impl<'a> Monitor<'a> {
             cached: (false, false),
             dirty: true,
             registered: Vec::new(),
+            first_bad: None,
         });
         Ok(())
     }
@@ -247,6 +250,7 @@ impl<'a> Monitor<'a> {
                 }
             }
             let (va, vb) = it.cached;
+            let before = violated_now(&it.mon);
             match &mut it.mon {
                 Mon::AtEnd => {}
                 Mon::Always { ok } => *ok &= va,
@@ -294,6 +298,9 @@ impl<'a> Monitor<'a> {
                     }
                 }
             }
+            if !before && violated_now(&it.mon) && it.first_bad.is_none() {
+                it.first_bad = Some(t);
+            }
         }
         Ok(())
     }
@@ -322,7 +329,14 @@ impl<'a> Monitor<'a> {
             let text = if ok {
                 String::new()
             } else {
-                describe(ex, it.con, it.a, it.b, &it.env)
+                let d = describe(ex, it.con, it.a, it.b, &it.env);
+                match it.first_bad {
+                    Some(tb) => format!(
+                        "{d}, first violated in the state at {}",
+                        crate::text::time(tb)
+                    ),
+                    None => d,
+                }
             };
             out.push((it.pref, ok, text));
         }
@@ -349,5 +363,18 @@ fn describe(ex: &Exec<'_, '_>, k: &ConKind, a: &Gd, b: Option<&Gd>, env: &Env) -
         ConKind::HoldDuring(t1, t2, _) => format!("(hold-during {} {} {ga})", num(*t1), num(*t2)),
         ConKind::HoldAfter(t, _) => format!("(hold-after {} {ga})", num(*t)),
         _ => ga,
+    }
+}
+
+/// Whether a monitor is already irrecoverably violated.
+fn violated_now(m: &Mon) -> bool {
+    match m {
+        Mon::Always { ok }
+        | Mon::SometimeBefore { ok, .. }
+        | Mon::HoldDuring { ok, .. }
+        | Mon::HoldAfter { ok, .. } => !*ok,
+        Mon::AlwaysWithin { ok, .. } => !*ok,
+        Mon::AtMostOnce { count, .. } => *count > 1,
+        _ => false,
     }
 }

@@ -5,7 +5,7 @@
 use crate::eval::{Env, Eval};
 use crate::exec::{eval_stop, Exec, Stop, R};
 use crate::report::{Failure, FailureKind};
-use crate::text::{num, time};
+use crate::text::num;
 use pddl::ast::{CompOp, NumExpr};
 
 /// Whether duration `d` satisfies `op v` within tolerance `tol`.
@@ -62,8 +62,7 @@ pub fn check(
                 time: Some(t),
                 steps: vec![n],
                 message: format!(
-                    "step {n} {action} at {}: duration [{}] violates ({} ?duration {text})",
-                    time(t),
+                    "step {n} {action}: duration [{}] violates ({} ?duration {text})",
                     num(d),
                     op.symbol()
                 ),

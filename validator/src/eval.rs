@@ -106,6 +106,11 @@ impl<'c, 'a> Eval<'c, 'a> {
         self
     }
 
+    /// Whether more nesting is allowed (explanations of derived predicates stop there).
+    pub fn depth_left(&self) -> bool {
+        self.depth < MAX_DEPTH / 2
+    }
+
     /// Resolves a term to an object.
     pub fn term(&self, t: &Term, env: &Env) -> Result<ObjId, EvalError> {
         match t {

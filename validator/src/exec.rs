@@ -81,6 +81,8 @@ pub struct Exec<'a, 'o> {
     /// Atoms and fluents changed by the current happening (for incremental monitors).
     pub changed_atoms: Vec<AtomId>,
     pub changed_fluents: Vec<FluentId>,
+    /// `(at 50 (not (open yard)))` for each timed element.
+    pub timed_text: Vec<String>,
 }
 
 pub fn eval_stop(e: EvalError, time: Option<f64>, steps: Vec<usize>, during: &str) -> Stop {
@@ -145,6 +147,7 @@ impl<'a, 'o> Exec<'a, 'o> {
             pref_violations: FxHashMap::default(),
             changed_atoms: Vec::new(),
             changed_fluents: Vec::new(),
+            timed_text: Vec::new(),
         };
         ex.init()?;
         Ok(ex)
@@ -190,10 +193,10 @@ impl<'a, 'o> Exec<'a, 'o> {
     /// Text of an event: `step 3 (fly uav a b) start`.
     pub fn event_text(&self, e: &Event) -> String {
         match e.kind {
-            EventKind::Timed => {
-                let t = self.timed.get(e.index).map(|(t, _)| *t).unwrap_or(0.0);
-                format!("timed initial literal at {}", time(t))
-            }
+            EventKind::Timed => match self.timed_text.get(e.index) {
+                Some(t) => format!("the timed literal {t}"),
+                None => "a timed literal".into(),
+            },
             _ => {
                 let s = self
                     .steps
@@ -813,10 +816,7 @@ impl<'a, 'o> Exec<'a, 'o> {
             }
             _ => {
                 let which = self.current_event_kind(step);
-                format!(
-                    "unsatisfied precondition of step {n} {action}{which} at {}: {text}",
-                    time(t)
-                )
+                format!("unsatisfied precondition of step {n} {action}{which}: {text}")
             }
         };
         let (details, advice) = crate::advice::for_culprits(self, &cs, t, step, kind);
@@ -849,18 +849,43 @@ impl<'a, 'o> Exec<'a, 'o> {
     /// Text of what last changed an atom.
     pub fn atom_history(&self, a: AtomId) -> String {
         match self.atom_change.get(a.0 as usize).copied().flatten() {
+            Some(c) if c.event.kind == EventKind::Timed => format!(
+                "{} by {}",
+                if c.added { "added" } else { "deleted" },
+                self.event_text(&c.event)
+            ),
             Some(c) => format!(
                 "{} by {} at {}",
                 if c.added { "added" } else { "deleted" },
                 self.event_text(&c.event),
                 time(c.time)
             ),
-            None => "unchanged since the initial state".into(),
+            None => {
+                if self.state.has(a) {
+                    "true since the initial state".into()
+                } else {
+                    "false since the initial state (nothing added it before)".into()
+                }
+            }
         }
     }
 
     /// Text of what last changed a fluent.
     pub fn fluent_history(&self, f: FluentId) -> String {
+        for (i, o) in &self.open {
+            if let Some((_, r)) = o.rates.iter().find(|(g, _)| *g == f) {
+                let s = self
+                    .steps
+                    .get(*i)
+                    .map(|s| s.info.action.as_str())
+                    .unwrap_or("?");
+                return format!(
+                    "changing continuously at rate {} per time unit by step {} {s}",
+                    num(*r),
+                    i + 1
+                );
+            }
+        }
         match self.fluent_change.get(f.0 as usize).copied().flatten() {
             Some(c) => format!(
                 "last changed by {} at {} (was {})",

@@ -90,6 +90,33 @@ pub fn culprits(
                     ev.w.atom_text(id),
                     if want { "false" } else { "true" }
                 )));
+                // Explain through the first rule whose parameters fit.
+                let args: Vec<crate::world::ObjId> = ev.w.atoms.key(id.0)[1..]
+                    .iter()
+                    .map(|&o| crate::world::ObjId(o))
+                    .collect();
+                let rules = ev.w.derived.get(&a.pred.sym).cloned().unwrap_or_default();
+                if let Some(r) = rules.iter().find(|r| {
+                    r.params.len() == args.len()
+                        && r.params
+                            .iter()
+                            .zip(&args)
+                            .all(|(p, &o)| ev.w.has_type(o, &p.ty))
+                }) {
+                    if ev.depth_left() {
+                        let env2 = Env {
+                            vars: r
+                                .params
+                                .iter()
+                                .map(|p| p.name.sym)
+                                .zip(args.iter().copied())
+                                .collect(),
+                            duration: None,
+                            ct: None,
+                        };
+                        culprits(ev, &r.body, &env2, want, out)?;
+                    }
+                }
             } else {
                 out.push(Culprit::Atom { id, wanted: want });
             }

@@ -135,6 +135,11 @@ pub fn validate_plan(
         }
     };
     report.happenings = ex.haps.len();
+    ex.timed_text = report
+        .timed
+        .iter()
+        .map(|t| format!("(at {} {})", text::num(t.time), t.text))
+        .collect();
     match run(&mut ex, &mut report, last_plan_time) {
         Ok(()) => {}
         Err(Stop::Err(e)) => return Err(e),
