@@ -4,7 +4,7 @@
 
 use super::lexer::{looks_numeric, parse_number, Lexer, TokKind, Token};
 use super::{codes, MAX_DEPTH, MAX_ERRORS};
-use crate::ast::Name;
+use crate::ast::{Name, Term};
 use crate::diagnostic::Diagnostic;
 use crate::span::{FileId, Span};
 use crate::symbol::Symbol;
@@ -34,6 +34,8 @@ pub(crate) struct Parser<'a> {
     pub object_functions: FxHashSet<Symbol>,
     /// Functions declared numeric (untyped or `- number`).
     pub numeric_functions: FxHashSet<Symbol>,
+    /// Scratch stack for argument lists (see `expr::terms`).
+    pub scratch: Vec<Term>,
     /// Names already interned in this parse, by source text.
     names: FxHashMap<&'a str, (Symbol, Symbol)>,
 }
@@ -53,6 +55,7 @@ impl<'a> Parser<'a> {
             object_functions: FxHashSet::default(),
             numeric_functions: FxHashSet::default(),
             names: FxHashMap::default(),
+            scratch: Vec::new(),
         }
     }
 

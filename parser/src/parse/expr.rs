@@ -96,13 +96,27 @@ pub(crate) fn term(p: &mut Parser<'_>) -> PResult<Term> {
     }
 }
 
+/// Terms up to the next `)` (not consumed), collected through the parser's
+/// scratch stack so the result is allocated once at its exact size.
+#[inline]
+fn terms(p: &mut Parser<'_>) -> PResult<Vec<Term>> {
+    let base = p.scratch.len();
+    while !p.at_close() {
+        match term(p) {
+            Ok(t) => p.scratch.push(t),
+            Err(f) => {
+                p.scratch.truncate(base);
+                return Err(f);
+            }
+        }
+    }
+    Ok(p.scratch.drain(base..).collect())
+}
+
 /// The rest of `(f t1 ...)` after the `(`.
 pub(crate) fn fluent_rest(p: &mut Parser<'_>, open: u32) -> PResult<FluentTerm> {
     let func = p.name("function name")?;
-    let mut args = Vec::new();
-    while !p.at_close() {
-        args.push(term(p)?);
-    }
+    let args = terms(p)?;
     let end = p.close(open)?;
     Ok(FluentTerm {
         func,
@@ -114,10 +128,7 @@ pub(crate) fn fluent_rest(p: &mut Parser<'_>, open: u32) -> PResult<FluentTerm> 
 /// The rest of `(p t1 ...)` after the `(`.
 pub(crate) fn atom_rest(p: &mut Parser<'_>, open: u32) -> PResult<Atom> {
     let pred = p.name("predicate name")?;
-    let mut args = Vec::new();
-    while !p.at_close() {
-        args.push(term(p)?);
-    }
+    let args = terms(p)?;
     let end = p.close(open)?;
     Ok(Atom {
         pred,
