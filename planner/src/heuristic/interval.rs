@@ -134,9 +134,9 @@ mod tests {
 
     #[test]
     fn increase_widens_and_conditions_read_bounds() {
-        let x = Some(Interval::point(0.0));
-        let inc = apply_op(AssignOp::Increase, x, Interval::point(2.0)).unwrap();
-        let hull = x.unwrap().hull(inc);
+        let x = Interval::point(0.0);
+        let inc = apply_op(AssignOp::Increase, Some(x), Interval::point(2.0)).unwrap();
+        let hull = x.hull(inc);
         assert_eq!(hull, Interval { lo: 0.0, hi: 2.0 });
         assert!(hull.may_satisfy(CompOp::Gt));
         assert!(!Interval::point(0.0).may_satisfy(CompOp::Gt));

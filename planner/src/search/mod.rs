@@ -138,3 +138,6 @@ fn run(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
         Err(NoPlan::Exhausted) => Outcome::Exhausted,
     }
 }
+
+#[cfg(test)]
+mod tests;
