@@ -195,3 +195,22 @@ fn fixtures() {
         .collect();
     eprintln!("{count} fixtures; codes without a fixture: {missing:?}");
 }
+
+/// `docs/diagnostics.md` lists every code the checker and the parser emit.
+#[test]
+fn docs_list_every_code() {
+    let doc =
+        std::fs::read_to_string("../docs/diagnostics.md").expect("docs/diagnostics.md exists");
+    let mut all: Vec<String> = CODES.iter().map(|(c, _)| c.to_string()).collect();
+    all.extend(parse_codes());
+    assert!(
+        all.len() > CODES.len(),
+        "the parser's code table was not found"
+    );
+    for code in all {
+        assert!(
+            doc.contains(&format!("| `{code}` |")),
+            "docs/diagnostics.md does not list {code}"
+        );
+    }
+}
