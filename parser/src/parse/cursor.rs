@@ -416,6 +416,9 @@ impl<'a> Parser<'a> {
         };
         let mut d = Diagnostic::error(code, format!("{what} expected, found {found}"))
             .at(self.span(t), format!("expected {what}"));
+        if t.kind == TokKind::Word && text.starts_with(':') && self.opens.len() > 2 {
+            d = d.help(format!("is a `)` missing before `{text}`?"));
+        }
         if malformed {
             d = d.note(format!("`{text}` is not a valid number"));
         }

@@ -138,7 +138,14 @@ pub(crate) fn requirements(p: &mut Parser<'_>, out: &mut Vec<RequirementDecl>) -
     while !p.at_close() {
         let t = p.peek();
         if t.kind != TokKind::Word || !p.text_of(t).starts_with(':') {
-            return p.expected("requirement flag such as `:typing`");
+            let r = p.expected::<()>("requirement flag such as `:typing`");
+            if t.kind == TokKind::Word {
+                let text = p.text_of(t);
+                if let Some(d) = p.diags.last_mut() {
+                    d.help = Some(format!("requirement flags start with a colon: `:{text}`"));
+                }
+            }
+            return r;
         }
         p.word("requirement")?;
         out.push(RequirementDecl {

@@ -559,6 +559,26 @@ fn errors_in_init_elements_are_reported_one_by_one() {
 }
 
 #[test]
+fn keyword_inside_an_expression_hints_at_a_missing_paren() {
+    let e = domain_err(
+        "(define (domain d) (:action a :parameters (?x) :precondition (and (p ?x) :effect (q)))",
+    );
+    assert_eq!(
+        e[0].message,
+        "goal description `(...)` expected, found `:effect`"
+    );
+    assert_eq!(
+        e[0].help.as_deref(),
+        Some("is a `)` missing before `:effect`?")
+    );
+    let e = domain_err("(define (domain d) (:requirements strips))");
+    assert_eq!(
+        e[0].help.as_deref(),
+        Some("requirement flags start with a colon: `:strips`")
+    );
+}
+
+#[test]
 fn problem_without_domain_is_an_error() {
     let e = parse_problem("(define (problem p) (:init))", F).unwrap_err();
     assert!(e.0[0].message.contains("does not name its domain"));
