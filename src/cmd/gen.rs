@@ -78,6 +78,12 @@ pub struct GenArgs {
     /// At most this many candidate patterns (default: 10 UAV, 8 quadcopter).
     #[arg(long)]
     pub max_patterns: Option<usize>,
+    /// Spiral and expanding-square turns; sector-search triangles (default 2; sectors use at least 3).
+    #[arg(long)]
+    pub turns: Option<u32>,
+    /// Lawnmower legs (default: 5 UAV, 4 quadcopter).
+    #[arg(long)]
+    pub legs: Option<u32>,
     /// Quadcopter battery use: light or strong wind.
     #[arg(long, value_enum, default_value_t = WindArg::Light)]
     pub wind: WindArg,
@@ -174,18 +180,54 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     if let Some(n) = args.max_patterns {
         cfg.max_patterns = n;
     }
+    if let Some(t) = args.turns {
+        if t == 0 || t > 50 {
+            bail!("--turns must be between 1 and 50");
+        }
+        cfg.profile.patterns.turns = t;
+    }
+    if let Some(l) = args.legs {
+        if !(2..=100).contains(&l) {
+            bail!("--legs must be between 2 and 100");
+        }
+        cfg.profile.patterns.legs = l;
+    }
     cfg.profile.wind = match args.wind {
         WindArg::Light => Wind::Light,
         WindArg::Strong => Wind::Strong,
     };
     let plan = args.plan.as_deref().map(read_plan).transpose()?;
     let mission = generate(&map, &cfg)?;
-    let command = std::env::args()
-        .skip(1)
-        .filter(|a| !a.contains('/'))
-        .collect::<Vec<_>>()
-        .join(" ");
-    let problem = problem_text(&mission, &format!("tplan {command}"));
+    // The settings that determine the mission, in command-line form.
+    let command = format!(
+        "tplan gen {}{}{} --lkp {},{} --bearing {} --half-angle {} --seed {} --particles {} --checkpoints {} --spacing {} --delta {} --pd {} --max-patterns {} --turns {} --legs {}{}",
+        if vehicle == Vehicle::Uav { "uav" } else { "quadcopter" },
+        match vehicle {
+            Vehicle::Uav => "",
+            Vehicle::QuadOperate => " --variant operate",
+            Vehicle::QuadRecharge => " --variant recharge",
+        },
+        if args.map == "scotland" {
+            String::new()
+        } else {
+            format!(" --map {}", args.map)
+        },
+        cfg.lkp.lat,
+        cfg.lkp.lon,
+        cfg.bearing_deg,
+        cfg.half_angle_deg,
+        cfg.seed,
+        cfg.particles,
+        cfg.checkpoints,
+        cfg.spacing,
+        cfg.delta,
+        if cfg.pd == PdSource::Mcs { "mcs" } else { "heuristic" },
+        cfg.max_patterns,
+        cfg.profile.patterns.turns,
+        cfg.profile.patterns.legs,
+        if vehicle == Vehicle::Uav { String::new() } else if cfg.profile.wind == Wind::Strong { " --wind strong".into() } else { " --wind light".into() },
+    );
+    let problem = problem_text(&mission, &command);
     let svg = render_svg(&mission, plan.as_deref())?;
     let png = render_png(&mission, plan.as_deref())?;
     std::fs::create_dir_all(&args.out)

@@ -1,8 +1,8 @@
 //! The search sector, the δ-grid laid over it and the road graph on the grid
 //! cells (Sect. 5.1 of the paper).
 
-use crate::geom::Point;
-use crate::map::{PlaneMap, RoadClass};
+use crate::geom::{point_in_polygon, Point};
+use crate::map::{PlaneMap, RoadClass, Terrain};
 use std::collections::HashMap;
 
 /// A circular sector: the search area, apex at the last known position.
@@ -133,6 +133,37 @@ impl Grid {
                 let cell = iy * self.nx + ix;
                 if self.centre(cell).dist(c) <= r {
                     out.push(cell);
+                }
+            }
+        }
+        out
+    }
+
+    /// The terrain at every cell centre, rasterised region by region (later
+    /// regions override earlier ones, as in [`PlaneMap::terrain_at`]).
+    pub fn terrain_raster(&self, map: &PlaneMap) -> Vec<Terrain> {
+        let mut out = vec![map.default_terrain; self.len()];
+        for r in &map.regions {
+            let ix0 = ((r.lo.x - self.origin.x) / self.delta - 0.5)
+                .floor()
+                .max(0.0) as usize;
+            let iy0 = ((r.lo.y - self.origin.y) / self.delta - 0.5)
+                .floor()
+                .max(0.0) as usize;
+            let ix1 = (((r.hi.x - self.origin.x) / self.delta + 0.5)
+                .ceil()
+                .max(0.0) as usize)
+                .min(self.nx);
+            let iy1 = (((r.hi.y - self.origin.y) / self.delta + 0.5)
+                .ceil()
+                .max(0.0) as usize)
+                .min(self.ny);
+            for iy in iy0..iy1 {
+                for ix in ix0..ix1 {
+                    let c = iy * self.nx + ix;
+                    if point_in_polygon(self.centre(c), &r.polygon) {
+                        out[c] = r.terrain;
+                    }
                 }
             }
         }

@@ -5,14 +5,14 @@
 
 use super::grid::RoadGraph;
 use crate::geom::Point;
-use crate::map::PlaneMap;
+use crate::map::Terrain;
 
 /// The heuristic weight of every in-sector cell:
 /// `density · p_d(terrain) · max(0, 1 - d/R)`, where density counts the
 /// roads crossing the cells within `smooth` metres of the cell. Normalised
 /// to sum to 1 (all zeros when no road is in the sector).
 pub fn heuristic_map(
-    map: &PlaneMap,
+    terrain: &[Terrain],
     g: &RoadGraph,
     lkp: Point,
     radius: f64,
@@ -37,7 +37,7 @@ pub fn heuristic_map(
             if density <= 0.0 {
                 return 0.0;
             }
-            density * map.terrain_at(p).detection_probability() * decay
+            density * terrain.get(c).map_or(0.0, |t| t.detection_probability()) * decay
         })
         .collect();
     let total: f64 = w.iter().sum();

@@ -293,6 +293,21 @@ fn check(cfg: &MissionConfig) -> Result<(), MissionError> {
     if !(cfg.profile.speed.is_finite() && cfg.profile.speed > 0.0) {
         return bad("vehicle speed must be positive");
     }
+    let pp = &cfg.profile.patterns;
+    if !(1..=100).contains(&pp.turns) || !(2..=1000).contains(&pp.legs) {
+        return bad("turns must be in 1..=100 and legs in 2..=1000");
+    }
+    if [
+        pp.small_radius,
+        pp.large_radius,
+        pp.small_side,
+        pp.large_side,
+    ]
+    .iter()
+    .any(|&x| !(x.is_finite() && x > 0.0))
+    {
+        return bad("pattern sizes must be positive");
+    }
     if cfg.max_patterns == 0 {
         return bad("at least one pattern is needed");
     }
@@ -320,6 +335,7 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
         .nearest_node(lkp, snap)
         .ok_or(MissionError::NoRoadAtLkp(snap))?;
     let tree = PathTree::new(&graph, source);
+    let terrain = graph.grid.terrain_raster(&pmap);
     let dests: Vec<(String, u32, f64)> = map
         .most_populous(cfg.destinations)
         .into_iter()
@@ -358,7 +374,7 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
             (Some(m), None)
         }
         PdSource::Heuristic => {
-            let w = heuristic::heuristic_map(&pmap, &graph, lkp, radius, 2.0 * cfg.delta);
+            let w = heuristic::heuristic_map(&terrain, &graph, lkp, radius, 2.0 * cfg.delta);
             centres.push((lkp_centre, Some(0)));
             for c in heuristic::pick_centres(&graph, &w, cfg.checkpoints, 2.0 * p.small_radius) {
                 centres.push((graph.grid.centre(c), None));
@@ -428,10 +444,7 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
 
     // Localisation field (quadcopter): built-up cells and the take-off cell.
     let good: Vec<bool> = (0..graph.grid.len())
-        .map(|c| {
-            c as u32 == graph.node_cell[source as usize]
-                || pmap.terrain_at(graph.grid.centre(c)).is_built_up()
-        })
+        .map(|c| c as u32 == graph.node_cell[source as usize] || terrain[c].is_built_up())
         .collect();
     let loc_dist = if cfg.vehicle.is_quadcopter() {
         reward::localisation_distance(&graph.grid, &good)
@@ -472,7 +485,7 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
             .iter()
             .map(|&c| reward::cell_reward(&graph, c, lkp))
             .sum();
-        let p_d = reward::detection_probability(&pmap, &graph.grid, &covered, shape.centre);
+        let p_d = reward::detection_probability(&pmap, &terrain, &covered, shape.centre);
         let duration = (shape.length() / cfg.profile.speed).ceil().max(1.0);
         raws.push(Raw {
             shape,
@@ -587,7 +600,7 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
                 .grid
                 .cells_within(c.shape.centre, 5.0 * p.large_radius)
                 .into_iter()
-                .filter(|&x| good[x] && pmap.terrain_at(graph.grid.centre(x)).is_built_up())
+                .filter(|&x| terrain[x].is_built_up())
                 .min_by(|&x, &y| {
                     graph
                         .grid

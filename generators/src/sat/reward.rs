@@ -6,7 +6,7 @@ use super::mcs::Simulation;
 use super::paths::PathTree;
 use super::patterns::Shape;
 use crate::geom::{point_in_polygon, Point};
-use crate::map::PlaneMap;
+use crate::map::{PlaneMap, Terrain};
 use std::collections::VecDeque;
 
 /// The grid cells whose centres lie inside a pattern's area.
@@ -101,13 +101,24 @@ pub fn cell_reward(g: &RoadGraph, cell: usize, lkp: Point) -> f64 {
 }
 
 /// The pattern's detection probability: the mean `p_d` of the terrain of its cells.
-pub fn detection_probability(map: &PlaneMap, grid: &Grid, covered: &[usize], centre: Point) -> f64 {
+pub fn detection_probability(
+    map: &PlaneMap,
+    terrain: &[Terrain],
+    covered: &[usize],
+    centre: Point,
+) -> f64 {
     if covered.is_empty() {
         return map.terrain_at(centre).detection_probability();
     }
     covered
         .iter()
-        .map(|&c| map.terrain_at(grid.centre(c)).detection_probability())
+        .map(|&c| {
+            terrain
+                .get(c)
+                .copied()
+                .unwrap_or(map.default_terrain)
+                .detection_probability()
+        })
         .sum::<f64>()
         / covered.len() as f64
 }
