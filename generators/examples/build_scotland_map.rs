@@ -10,7 +10,7 @@ use generators::geom::{segments_intersect, Point, Projection};
 use generators::map::{write_map, LatLon, Map, Obstacle, Place, Region, Road, RoadClass, Terrain};
 use serde_json::Value;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
@@ -91,7 +91,7 @@ fn bng_to_wgs84(e: f64, n: f64) -> LatLon {
     ll(phi2.to_degrees(), y2.atan2(x2).to_degrees())
 }
 
-fn read_places(dir: &PathBuf) -> Res<Vec<Place>> {
+fn read_places(dir: &Path) -> Res<Vec<Place>> {
     let text = std::fs::read_to_string(dir.join("places.csv"))?;
     let mut out = Vec::new();
     for line in text.lines().skip(1) {
@@ -108,7 +108,7 @@ fn read_places(dir: &PathBuf) -> Res<Vec<Place>> {
     Ok(out)
 }
 
-fn read_coast(dir: &PathBuf) -> Res<(Vec<Vec<LatLon>>, Vec<Obstacle>)> {
+fn read_coast(dir: &Path) -> Res<(Vec<Vec<LatLon>>, Vec<Obstacle>)> {
     let v: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("coast_lakes.geojson"))?)?;
     let mut coast = Vec::new();
@@ -140,7 +140,7 @@ fn read_coast(dir: &PathBuf) -> Res<(Vec<Vec<LatLon>>, Vec<Obstacle>)> {
     Ok((coast, lakes))
 }
 
-fn read_roads(dir: &PathBuf) -> Res<(Vec<Road>, BTreeMap<String, LatLon>)> {
+fn read_roads(dir: &Path) -> Res<(Vec<Road>, BTreeMap<String, LatLon>)> {
     let v: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("roads.json"))?)?;
     let mut nodes = BTreeMap::new();
     for (name, n) in v["nodes"].as_object().ok_or("no nodes")? {
@@ -251,7 +251,7 @@ fn b_roads(
 /// Urban (>= 40 postcodes per km²) and suburban (5-39) regions from the
 /// 1 km postcode grid: runs of equal cells along a grid row, merged with
 /// identical runs in the rows above, as rectangles.
-fn density_regions(dir: &PathBuf) -> Res<Vec<Region>> {
+fn density_regions(dir: &Path) -> Res<Vec<Region>> {
     let text = std::fs::read_to_string(dir.join("postcode_density_1km_bng.csv"))?;
     let mut cells: BTreeMap<(i64, i64), Terrain> = BTreeMap::new();
     for line in text.lines().skip(1) {

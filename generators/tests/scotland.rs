@@ -153,3 +153,47 @@ fn candidate_summary_snapshot() {
     }
     insta::assert_snapshot!(s);
 }
+
+#[test]
+fn contour_round_loch_leven_on_the_m90() {
+    let mut cfg = MissionConfig::new(Vehicle::Uav);
+    cfg.lkp = generators::map::LatLon {
+        lat: 56.1336,
+        lon: -3.3869,
+    };
+    cfg.bearing_deg = 0.0;
+    cfg.particles = 2000;
+    let m = generate(&map(), &cfg).expect("mission");
+    let c = m
+        .candidates
+        .iter()
+        .find(|c| c.shape.kind == generators::sat::patterns::PatternKind::Contour)
+        .expect("a contour pattern round Loch Leven");
+    assert_eq!(
+        c.entry, c.exit,
+        "a contour starts and ends at the same waypoint"
+    );
+    assert_eq!(m.pddl_type(c), "patrol");
+    let text = problem_text(&m, "test");
+    assert!(
+        text.contains(&format!("(beginAt {0}se {0})", c.name)),
+        "{text}"
+    );
+    assert_parses_and_checks(Vehicle::Uav, &text);
+}
+
+#[test]
+fn terrain_raster_agrees_with_point_lookup() {
+    let m = mission(Vehicle::Uav, PdSource::Heuristic, 1);
+    let raster = m.graph.grid.terrain_raster(&m.map);
+    for c in (0..m.graph.grid.len()).step_by(97) {
+        assert_eq!(
+            raster[c],
+            m.map.terrain_at(m.graph.grid.centre(c)),
+            "cell {c}"
+        );
+    }
+    assert!(
+        raster.iter().any(|t| *t == Terrain::Urban) && raster.iter().any(|t| *t == Terrain::Rough)
+    );
+}
