@@ -325,6 +325,7 @@ impl<'a, 'o> Exec<'a, 'o> {
     /// Recomputes the rates of continuous effects of running actions.
     fn refresh_rates(&mut self, t: f64) -> R<()> {
         let keys: Vec<usize> = self.open.keys().copied().collect();
+        let mut rate_reads = Reads::default();
         for i in keys {
             let Some(split) = self.split(i) else { continue };
             if split.cont.is_empty() {
@@ -334,7 +335,8 @@ impl<'a, 'o> Exec<'a, 'o> {
             let env = self.open.get(&i).map(|o| o.env.clone()).unwrap_or_default();
             let mut rates = Vec::new();
             for c in cont {
-                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra)
+                    .with_reads(&mut rate_reads);
                 let mut e = env.clone();
                 let mut out: Vec<(FluentId, f64)> = Vec::new();
                 ev.for_each_binding(&c.vars, &mut e, &mut |ev, e| {
@@ -372,6 +374,17 @@ impl<'a, 'o> Exec<'a, 'o> {
             }
             if let Some(o) = self.open.get_mut(&i) {
                 o.rates = rates;
+            }
+        }
+        // A rate that reads a continuously changing fluent makes the change
+        // non-linear (exponential or worse): not supported.
+        for f in &rate_reads.fluents {
+            if self.open.values().any(|o| o.rates.iter().any(|(g, _)| g == f)) {
+                return Err(ValidateError::unsupported(format!(
+                    "non-linear continuous change: a rate reads {}, which itself changes continuously",
+                    self.w.fluent_text(*f)
+                ))
+                .into());
             }
         }
         Ok(())
