@@ -197,3 +197,27 @@ fn terrain_raster_agrees_with_point_lookup() {
         raster.iter().any(|t| *t == Terrain::Urban) && raster.iter().any(|t| *t == Terrain::Rough)
     );
 }
+
+#[test]
+fn bad_settings_are_errors_not_panics() {
+    let map = map();
+    let mut cfg = MissionConfig::new(Vehicle::Uav);
+    cfg.spacing = 1e7;
+    assert!(generate(&map, &cfg)
+        .unwrap_err()
+        .to_string()
+        .contains("grid would have"));
+    let mut cfg = MissionConfig::new(Vehicle::Uav);
+    cfg.particles = 9_000_000;
+    assert!(generate(&map, &cfg).is_err());
+    let mut cfg = MissionConfig::new(Vehicle::Uav);
+    cfg.delta = f64::NAN;
+    assert!(generate(&map, &cfg).is_err());
+    let mut cfg = MissionConfig::new(Vehicle::Uav);
+    cfg.bearing_deg = 250.0; // towards the Atlantic: no destination in the sector
+    cfg.half_angle_deg = 10.0;
+    assert!(generate(&map, &cfg)
+        .unwrap_err()
+        .to_string()
+        .contains("most populous"));
+}

@@ -300,6 +300,26 @@ mod tests {
     }
 
     #[test]
+    fn never_panics_on_truncated_or_mangled_input() {
+        let text = &crate::map::SCOTLAND_MAP[..4000];
+        for end in (0..text.len()).filter(|&i| text.is_char_boundary(i)) {
+            let _ = parse_map(&text[..end]);
+        }
+        for (i, b) in [b'"', b' ', b'x', b'-', b'9']
+            .iter()
+            .cycle()
+            .take(200)
+            .enumerate()
+        {
+            let mut bytes = text.as_bytes().to_vec();
+            bytes[(i * 37) % text.len()] = *b;
+            if let Ok(s) = std::str::from_utf8(&bytes) {
+                let _ = parse_map(s);
+            }
+        }
+    }
+
+    #[test]
     fn reports_bad_lines() {
         let bad = |s: &str| {
             parse_map(&format!("tplan-map 1\n{s}\n"))

@@ -3,7 +3,7 @@
 //! waypoints the PDDL problem names.
 
 use super::candidates::{self, PatternParams, Repertoire, Size};
-use super::grid::{RoadGraph, Sector};
+use super::grid::{Grid, RoadGraph, Sector};
 use super::heuristic;
 use super::mcs::{checkpoints, Marginals, SimError, Simulation};
 use super::paths::PathTree;
@@ -273,6 +273,11 @@ pub enum MissionError {
     NoCandidate,
 }
 
+/// The largest grid a mission may lay (cells).
+pub const MAX_GRID_CELLS: usize = 25_000_000;
+/// The largest particles × checkpoints product a mission may simulate.
+pub const MAX_PARTICLE_SAMPLES: usize = 50_000_000;
+
 fn check(cfg: &MissionConfig) -> Result<(), MissionError> {
     let bad = |m: &str| Err(MissionError::Config(m.to_string()));
     if !(cfg.delta.is_finite() && cfg.delta >= 10.0) {
@@ -283,6 +288,9 @@ fn check(cfg: &MissionConfig) -> Result<(), MissionError> {
     }
     if cfg.checkpoints == 0 || cfg.checkpoints > 1000 {
         return bad("checkpoints must be between 1 and 1000");
+    }
+    if cfg.particles.saturating_mul(cfg.checkpoints + 1) > MAX_PARTICLE_SAMPLES {
+        return bad("particles x (checkpoints + 1) must stay under 50,000,000");
     }
     if !(cfg.spacing.is_finite() && cfg.spacing > 0.0) {
         return bad("checkpoint spacing must be positive");
@@ -329,6 +337,14 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
     // The sector radius: as far as the target can get at the fastest road speed.
     let radius = horizon * pmap.max_road_speed().max(1.0);
     let sector = Sector::from_bearing(lkp, cfg.bearing_deg, cfg.half_angle_deg, radius);
+    let cells = Grid::over(&sector, cfg.delta).len();
+    if cells > MAX_GRID_CELLS {
+        return Err(MissionError::Config(format!(
+            "the grid would have {cells} cells (sector radius {:.0} km at δ = {} m); the limit is {MAX_GRID_CELLS}: use a larger --delta or a shorter horizon",
+            radius / 1000.0,
+            cfg.delta
+        )));
+    }
     let graph = RoadGraph::build(&pmap, &sector, cfg.delta);
     let snap = 5.0 * cfg.delta;
     let source = graph
