@@ -75,6 +75,15 @@ pub struct Trpg<'t> {
     event_index: Vec<Vec<usize>>,
     /// Pseudo fact of each durative action.
     started: Vec<Option<u32>>,
+    /// Relaxed actions with each (pseudo) fact as a positive / negative precondition.
+    by_pos: Vec<Vec<u32>>,
+    by_neg: Vec<Vec<u32>>,
+    /// Number of fact preconditions of each relaxed action.
+    base_count: Vec<u32>,
+    /// The relaxed action also has numeric or complex preconditions.
+    needs_check: Vec<bool>,
+    /// Per task action: some expression of it reads `?duration`.
+    uses_duration: Vec<bool>,
 }
 
 struct Graph {
@@ -98,6 +107,11 @@ impl<'t> Trpg<'t> {
             end_index: Vec::new(),
             event_index: Vec::new(),
             started: Vec::new(),
+            by_pos: Vec::new(),
+            by_neg: Vec::new(),
+            base_count: Vec::new(),
+            needs_check: Vec::new(),
+            uses_duration: vec![false; task.actions.len()],
         };
         let mut next_pseudo = n_facts as u32;
         for (i, a) in task.actions.iter().enumerate() {
@@ -166,6 +180,36 @@ impl<'t> Trpg<'t> {
                 0,
             );
             t.event_index.push((first..t.actions.len()).collect());
+        }
+        let n_all = t.n_all();
+        t.by_pos = vec![Vec::new(); n_all];
+        t.by_neg = vec![Vec::new(); n_all];
+        for (i, a) in t.actions.iter_mut().enumerate() {
+            a.pos.sort_unstable();
+            a.pos.dedup();
+            a.neg.sort_unstable();
+            a.neg.dedup();
+            a.pos.retain(|&f| (f as usize) < n_all);
+            a.neg.retain(|&f| (f as usize) < n_all);
+            for &f in &a.pos {
+                t.by_pos[f as usize].push(i as u32);
+            }
+            for &f in &a.neg {
+                t.by_neg[f as usize].push(i as u32);
+            }
+            t.base_count.push((a.pos.len() + a.neg.len()) as u32);
+            t.needs_check
+                .push(!a.num.is_empty() || !a.complex.is_empty());
+            let uses = a.effects.iter().any(|e| e.expr.duration != 0.0)
+                || a.num.iter().any(|c| c.expr.duration != 0.0)
+                || !a.complex.is_empty();
+            if let Some(id) = a.action {
+                if uses {
+                    if let Some(u) = t.uses_duration.get_mut(id.index()) {
+                        *u = true;
+                    }
+                }
+            }
         }
         t
     }
@@ -303,23 +347,51 @@ impl<'t> Trpg<'t> {
                 }
             }
         }
-        let mut pending: Vec<usize> = Vec::with_capacity(self.actions.len());
+        let mut count = self.base_count.clone();
         for (i, a) in self.actions.iter().enumerate() {
             let live = match a.origin {
                 Origin::Event(k) => k >= s.next_event,
                 Origin::Snap(Snap::Start(id)) => !s.open.iter().any(|o| o.action == id),
                 _ => true,
             };
-            if live {
-                pending.push(i);
+            if !live {
+                count[i] = u32::MAX;
             }
         }
+        // Actions whose fact preconditions all hold: `ready` fire at once,
+        // `checklist` wait for their numeric/complex conditions.
+        let mut ready: Vec<usize> = Vec::new();
+        let mut checklist: Vec<usize> = Vec::new();
+        let mut reached_facts: Vec<(u32, bool)> = Vec::new();
+        for f in 0..g.fact_layer.len() {
+            if g.fact_layer[f] == 0 {
+                reached_facts.push((f as u32, true));
+            }
+            if g.neg_layer[f] == 0 {
+                reached_facts.push((f as u32, false));
+            }
+        }
+        for (i, &c) in count.iter().enumerate() {
+            if c == 0 {
+                if self.needs_check[i] {
+                    checklist.push(i);
+                } else {
+                    ready.push(i);
+                }
+            }
+        }
+        self.release(&reached_facts, &mut count, &mut ready, &mut checklist);
         let durations: Vec<Interval> = self
-            .task
-            .actions
+            .uses_duration
             .iter()
             .enumerate()
-            .map(|(i, _)| self.duration_of(s, Some(ActionId(i as u32))))
+            .map(|(i, &u)| {
+                if u {
+                    self.duration_of(s, Some(ActionId(i as u32)))
+                } else {
+                    Interval::point(0.0)
+                }
+            })
             .collect();
         let dur = |a: &RelaxedAction| {
             a.action
@@ -336,8 +408,8 @@ impl<'t> Trpg<'t> {
                 return None;
             }
             let cur = g.vars.last().cloned().unwrap_or_default();
-            let mut newly = Vec::new();
-            pending.retain(|&i| {
+            let mut newly = std::mem::take(&mut ready);
+            checklist.retain(|&i| {
                 let a = &self.actions[i];
                 if self.pre_holds(a, &g, &cur, dur(a)) {
                     newly.push(i);
@@ -346,7 +418,9 @@ impl<'t> Trpg<'t> {
                     true
                 }
             });
+            newly.sort_unstable();
             let mut changed = !newly.is_empty();
+            reached_facts.clear();
             for &i in &newly {
                 g.action_layer[i] = layer;
                 let a = &self.actions[i];
@@ -355,6 +429,7 @@ impl<'t> Trpg<'t> {
                         if *l == INF {
                             *l = layer + 1;
                             g.fact_achiever[f as usize] = i;
+                            reached_facts.push((f, true));
                         }
                     }
                 }
@@ -363,6 +438,7 @@ impl<'t> Trpg<'t> {
                         if *l == INF {
                             *l = layer + 1;
                             g.neg_achiever[f as usize] = i;
+                            reached_facts.push((f, false));
                         }
                     }
                 }
@@ -420,15 +496,8 @@ impl<'t> Trpg<'t> {
                     changed = true;
                 }
             }
-            let fact_change = newly.iter().any(|&i| {
-                let a = &self.actions[i];
-                a.add
-                    .iter()
-                    .any(|&f| g.fact_layer.get(f as usize) == Some(&(layer + 1)))
-                    || a.del
-                        .iter()
-                        .any(|&f| g.neg_layer.get(f as usize) == Some(&(layer + 1)))
-            });
+            let fact_change = !reached_facts.is_empty();
+            self.release(&reached_facts, &mut count, &mut ready, &mut checklist);
             if !changed && !fact_change {
                 return None;
             }
@@ -436,12 +505,46 @@ impl<'t> Trpg<'t> {
             // new becomes applicable: stop once no pending condition moves.
             if newly.is_empty()
                 && !fact_change
-                && !self.numeric_progress(s, &pending, &cur, &next, &dur)
+                && !self.numeric_progress(s, &checklist, &cur, &next, &dur)
             {
                 return None;
             }
             g.vars.push(next);
             layer += 1;
+        }
+    }
+
+    /// Counts down the fact preconditions `facts` satisfy; actions left
+    /// with none go to `ready` (or `checklist` when they have numeric or
+    /// complex conditions).
+    fn release(
+        &self,
+        facts: &[(u32, bool)],
+        count: &mut [u32],
+        ready: &mut Vec<usize>,
+        checklist: &mut Vec<usize>,
+    ) {
+        for &(f, positive) in facts {
+            let users = if positive {
+                self.by_pos.get(f as usize)
+            } else {
+                self.by_neg.get(f as usize)
+            };
+            for &i in users.into_iter().flatten() {
+                let i = i as usize;
+                let Some(c) = count.get_mut(i) else { continue };
+                if *c == u32::MAX || *c == 0 {
+                    continue;
+                }
+                *c -= 1;
+                if *c == 0 {
+                    if self.needs_check[i] {
+                        checklist.push(i);
+                    } else {
+                        ready.push(i);
+                    }
+                }
+            }
         }
     }
 
