@@ -15,8 +15,17 @@ fuzz_target!(|data: &[u8]| {
             let printed = plan_to_string(&p);
             let again = parse_plans(&printed, FileId(0))
                 .unwrap_or_else(|e| panic!("printed plan does not reparse: {e}\n{printed}"));
-            assert_eq!(again.len(), 1, "a printed plan reads back as {} plans", again.len());
-            assert_eq!(plan_to_string(&again[0]), printed, "print is not idempotent");
+            assert_eq!(
+                again.len(),
+                1,
+                "a printed plan reads back as {} plans",
+                again.len()
+            );
+            assert_eq!(
+                plan_to_string(&again[0]),
+                printed,
+                "print is not idempotent"
+            );
         }
     }
 });

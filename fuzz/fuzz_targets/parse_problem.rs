@@ -14,6 +14,10 @@ fuzz_target!(|data: &[u8]| {
         let printed = problem_to_string(&p);
         let again = parse_problem(&printed, FileId(0))
             .unwrap_or_else(|e| panic!("printed problem does not reparse: {e}\n{printed}"));
-        assert_eq!(problem_to_string(&again), printed, "print is not idempotent");
+        assert_eq!(
+            problem_to_string(&again),
+            printed,
+            "print is not idempotent"
+        );
     }
 });
