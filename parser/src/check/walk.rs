@@ -16,6 +16,7 @@ use crate::ast::{
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::span::Span;
 use crate::symbol::Symbol;
+use std::borrow::Cow;
 
 /// Where the walk stands: which context-bound terms are allowed.
 #[derive(Clone, Copy, Debug, Default)]
@@ -35,8 +36,8 @@ pub struct Ctx {
 
 /// The resolved type of a term, and whether it is exact (an object's type)
 /// or only an upper bound (a variable's or a fluent's declared type).
-struct TermType {
-    types: Vec<Symbol>,
+struct TermType<'a> {
+    types: Cow<'a, [Symbol]>,
     exact: bool,
 }
 
@@ -84,12 +85,13 @@ impl<'a> Walker<'a> {
         self.scope.truncate(depth);
     }
 
-    fn term(&mut self, t: &Term) -> Option<TermType> {
+    fn term(&mut self, t: &Term) -> Option<TermType<'a>> {
+        let env: &'a Env = self.env;
         match t {
             Term::Var(n) => {
                 if let Some(p) = self.scope.iter().rev().find(|p| p.name == *n) {
                     return Some(TermType {
-                        types: p.types.clone(),
+                        types: Cow::Owned(p.types.clone()),
                         exact: false,
                     });
                 }
@@ -117,9 +119,9 @@ impl<'a> Walker<'a> {
                 self.diags.push(d);
                 None
             }
-            Term::Const(n) => match self.env.types.get_object(n.sym) {
+            Term::Const(n) => match env.types.get_object(n.sym) {
                 Some(o) => Some(TermType {
-                    types: o.types.clone(),
+                    types: Cow::Borrowed(&o.types),
                     exact: true,
                 }),
                 None => {
@@ -132,7 +134,7 @@ impl<'a> Walker<'a> {
                     Some(FuncRet::Object(types)) => {
                         self.used.mark(Requirement::ObjectFluents, f.span);
                         Some(TermType {
-                            types,
+                            types: Cow::Owned(types),
                             exact: false,
                         })
                     }
@@ -270,8 +272,13 @@ impl<'a> Walker<'a> {
                 .help("change the facts its `:derived` rule reads instead"),
             );
         }
-        let params = sig.params.clone();
-        self.args("predicate", a.pred, &params, &a.args, a.span);
+        let env: &'a Env = self.env;
+        let params = env
+            .preds
+            .get(&a.pred.sym)
+            .map(|s| s.params.as_slice())
+            .unwrap_or(&[]);
+        self.args("predicate", a.pred, params, &a.args, a.span);
     }
 
     /// IPC 2004 satellite time-windows p31 asks for `(senty_image ...)`:
@@ -355,7 +362,12 @@ impl<'a> Walker<'a> {
             return None;
         };
         let ret = sig.ret.clone();
-        let params = sig.params.clone();
+        let env: &'a Env = self.env;
+        let params = env
+            .funcs
+            .get(&f.func.sym)
+            .map(|s| s.params.as_slice())
+            .unwrap_or(&[]);
         if number {
             match &ret {
                 FuncRet::Number => self.used.mark(Requirement::NumericFluents, f.span),
@@ -373,7 +385,7 @@ impl<'a> Walker<'a> {
                 ),
             }
         }
-        self.args("function", f.func, &params, &f.args, f.span);
+        self.args("function", f.func, params, &f.args, f.span);
         Some(ret)
     }
 
