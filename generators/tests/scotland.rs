@@ -193,9 +193,7 @@ fn terrain_raster_agrees_with_point_lookup() {
             "cell {c}"
         );
     }
-    assert!(
-        raster.iter().any(|t| *t == Terrain::Urban) && raster.iter().any(|t| *t == Terrain::Rough)
-    );
+    assert!(raster.contains(&Terrain::Urban) && raster.contains(&Terrain::Rough));
 }
 
 #[test]
@@ -220,4 +218,27 @@ fn bad_settings_are_errors_not_panics() {
         .unwrap_err()
         .to_string()
         .contains("most populous"));
+}
+
+#[test]
+fn two_modes_per_checkpoint_cover_both_corridors() {
+    let mut cfg = MissionConfig::new(Vehicle::Uav);
+    cfg.particles = 4000;
+    cfg.max_patterns = 20;
+    let one = generate(&map(), &cfg).unwrap();
+    cfg.modes_per_checkpoint = 2;
+    let two = generate(&map(), &cfg).unwrap();
+    assert!(two.candidates.len() > one.candidates.len());
+    // The M8 corridor to Edinburgh runs east of the LKP (small y), the M80 north (small x).
+    let east = |m: &Mission| {
+        m.candidates
+            .iter()
+            .filter(|c| c.shape.centre.x > 10_000.0 && c.shape.centre.y.abs() < 8000.0)
+            .count()
+    };
+    assert_eq!(east(&one), 0);
+    assert!(east(&two) >= 2, "{}", east(&two));
+    for c in &two.candidates {
+        assert!(two.sector.contains(c.shape.centre));
+    }
 }

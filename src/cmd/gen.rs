@@ -78,6 +78,9 @@ pub struct GenArgs {
     /// At most this many candidate patterns (default: 10 UAV, 8 quadcopter).
     #[arg(long)]
     pub max_patterns: Option<usize>,
+    /// Pattern centres per checkpoint (1: the most probable cell, as in the paper).
+    #[arg(long, default_value_t = 1)]
+    pub modes: usize,
     /// Spiral and expanding-square turns; sector-search triangles (default 2; sectors use at least 3).
     #[arg(long)]
     pub turns: Option<u32>,
@@ -180,6 +183,10 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     if let Some(n) = args.max_patterns {
         cfg.max_patterns = n;
     }
+    if !(1..=10).contains(&args.modes) {
+        bail!("--modes must be between 1 and 10");
+    }
+    cfg.modes_per_checkpoint = args.modes;
     if let Some(t) = args.turns {
         if t == 0 || t > 50 {
             bail!("--turns must be between 1 and 50");
@@ -200,7 +207,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     let mission = generate(&map, &cfg)?;
     // The settings that determine the mission, in command-line form.
     let command = format!(
-        "tplan gen {}{}{} --lkp {},{} --bearing {} --half-angle {} --seed {} --particles {} --checkpoints {} --spacing {} --delta {} --pd {} --max-patterns {} --turns {} --legs {}{}",
+        "tplan gen {}{}{} --lkp {},{} --bearing {} --half-angle {} --seed {} --particles {} --checkpoints {} --spacing {} --delta {} --pd {} --max-patterns {} --modes {} --turns {} --legs {}{}",
         if vehicle == Vehicle::Uav { "uav" } else { "quadcopter" },
         match vehicle {
             Vehicle::Uav => "",
@@ -223,6 +230,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         cfg.delta,
         if cfg.pd == PdSource::Mcs { "mcs" } else { "heuristic" },
         cfg.max_patterns,
+        cfg.modes_per_checkpoint,
         cfg.profile.patterns.turns,
         cfg.profile.patterns.legs,
         if vehicle == Vehicle::Uav { String::new() } else if cfg.profile.wind == Wind::Strong { " --wind strong".into() } else { " --wind light".into() },

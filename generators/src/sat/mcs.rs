@@ -61,6 +61,26 @@ impl Marginals {
         }
     }
 
+    /// Up to `n` nodes at checkpoint `k`, most probable first (ties: smallest
+    /// id), each `far_enough` from every one chosen before.
+    pub fn modes(&self, k: usize, n: usize, far_enough: impl Fn(u32, u32) -> bool) -> Vec<u32> {
+        let Some(c) = self.counts.get(k) else {
+            return Vec::new();
+        };
+        let mut order: Vec<&(u32, u32)> = c.iter().collect();
+        order.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+        let mut out: Vec<u32> = Vec::new();
+        for &&(node, _) in &order {
+            if out.len() >= n {
+                break;
+            }
+            if out.iter().all(|&o| far_enough(o, node)) {
+                out.push(node);
+            }
+        }
+        out
+    }
+
     /// The most probable node at checkpoint `k` (ties: smallest node id).
     pub fn mode(&self, k: usize) -> Option<(u32, f64)> {
         let c = self.counts.get(k)?;

@@ -146,6 +146,9 @@ pub struct MissionConfig {
     pub destinations: usize,
     pub max_patterns: usize,
     pub max_contours: usize,
+    /// Pattern centres per checkpoint: the most probable cell (the paper's
+    /// rule, 1), then the next most probable ones far from those chosen.
+    pub modes_per_checkpoint: usize,
     /// Lift of the Gaussian reward profile and its number of steps.
     pub lift: f64,
     pub steps: usize,
@@ -174,6 +177,7 @@ impl MissionConfig {
             destinations: 15,
             max_patterns: if quad { 8 } else { 10 },
             max_contours: 2,
+            modes_per_checkpoint: 1,
             lift: 0.25,
             steps: 4,
             profile: if quad {
@@ -382,8 +386,11 @@ pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError>
     let (marginals, heur) = match cfg.pd {
         PdSource::Mcs => {
             let m = simulation.run(cfg.seed, cfg.particles, &times);
+            let sep = 2.0 * p.large_radius;
             for k in 0..times.len() {
-                if let Some((n, _)) = m.mode(k) {
+                for n in m.modes(k, cfg.modes_per_checkpoint.max(1), |a, b| {
+                    graph.node_centre(a).dist(graph.node_centre(b)) >= sep
+                }) {
                     centres.push((graph.node_centre(n), Some(k)));
                 }
             }
