@@ -223,7 +223,14 @@ pub fn reach(
         };
         // A durative action's start (`start`) and its whole execution (`act`):
         // the end also needs the invariant and end condition.
-        let start = if s.durative {
+        let fluent_later: Vec<LAtom> = [&s.inv, &s.end]
+            .iter()
+            .flat_map(|c| c.top_atoms())
+            .filter(|a| !is_static(a))
+            .cloned()
+            .collect();
+        let split = s.durative && !fluent_later.is_empty();
+        let start = if split {
             LAtom {
                 pred: np + ns + nc + si as u32,
                 args: params,
@@ -238,11 +245,9 @@ pub fn reach(
             eqs.extend(c.top_equalities());
         }
         rules.push(make_rule(np_s, &vars, body, vec![start.clone()], eqs));
-        if s.durative {
+        if split {
             let mut body = vec![start.clone()];
-            for c in [&s.inv, &s.end] {
-                body.extend(c.top_atoms().into_iter().filter(|a| !is_static(a)).cloned());
-            }
+            body.extend(fluent_later);
             rules.push(make_rule(np_s, &vars, body, vec![act.clone()], Vec::new()));
         }
         for (effs, from) in [(&s.start_eff, &start), (&s.end_eff, &act)] {

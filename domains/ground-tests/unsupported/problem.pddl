@@ -1,0 +1,5 @@
+(define (problem mixed-time-1)
+  (:domain mixed-time)
+  (:objects a)
+  (:init (p a))
+  (:goal (q a)))
