@@ -242,3 +242,37 @@ fn two_modes_per_checkpoint_cover_both_corridors() {
         assert!(two.sector.contains(c.shape.centre));
     }
 }
+
+#[test]
+fn plan_overlay_marks_repeated_patterns_and_rejects_unknown_waypoints() {
+    use generators::sat::picture::{render_png, FlownStep};
+    let m = mission(Vehicle::Uav, PdSource::Mcs, 1000);
+    let c = &m.candidates[0];
+    let (from, to) = (
+        m.waypoints[c.entry].name.clone(),
+        m.waypoints[c.exit].name.clone(),
+    );
+    let step = |action: &str, args: Vec<String>| FlownStep {
+        action: action.into(),
+        args,
+        start: 0.0,
+        duration: 1.0,
+    };
+    let plan = vec![
+        step("fly", vec!["origin".into(), from.clone()]),
+        step("doSpiral", vec![from.clone(), to.clone(), c.name.clone()]),
+        step("fly", vec![to.clone(), from.clone()]),
+        step("doSpiral", vec![from.clone(), to, c.name.clone()]),
+    ];
+    let svg = render_svg(&m, Some(&plan)).expect("svg");
+    assert!(
+        svg.contains(&format!("{} x2", c.name)),
+        "repetitions labelled"
+    );
+    assert!(svg.contains("flown (darker: repeated)"));
+    let png = render_png(&m, Some(&plan)).expect("png");
+    assert_eq!(&png[1..4], b"PNG");
+    let bad = vec![step("fly", vec!["origin".into(), "nowhere".into()])];
+    let err = render_svg(&m, Some(&bad)).unwrap_err().to_string();
+    assert!(err.contains("nowhere"), "{err}");
+}

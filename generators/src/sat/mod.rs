@@ -2,10 +2,11 @@
 //! ([`paths`]), Monte Carlo target prediction ([`mcs`]), the hand-built
 //! baseline distribution ([`heuristic`]), search-pattern geometry
 //! ([`patterns`]), candidate selection, windows and rewards ([`candidates`],
-//! [`reward`]), the mission assembly ([`mission`]), PDDL emission ([`emit`])
+//! [`reward`]), the settings ([`config`]) and mission assembly ([`mission`]), PDDL emission ([`emit`])
 //! and pictures ([`picture`]).
 
 pub mod candidates;
+pub mod config;
 pub mod emit;
 pub mod grid;
 pub mod heuristic;
