@@ -276,3 +276,32 @@ fn plan_overlay_marks_repeated_patterns_and_rejects_unknown_waypoints() {
     let err = render_svg(&m, Some(&bad)).unwrap_err().to_string();
     assert!(err.contains("nowhere"), "{err}");
 }
+
+#[test]
+fn a_small_custom_map_file_makes_a_mission() {
+    let text = "tplan-map 1\nname \"Grid town\"\ndefault-terrain rough\n\
+        place \"West\" 56.0 -4.3 1000\nplace \"North\" 56.25 -4.0 3000\nplace \"East\" 56.0 -3.7 2000\n\
+        road \"M1\" motorway 20 70 56.0 -4.3 56.0 -3.7\n\
+        road \"A1\" a-road 20 60 56.0 -4.0 56.25 -4.0\n\
+        region urban 55.99 -3.72 55.99 -3.68 56.01 -3.68 56.01 -3.72\n\
+        obstacle \"Hill\" 56.05 -3.95 56.05 -3.90 56.08 -3.90 56.08 -3.95\n";
+    let map = generators::map::parse_map(text).expect("map parses");
+    let mut cfg = MissionConfig::new(Vehicle::Uav);
+    cfg.lkp = generators::map::LatLon {
+        lat: 56.0,
+        lon: -4.0,
+    };
+    cfg.bearing_deg = 45.0;
+    cfg.half_angle_deg = 90.0;
+    cfg.particles = 2000;
+    let m = generate(&map, &cfg).expect("mission");
+    let names: Vec<&str> = m
+        .simulation
+        .destinations
+        .iter()
+        .map(|d| d.name.as_str())
+        .collect();
+    assert_eq!(names, ["North", "East"], "West lies behind the sector");
+    assert!(m.candidates.len() >= 2);
+    assert_parses_and_checks(Vehicle::Uav, &problem_text(&m, "custom"));
+}

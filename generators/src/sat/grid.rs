@@ -265,8 +265,14 @@ impl RoadGraph {
     /// Builds the graph of `map`'s roads over `sector` with cells of side `delta`.
     pub fn build(map: &PlaneMap, sector: &Sector, delta: f64) -> RoadGraph {
         let grid = Grid::over(sector, delta);
+        // The cells round the apex belong to the sector whatever their
+        // bearing, or roads meeting at the LKP would be cut apart there.
+        let near = delta * std::f64::consts::SQRT_2;
         let in_sector: Vec<bool> = (0..grid.len())
-            .map(|c| sector.contains(grid.centre(c)))
+            .map(|c| {
+                let p = grid.centre(c);
+                sector.contains(p) || p.dist(sector.apex) <= near
+            })
             .collect();
         let mut roads_per_cell = vec![0u16; grid.len()];
         let mut best_class: Vec<Option<RoadClass>> = vec![None; grid.len()];
