@@ -6,13 +6,13 @@
 use super::codes;
 use super::suggest::did_you_mean;
 use super::types::{object_sym, typeref_syms, TypeTable};
+use super::{IndexMap, IndexSet};
 use crate::ast::{
     Con, ConKind, Domain, DurGd, DurGdKind, FunctionType, Gd, GdKind, Name, Problem, TypeRef, Typed,
 };
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::span::Span;
 use crate::symbol::Symbol;
-use indexmap::{IndexMap, IndexSet};
 
 /// A parameter or variable with its resolved type(s).
 #[derive(Clone, Debug)]
@@ -80,11 +80,11 @@ impl Env {
         let types = TypeTable::from_domain(domain);
         let mut env = Env {
             types,
-            preds: IndexMap::new(),
-            funcs: IndexMap::new(),
-            actions: IndexMap::new(),
-            derived: IndexSet::new(),
-            prefs: IndexMap::new(),
+            preds: IndexMap::default(),
+            funcs: IndexMap::default(),
+            actions: IndexMap::default(),
+            derived: IndexSet::default(),
+            prefs: IndexMap::default(),
         };
         env.check_type_decls(domain, diags);
         env.check_objects(&domain.constants, "constant", diags);
@@ -182,7 +182,7 @@ impl Env {
                 self.check_typeref(ty, diags);
             }
         }
-        let mut seen: IndexMap<Symbol, Span> = IndexMap::new();
+        let mut seen: IndexMap<Symbol, Span> = IndexMap::default();
         for o in &problem.objects {
             if let Some(prev) = seen.get(&o.name.sym) {
                 diags.push(duplicate_object("object", o, *prev));
@@ -228,7 +228,7 @@ impl Env {
     }
 
     fn check_objects(&self, list: &[Typed], what: &str, diags: &mut Diagnostics) {
-        let mut seen: IndexMap<Symbol, Span> = IndexMap::new();
+        let mut seen: IndexMap<Symbol, Span> = IndexMap::default();
         for o in list {
             if let Some(ty) = &o.ty {
                 self.check_typeref(ty, diags);

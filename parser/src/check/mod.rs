@@ -27,6 +27,12 @@ use crate::span::Span;
 
 pub use suggest::did_you_mean;
 
+/// Insertion-ordered map with a fast hasher: iteration (and so every
+/// output) follows insertion order, never hash order.
+pub type IndexMap<K, V> = indexmap::IndexMap<K, V, rustc_hash::FxBuildHasher>;
+/// Insertion-ordered set with a fast hasher.
+pub type IndexSet<K> = indexmap::IndexSet<K, rustc_hash::FxBuildHasher>;
+
 /// The result of checking a domain or a problem: diagnostics, the
 /// requirements the text uses (first use of each), and the type table.
 #[derive(Clone, Debug)]

@@ -6,6 +6,7 @@ use super::env::{Env, FuncRet};
 use super::reqs::{self, Used};
 use super::walk::Walker;
 use super::Analysis;
+use super::{IndexMap, IndexSet};
 use crate::ast::{
     AssignOp, Domain, DurEffect, DurEffectKind, Effect, EffectKind, FluentTerm, InitElem, InitKind,
     NumExpr, NumExprKind, Problem, Requirement, Term,
@@ -13,7 +14,6 @@ use crate::ast::{
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::span::Span;
 use crate::symbol::Symbol;
-use indexmap::{IndexMap, IndexSet};
 
 /// A ground fluent: function and argument names.
 type GroundKey = (Symbol, Vec<Symbol>);
@@ -44,7 +44,7 @@ pub fn analyze(domain: &Domain, problem: &Problem) -> Analysis {
     if let Some(o) = problem.objects.iter().find(|o| o.ty.is_some()) {
         used.mark(Requirement::Typing, o.name.span);
     }
-    let mut defined: IndexMap<GroundKey, (Span, bool)> = IndexMap::new();
+    let mut defined: IndexMap<GroundKey, (Span, bool)> = IndexMap::default();
     {
         let mut w = Walker::new(&env, &mut diags, &mut used);
         w.ctx.ground = true;
@@ -229,7 +229,7 @@ fn init_elem(
             }
             if timed {
                 // `(at 1 (at 2 ...))`: the grammar has no such thing; check the inside anyway.
-                init_elem(w, inner, true, &mut IndexMap::new());
+                init_elem(w, inner, true, &mut IndexMap::default());
             } else {
                 // A timed value does not define the fluent in the initial state,
                 // but it does give it a value before the metric is read.
@@ -328,7 +328,7 @@ fn metric_fluents<'a>(e: &'a NumExpr, out: &mut Vec<&'a FluentTerm>) {
 
 /// Functions that some action sets with `assign` (those need no initial value).
 fn assigned_functions(domain: &Domain) -> IndexSet<Symbol> {
-    let mut out = IndexSet::new();
+    let mut out = IndexSet::default();
     for a in &domain.actions {
         if let Some(e) = &a.effect {
             effect_assigns(e, &mut out);

@@ -12,10 +12,10 @@
 
 use super::codes;
 use super::suggest::did_you_mean;
+use super::{IndexMap, IndexSet};
 use crate::ast::{Requirement, RequirementDecl};
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::span::Span;
-use indexmap::{IndexMap, IndexSet};
 
 /// The requirements a text uses, each with the first place that needs it.
 #[derive(Clone, Debug, Default)]
@@ -37,7 +37,7 @@ impl Used {
 
 /// The declared flags with everything they imply.
 pub fn closure(decls: &[&RequirementDecl]) -> IndexSet<Requirement> {
-    let mut out = IndexSet::new();
+    let mut out = IndexSet::default();
     let mut stack: Vec<Requirement> = decls.iter().map(|d| d.req).collect();
     while let Some(r) = stack.pop() {
         if out.insert(r) {

@@ -17,9 +17,9 @@
 //! by the checker (`check::check_domain`), and the table stays usable (a cycle
 //! is cut, an undeclared parent is treated as a declared child of `object`).
 
+use super::{IndexMap, IndexSet};
 use crate::ast::{Domain, Name, Problem, TypeRef, Typed};
 use crate::symbol::Symbol;
-use indexmap::{IndexMap, IndexSet};
 
 /// The canonical root type `object`.
 pub fn object_sym() -> Symbol {
@@ -79,8 +79,8 @@ impl TypeTable {
     /// The types and constants of `domain`.
     pub fn from_domain(domain: &Domain) -> TypeTable {
         let mut table = TypeTable {
-            types: IndexMap::new(),
-            objects: IndexMap::new(),
+            types: IndexMap::default(),
+            objects: IndexMap::default(),
             cyclic: Vec::new(),
         };
         let object = object_sym();
@@ -89,7 +89,7 @@ impl TypeTable {
             TypeInfo {
                 name: Name::new("object", domain.name.span),
                 parents: Vec::new(),
-                ancestors: IndexSet::new(),
+                ancestors: IndexSet::default(),
                 declared: false,
             },
         );
@@ -104,7 +104,7 @@ impl TypeTable {
             let entry = table.types.entry(t.name.sym).or_insert(TypeInfo {
                 name: t.name,
                 parents: Vec::new(),
-                ancestors: IndexSet::new(),
+                ancestors: IndexSet::default(),
                 declared: true,
             });
             entry.declared = true;
@@ -152,7 +152,7 @@ impl TypeTable {
                 TypeInfo {
                     name: n,
                     parents: vec![object_sym()],
-                    ancestors: IndexSet::new(),
+                    ancestors: IndexSet::default(),
                     declared: false,
                 },
             );
@@ -183,9 +183,9 @@ impl TypeTable {
     /// path closes a cycle, which is recorded and cut.
     fn compute_ancestors(&mut self) {
         let keys: Vec<Symbol> = self.types.keys().copied().collect();
-        let mut cyclic = IndexSet::new();
+        let mut cyclic = IndexSet::default();
         for &t in &keys {
-            let mut ancestors = IndexSet::new();
+            let mut ancestors = IndexSet::default();
             // Iterative walk: (type, path) pairs; the path detects cycles.
             let mut stack: Vec<(Symbol, Vec<Symbol>)> = vec![(t, vec![t])];
             while let Some((cur, path)) = stack.pop() {
