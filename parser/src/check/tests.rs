@@ -236,3 +236,18 @@ fn checks_never_panic_on_odd_but_parsable_input() {
     let diags = check_problem(&d, &p);
     assert!(codes_of(&diags).contains(&codes::DOMAIN_NAME_MISMATCH));
 }
+
+#[test]
+fn deepest_accepted_nesting_checks_without_overflow() {
+    // The parser accepts up to MAX_DEPTH levels; the checker recurses along them.
+    let depth = crate::parse::MAX_DEPTH - 8;
+    let cond = format!("{}(p ?x){}", "(and ".repeat(depth), ")".repeat(depth));
+    let text = format!(
+        "(define (domain deep) (:predicates (p ?x))
+           (:action a :parameters (?x) :precondition {cond} :effect (p ?x)))"
+    );
+    match parse_domain(&text, FileId(0)) {
+        Ok(d) => assert!(check_domain(&d).is_empty()),
+        Err(e) => panic!("the parser refused {depth} levels: {e}"),
+    }
+}
