@@ -1,7 +1,7 @@
 //! Text to AST: domains, problems and plan files.
 //!
 //! # Design
-//! Two layers, both hand-written: a byte-class tokenizer ([`lexer`], the hot
+//! Two layers, both hand-written: a byte-class tokenizer (module `lexer`, the hot
 //! loop; comments and whitespace never reach the parser) and a
 //! recursive-descent parser over its tokens with one token of lookahead
 //! (more when needed, by scanning a copy of the lexer state, which is a
@@ -27,12 +27,12 @@
 //! | `E0102` | unterminated list: the file ends inside a list (the label shows where it was opened) |
 //! | `E0103` | something other than the expected token: "expected `)` to close `(:action` opened at 3:1, found `(`", "name expected, found `)`" |
 //! | `E0104` | a number was expected or a word looks like a malformed number (`1.2.3`, `1e`) |
-//! | `E0105` | unknown section keyword (`(:effects` in an action, `(:foo` in a domain), with a suggestion when one is close |
+//! | `E0105` | unknown keyword: a section (`(:foo`), an action key (`:effects`), a constraint operator (`sometimes`); with a did-you-mean when one is close |
 //! | `E0106` | a section or action key given twice |
-//! | `E0107` | wrong number of operands (`(- a b c)`, `(not)`, `(* a)`) |
-//! | `E0108` | lists nested deeper than [`MAX_DEPTH`] |
-//! | `E0109` | text after the end of the `(define ...)` form, or no `(define` at all |
-//! | `E0110` | a construct used where the grammar does not allow it (a `?variable` as a number, a number as an argument, `#t` outside an effect) |
+//! | `E0107` | wrong number of operands of an arithmetic operator (`(- a b c)`, `(* a)`, `(/ a)`) |
+//! | `E0108` | lists nested deeper than [`MAX_DEPTH`] (512) |
+//! | `E0109` | text after the end of the `(define ...)` form, or an empty input |
+//! | `E0110` | a construct used where the grammar does not allow it (a `?variable` as a number, a number as an argument, an object variable compared with a number). `#t`, `?duration` and `total-time` outside their places are syntax-valid and left to `crate::check` |
 //! | `E0111` | plan file: a line that is not a plan step (`time: (action args) [duration]`) |
 //! | `E0112` | the file is a domain where a problem was expected, or the reverse |
 
