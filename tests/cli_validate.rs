@@ -4,7 +4,10 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn tests_dir() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/domains/validator-tests"))
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/domains/validator-tests"
+    ))
 }
 
 fn tplan(args: &[&str]) -> (i32, String, String) {
@@ -21,12 +24,20 @@ fn tplan(args: &[&str]) -> (i32, String, String) {
 }
 
 fn uav(file: &str) -> String {
-    tests_dir().join("uav-mini").join(file).display().to_string()
+    tests_dir()
+        .join("uav-mini")
+        .join(file)
+        .display()
+        .to_string()
 }
 
 #[test]
 fn valid_plan_prints_val_lines_and_exits_zero() {
-    let (code, out, err) = tplan(&[&uav("domain.pddl"), &uav("problem.pddl"), &uav("plan.valid.txt")]);
+    let (code, out, err) = tplan(&[
+        &uav("domain.pddl"),
+        &uav("problem.pddl"),
+        &uav("plan.valid.txt"),
+    ]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("Plan valid"), "{out}");
     assert!(out.contains("Final value: 2.15"), "{out}");
@@ -35,12 +46,19 @@ fn valid_plan_prints_val_lines_and_exits_zero() {
 
 #[test]
 fn invalid_plan_explains_and_exits_one() {
-    let (code, out, err) = tplan(&[&uav("domain.pddl"), &uav("problem.pddl"), &uav("plan.invalid.txt")]);
+    let (code, out, err) = tplan(&[
+        &uav("domain.pddl"),
+        &uav("problem.pddl"),
+        &uav("plan.invalid.txt"),
+    ]);
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains("Plan failed to execute"), "{out}");
     assert!(out.contains("Plan invalid"), "{out}");
     assert!(out.contains("(active spiral1)"), "{out}");
-    assert!(out.contains("plan.invalid.txt:3"), "the failing step's line is named: {out}");
+    assert!(
+        out.contains("plan.invalid.txt:3"),
+        "the failing step's line is named: {out}"
+    );
 }
 
 #[test]
@@ -59,7 +77,12 @@ fn several_plans_are_ranked_and_json_is_structured() {
     assert_eq!(arr[0]["verdict"], "valid");
     assert_eq!(arr[1]["verdict"], "invalid");
     assert_eq!(arr[1]["failure"]["kind"], "invariant");
-    let (_, text, _) = tplan(&[&uav("domain.pddl"), &uav("problem.pddl"), &uav("plan.valid.txt"), &uav("plan.invalid.txt")]);
+    let (_, text, _) = tplan(&[
+        &uav("domain.pddl"),
+        &uav("problem.pddl"),
+        &uav("plan.valid.txt"),
+        &uav("plan.invalid.txt"),
+    ]);
     assert!(text.contains("Successful plans (best first):"), "{text}");
     assert!(text.contains("Failed plans:"), "{text}");
 }
@@ -79,7 +102,10 @@ fn verbose_trace_and_gantt_chart() {
     ]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("Happening at 253.000"), "{out}");
-    assert!(out.contains("Updating (rewardof spiral1) (0.9) by 0.723 assignment"), "{out}");
+    assert!(
+        out.contains("Updating (rewardof spiral1) (0.9) by 0.723 assignment"),
+        "{out}"
+    );
     let chart = std::fs::read_to_string(&svg).expect("svg written");
     assert!(chart.starts_with("<svg"));
     assert!(chart.contains("doSpiral spiral1"));
@@ -90,7 +116,11 @@ fn verbose_trace_and_gantt_chart() {
 #[test]
 fn tolerance_flag_changes_the_verdict() {
     let f = |x: &str| tests_dir().join(x).display().to_string();
-    let args = [f("rover/domain.pddl"), f("rover/p1.pddl"), f("fixtures/epsilon-ok.plan")];
+    let args = [
+        f("rover/domain.pddl"),
+        f("rover/p1.pddl"),
+        f("fixtures/epsilon-ok.plan"),
+    ];
     let (code, out, _) = tplan(&[&args[0], &args[1], &args[2]]);
     assert_eq!(code, 0, "{out}");
     // With -t 0.01 the 0.0005 gap falls inside the ε/10 = 0.001 window.
@@ -102,7 +132,11 @@ fn tolerance_flag_changes_the_verdict() {
 
 #[test]
 fn input_errors_and_unsupported_features_have_their_exit_codes() {
-    let (code, _, err) = tplan(&[&uav("domain.pddl"), &uav("problem.pddl"), "/nonexistent/plan.txt"]);
+    let (code, _, err) = tplan(&[
+        &uav("domain.pddl"),
+        &uav("problem.pddl"),
+        "/nonexistent/plan.txt",
+    ]);
     assert_eq!(code, 3, "{err}");
     let f = |x: &str| tests_dir().join("nonlinear").join(x).display().to_string();
     let (code, _, err) = tplan(&[&f("domain.pddl"), &f("problem.pddl"), &f("plan.txt")]);

@@ -38,8 +38,14 @@ fn gantt_path(base: &Path, index: usize, total: usize) -> PathBuf {
     if total <= 1 {
         return base.to_path_buf();
     }
-    let stem = base.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "gantt".into());
-    let ext = base.extension().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "svg".into());
+    let stem = base
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "gantt".into());
+    let ext = base
+        .extension()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "svg".into());
     base.with_file_name(format!("{stem}.{}.{ext}", index + 1))
 }
 
@@ -56,7 +62,10 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
         }
     };
     if !loaded.warnings.is_empty() && !args.json {
-        eprint!("{}", pddl::render::render(&loaded.warnings, &loaded.sources));
+        eprint!(
+            "{}",
+            pddl::render::render(&loaded.warnings, &loaded.sources)
+        );
     }
     let Some(problem) = loaded.problem.as_ref() else {
         anyhow::bail!("no problem was loaded");
@@ -80,7 +89,11 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
             Ok(ps) => {
                 let n = ps.len();
                 for (k, p) in ps.into_iter().enumerate() {
-                    let name = if n > 1 { format!("{} (plan {})", path.display(), k + 1) } else { path.display().to_string() };
+                    let name = if n > 1 {
+                        format!("{} (plan {})", path.display(), k + 1)
+                    } else {
+                        path.display().to_string()
+                    };
                     plans.push((name, id, p));
                 }
             }
@@ -93,7 +106,10 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
     if bad_input {
         return Ok(Code::InputError.into());
     }
-    let opts = Options { tolerance: args.tolerance, verbose_trace: args.verbose };
+    let opts = Options {
+        tolerance: args.tolerance,
+        verbose_trace: args.verbose,
+    };
     let mut reports: Vec<(String, PlanReport)> = Vec::new();
     for (name, _, plan) in &plans {
         match validator::validate_plan(&loaded.domain, problem, plan, &opts) {
@@ -117,8 +133,14 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if args.json {
-        let arr: Vec<serde_json::Value> = reports.iter().map(|(n, r)| validator::json::to_value(r, n)).collect();
-        println!("{}", serde_json::to_string_pretty(&serde_json::Value::Array(arr))?);
+        let arr: Vec<serde_json::Value> = reports
+            .iter()
+            .map(|(n, r)| validator::json::to_value(r, n))
+            .collect();
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::Value::Array(arr))?
+        );
     } else {
         for (name, r) in &reports {
             print!("{}", validator::text::render(r, name, Some(&sources)));
@@ -129,5 +151,9 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let all_valid = reports.iter().all(|(_, r)| r.is_valid());
-    Ok(if all_valid { Code::Success.into() } else { Code::PlanInvalid.into() })
+    Ok(if all_valid {
+        Code::Success.into()
+    } else {
+        Code::PlanInvalid.into()
+    })
 }

@@ -148,6 +148,26 @@ pub fn for_culprits(
                     }
                     continue;
                 }
+                if kind == FailureKind::Invariant {
+                    if let Some(c) = ex.atom_change.get(id.0 as usize).copied().flatten() {
+                        if c.event.kind != EventKind::Timed && c.event.index != step {
+                            let end = ex.steps.get(step).map(|s| s.info.end()).unwrap_or(t);
+                            advice.push(format!(
+                                "{} must not run during step {n}: move it to {} or later (after step {n} ends at {}), or schedule step {n} to end before {}",
+                                ex.event_text(&c.event),
+                                time(end + tol),
+                                time(end),
+                                time(c.time)
+                            ));
+                        } else if c.event.kind == EventKind::Timed {
+                            advice.push(format!(
+                                "{} changes {text} at {} while step {n} runs: schedule step {n} to end by then",
+                                ex.event_text(&c.event),
+                                time(c.time)
+                            ));
+                        }
+                    }
+                }
                 let cur = ex.current;
                 if let Some(e) = achiever(ex, *id, *wanted, cur, step) {
                     let verb = if *wanted { "adds" } else { "deletes" };
@@ -158,7 +178,11 @@ pub fn for_culprits(
                             .any(|x| x.kind == e.kind && x.index == e.index)
                     });
                     if kind == FailureKind::Invariant {
-                        advice.push(format!("{who} {verb} {text} at {}: the invariant of step {n} needs it throughout", time(e.time)));
+                        advice.push(format!(
+                            "{who} {verb} {text} only at {}: start step {n} at {} or later so that its invariant holds throughout",
+                            time(e.time),
+                            time(e.time + tol)
+                        ));
                         continue;
                     }
                     let own_time = ex

@@ -128,25 +128,42 @@ impl<'c, 'a> Eval<'c, 'a> {
         }
     }
 
-    fn key(&mut self, head: Symbol, args: &[Term], env: &Env) -> Result<Vec<u32>, EvalError> {
-        let mut k = Vec::with_capacity(args.len() + 1);
-        k.push(self.w.head(head));
-        for a in args {
-            k.push(self.term(a, env)?.0);
+    /// Builds `[head, args...]` on the stack (heap only beyond 15 arguments) and passes it to `f`.
+    fn with_key<T>(
+        &mut self,
+        head: Symbol,
+        args: &[Term],
+        env: &Env,
+        f: impl FnOnce(&mut World<'a>, &[u32]) -> T,
+    ) -> Result<T, EvalError> {
+        let h = self.w.head(head);
+        if args.len() < 16 {
+            let mut buf = [0u32; 16];
+            buf[0] = h;
+            for (i, a) in args.iter().enumerate() {
+                buf[i + 1] = self.term(a, env)?.0;
+            }
+            Ok(f(self.w, &buf[..=args.len()]))
+        } else {
+            let mut buf = Vec::with_capacity(args.len() + 1);
+            buf.push(h);
+            for a in args {
+                buf.push(self.term(a, env)?.0);
+            }
+            Ok(f(self.w, &buf))
         }
-        Ok(k)
     }
 
     /// The id of a ground atom (interned).
     pub fn atom_id(&mut self, pred: Symbol, args: &[Term], env: &Env) -> Result<AtomId, EvalError> {
-        let k = self.key(pred, args, env)?;
-        Ok(AtomId(self.w.atoms.intern(&k)))
+        self.with_key(pred, args, env, |w, k| AtomId(w.atoms.intern(k)))
     }
 
     /// The id of a ground fluent (interned).
     pub fn fluent_id(&mut self, f: &FluentTerm, env: &Env) -> Result<FluentId, EvalError> {
-        let k = self.key(f.func.sym, &f.args, env)?;
-        Ok(FluentId(self.w.fluents.intern(&k)))
+        self.with_key(f.func.sym, &f.args, env, |w, k| {
+            FluentId(w.fluents.intern(k))
+        })
     }
 
     /// Truth of an atom, derived or basic.

@@ -379,7 +379,11 @@ impl<'a, 'o> Exec<'a, 'o> {
         // A rate that reads a continuously changing fluent makes the change
         // non-linear (exponential or worse): not supported.
         for f in &rate_reads.fluents {
-            if self.open.values().any(|o| o.rates.iter().any(|(g, _)| g == f)) {
+            if self
+                .open
+                .values()
+                .any(|o| o.rates.iter().any(|(g, _)| g == f))
+            {
                 return Err(ValidateError::unsupported(format!(
                     "non-linear continuous change: a rate reads {}, which itself changes continuously",
                     self.w.fluent_text(*f)

@@ -46,7 +46,9 @@ impl<'a> Schema<'a> {
 #[derive(Default, Debug, Clone)]
 pub struct Interner {
     map: FxHashMap<Box<[u32]>, u32>,
-    keys: Vec<Box<[u32]>>,
+    /// All keys back to back; `spans[id]` is `(start, len)` in it.
+    arena: Vec<u32>,
+    spans: Vec<(u32, u32)>,
 }
 
 impl Interner {
@@ -55,16 +57,19 @@ impl Interner {
         if let Some(&id) = self.map.get(key) {
             return id;
         }
-        let id = self.keys.len() as u32;
-        let boxed: Box<[u32]> = key.into();
-        self.keys.push(boxed.clone());
-        self.map.insert(boxed, id);
+        let id = self.spans.len() as u32;
+        self.spans.push((self.arena.len() as u32, key.len() as u32));
+        self.arena.extend_from_slice(key);
+        self.map.insert(key.into(), id);
         id
     }
 
     /// The key of an id: `[head, args...]`.
     pub fn key(&self, id: u32) -> &[u32] {
-        self.keys.get(id as usize).map(|k| &k[..]).unwrap_or(&[])
+        self.spans
+            .get(id as usize)
+            .and_then(|&(s, l)| self.arena.get(s as usize..(s + l) as usize))
+            .unwrap_or(&[])
     }
 }
 
@@ -89,6 +94,7 @@ pub struct World<'a> {
     pub fluents: Interner,
     /// Whether the domain declares `:durative-actions` (VAL's "durative" flag for the default value).
     pub declares_durative: bool,
+    object: Symbol,
 }
 
 fn object_sym() -> Symbol {
@@ -100,6 +106,15 @@ fn type_names(t: &Option<TypeRef>) -> Vec<Symbol> {
         None => vec![object_sym()],
         Some(TypeRef::Single(n)) => vec![n.sym],
         Some(TypeRef::Either(ns, _)) => ns.iter().map(|n| n.sym).collect(),
+    }
+}
+
+/// Whether a type set contains the type `t` (no allocation, no interning).
+fn has_any(ts: &FxHashSet<Symbol>, t: &Option<TypeRef>, object: Symbol) -> bool {
+    match t {
+        None => ts.contains(&object),
+        Some(TypeRef::Single(n)) => ts.contains(&n.sym),
+        Some(TypeRef::Either(ns, _)) => ns.iter().any(|n| ts.contains(&n.sym)),
     }
 }
 
@@ -143,6 +158,7 @@ impl<'a> World<'a> {
             head_ids: FxHashMap::default(),
             atoms: Interner::default(),
             fluents: Interner::default(),
+            object: object_sym(),
             declares_durative: domain.requirements.iter().any(|r| {
                 matches!(
                     r.req,
@@ -224,7 +240,7 @@ impl<'a> World<'a> {
         let Some(ts) = self.obj_types.get(o.0 as usize) else {
             return false;
         };
-        type_names(t).iter().any(|n| ts.contains(n))
+        has_any(ts, t, self.object)
     }
 
     /// Objects of a (possibly `either`) type, without duplicates, in id order.
