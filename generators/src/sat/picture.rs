@@ -6,6 +6,7 @@
 use super::mission::Mission;
 use crate::geom::Point;
 use crate::map::{RoadClass, Terrain};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -106,34 +107,21 @@ fn plan_route(m: &Mission, plan: &[FlownStep]) -> Result<Route, PictureError> {
     Ok((reps, legs))
 }
 
-fn draw<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
+/// The map layers over `area`, whose view is `(x0, y0, x1, y1)` metres at
+/// `mpp` metres per pixel.
+fn layers<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     m: &Mission,
-    plan: Option<&[FlownStep]>,
+    view: (f64, f64, f64, f64),
+    mpp: f64,
+    route: &Route,
+    labels: bool,
 ) -> Result<(), PictureError> {
-    root.fill(&RGBColor(200, 222, 240)).map_err(draw_err)?;
-    let (plot, legend) = root.split_horizontally(WIDTH - 250);
+    let (reps, legs) = route;
     let g = &m.graph.grid;
-    let (x0, y0) = (g.origin.x, g.origin.y);
-    let (x1, y1) = (x0 + g.nx as f64 * g.delta, y0 + g.ny as f64 * g.delta);
-    let title = format!(
-        "{} mission, seed {}: {} candidate patterns",
-        match m.config.vehicle {
-            super::mission::Vehicle::Uav => "UAV",
-            super::mission::Vehicle::QuadOperate => "Quadcopter (operate)",
-            super::mission::Vehicle::QuadRecharge => "Quadcopter (recharge)",
-        },
-        m.config.seed,
-        m.candidates.len()
-    );
-    let chart = ChartBuilder::on(&plot)
-        .caption(title, ("sans-serif", 22))
-        .margin(10)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(draw_err)?;
-    let area = chart.plotting_area();
     area.fill(&terrain_colour(m.map.default_terrain))
         .map_err(draw_err)?;
+    let (x0, y0, x1, y1) = view;
     let inside = |lo: Point, hi: Point| hi.x >= x0 && lo.x <= x1 && hi.y >= y0 && lo.y <= y1;
     for r in &m.map.regions {
         if inside(r.lo, r.hi) {
@@ -203,20 +191,22 @@ fn draw<DB: DrawingBackend>(
     // Destinations.
     for d in &m.simulation.destinations {
         let p = m.graph.node_centre(d.node);
+        if p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1 {
+            continue;
+        }
         area.draw(&Circle::new((p.x, p.y), 5, BLACK.filled()))
             .map_err(draw_err)?;
+        if !labels {
+            continue;
+        }
         area.draw(&Text::new(
             d.name.clone(),
-            (p.x + 700.0, p.y + 700.0),
+            (p.x + 8.0 * mpp, p.y + 8.0 * mpp),
             ("sans-serif", 15).into_font().color(&BLACK),
         ))
         .map_err(draw_err)?;
     }
     // Candidate patterns and the plan.
-    let (reps, legs) = match plan {
-        Some(p) => plan_route(m, p)?,
-        None => (BTreeMap::new(), Vec::new()),
-    };
     let max_rep = reps.values().copied().max().unwrap_or(1).max(1);
     for c in &m.candidates {
         let pts: Vec<(f64, f64)> = c.shape.path.iter().map(|p| (p.x, p.y)).collect();
@@ -244,14 +234,17 @@ fn draw<DB: DrawingBackend>(
             .area
             .iter()
             .fold(c.shape.centre, |a, p| if p.y > a.y { *p } else { a });
+        if !labels {
+            continue;
+        }
         area.draw(&Text::new(
             label,
-            (c.shape.centre.x, at.y + 400.0),
+            (c.shape.centre.x, at.y + 5.0 * mpp),
             ("sans-serif", 14).into_font().color(&BLACK),
         ))
         .map_err(draw_err)?;
     }
-    for (a, b) in legs {
+    for &(a, b) in legs {
         area.draw(&PathElement::new(
             vec![(a.x, a.y), (b.x, b.y)],
             RGBColor(200, 0, 0).stroke_width(2),
@@ -261,12 +254,50 @@ fn draw<DB: DrawingBackend>(
     // The LKP.
     area.draw(&Cross::new((m.lkp.x, m.lkp.y), 9, RED.stroke_width(3)))
         .map_err(draw_err)?;
+    if !labels {
+        return Ok(());
+    }
     area.draw(&Text::new(
         "LKP",
-        (m.lkp.x + 900.0, m.lkp.y - 300.0),
+        (m.lkp.x + 10.0 * mpp, m.lkp.y - 3.0 * mpp),
         ("sans-serif", 16).into_font().color(&RED),
     ))
     .map_err(draw_err)?;
+    Ok(())
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    m: &Mission,
+    plan: Option<&[FlownStep]>,
+) -> Result<(), PictureError> {
+    root.fill(&RGBColor(200, 222, 240)).map_err(draw_err)?;
+    let (plot, legend) = root.split_horizontally(WIDTH - 250);
+    let g = &m.graph.grid;
+    let (x0, y0) = (g.origin.x, g.origin.y);
+    let (x1, y1) = (x0 + g.nx as f64 * g.delta, y0 + g.ny as f64 * g.delta);
+    let title = format!(
+        "{} mission, seed {}: {} candidate patterns",
+        match m.config.vehicle {
+            super::mission::Vehicle::Uav => "UAV",
+            super::mission::Vehicle::QuadOperate => "Quadcopter (operate)",
+            super::mission::Vehicle::QuadRecharge => "Quadcopter (recharge)",
+        },
+        m.config.seed,
+        m.candidates.len()
+    );
+    let route = match plan {
+        Some(p) => plan_route(m, p)?,
+        None => (BTreeMap::new(), Vec::new()),
+    };
+    let chart = ChartBuilder::on(&plot)
+        .caption(title, ("sans-serif", 22))
+        .margin(10)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(draw_err)?;
+    let area = chart.plotting_area();
+    let mpp = (x1 - x0) / f64::from(WIDTH - 270);
+    layers(area, m, (x0, y0, x1, y1), mpp, &route, true)?;
     // Scale bar: 10 km.
     let (sx, sy) = (x0 + 0.05 * (x1 - x0), y0 + 0.04 * (y1 - y0));
     area.draw(&PathElement::new(
@@ -282,6 +313,7 @@ fn draw<DB: DrawingBackend>(
     .map_err(draw_err)?;
 
     // Legend.
+    let n = m.config.checkpoints;
     legend.fill(&WHITE).map_err(draw_err)?;
     let font = ("sans-serif", 14).into_font();
     let mut y = 20;
@@ -370,6 +402,30 @@ fn draw<DB: DrawingBackend>(
             .map_err(draw_err)?;
         line("flown (darker: repeated)", y)?;
     }
+    // An inset round the LKP, where the early patterns crowd together.
+    let half = 4.0 * m.config.profile.patterns.small_radius;
+    let c = m.lkp.polar(m.sector.axis, 0.6 * half);
+    let (_, inset) = legend.split_vertically(y + 40);
+    let (iw, _) = inset.dim_in_pixel();
+    let side = iw.saturating_sub(20).max(50);
+    let (inset, _) = inset.split_vertically(side + 30);
+    let zoom = ChartBuilder::on(&inset)
+        .caption(
+            format!("LKP, {:.0} km square", 2.0 * half / 1000.0),
+            ("sans-serif", 14),
+        )
+        .margin(8)
+        .build_cartesian_2d(c.x - half..c.x + half, c.y - half..c.y + half)
+        .map_err(draw_err)?;
+    let zarea = zoom.plotting_area();
+    layers(
+        zarea,
+        m,
+        (c.x - half, c.y - half, c.x + half, c.y + half),
+        2.0 * half / f64::from(side),
+        &route,
+        false,
+    )?;
     root.present().map_err(draw_err)?;
     Ok(())
 }
