@@ -47,7 +47,7 @@ fn main() -> ExitCode {
         None => cmd::plan::run(cli.plan),
     };
     match result {
-        Ok(code) => code.into(),
+        Ok(code) => code,
         Err(err) => {
             eprintln!("error: {err:#}");
             exit::Code::InputError.into()
