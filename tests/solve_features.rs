@@ -270,3 +270,14 @@ fn verbose_reports_phases() {
     );
     validate("til-window", &r.stdout);
 }
+
+#[test]
+fn zero_duration_actions() {
+    let (plan, _) = solve("zero-duration");
+    let s = steps(&plan);
+    assert!(
+        s.iter().any(|x| x.1 == "(produce)" && x.2 == Some(0.0)),
+        "{plan}"
+    );
+    assert!(s.iter().any(|x| x.1 == "(assemble)"), "{plan}");
+}

@@ -320,9 +320,10 @@ impl<'t> Successors<'t> {
         if lo_t > 1e15 || !lo_t.is_finite() {
             return None;
         }
-        lo_t = lo_t.max(EPSILON as f64);
-        let lo_t = lo_t as Ticks;
         let hi_t = (hi_t.min(NO_MAX as f64)) as Ticks;
+        // Keep start and end ε apart unless the bounds force a zero duration.
+        lo_t = lo_t.max(if hi_t >= EPSILON { EPSILON as f64 } else { 0.0 });
+        let lo_t = lo_t as Ticks;
         if lo_t > hi_t {
             return None;
         }
