@@ -3,7 +3,7 @@
 //! - [`ast`]: the syntax tree (PDDL 1.2 - 3.1 + timed initial fluents), spans on every node;
 //! - [`parse`]: text to AST for domains, problems and plan files;
 //! - [`check`]: name resolution, arity and type checks, requirement warnings;
-//! - [`print`]: AST back to canonical PDDL (parse ∘ print is the identity on ASTs);
+//! - [`print`](mod@print): AST back to canonical PDDL (parse ∘ print is the identity on ASTs);
 //! - [`render`]: diagnostics as rustc-style snippets;
 //! - [`load`]: read files into a [`SourceMap`] and parse and check them in one call.
 
