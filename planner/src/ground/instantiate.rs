@@ -39,7 +39,8 @@ impl Interner {
 const MAX_EXPANSION: usize = 10_000_000;
 
 /// A callback over quantifier assignments: returns false to stop.
-pub type Visit<'f, 'a> = dyn FnMut(&mut Inst<'a>, &mut Vec<ObjId>) -> Result<bool, GroundError> + 'f;
+pub type Visit<'f, 'a> =
+    dyn FnMut(&mut Inst<'a>, &mut Vec<ObjId>) -> Result<bool, GroundError> + 'f;
 
 /// Grounding state shared by all instantiations.
 pub struct Inst<'a> {
@@ -662,6 +663,38 @@ impl<'a> Inst<'a> {
         let l = self.l;
         let f = self.cond(&l.goal, &mut b)?;
         Ok(to_condition(f))
+    }
+
+    /// A top-level goal literal on a static predicate that is false, rendered.
+    pub fn static_false_goal(&mut self) -> Option<String> {
+        let l = self.l;
+        let mut parts = vec![&l.goal];
+        while let Some(c) = parts.pop() {
+            match c {
+                LCond::And(v) => parts.extend(v.iter()),
+                LCond::Lit { atom, pos } => {
+                    let is_static = l
+                        .preds
+                        .get(atom.pred as usize)
+                        .is_some_and(|p| p.kind == PredKind::Static);
+                    if !is_static {
+                        continue;
+                    }
+                    self.atom_key(atom, &[]);
+                    if self.statics.contains(self.key.as_slice()) != *pos {
+                        let head = l
+                            .preds
+                            .get(atom.pred as usize)
+                            .map_or("?", |p| p.name.orig.as_str());
+                        let args: Vec<ObjId> = self.key.get(1..).unwrap_or(&[]).to_vec();
+                        let atom = super::finish::render(head, &args, self.u);
+                        return Some(if *pos { atom } else { format!("(not {atom})") });
+                    }
+                }
+                _ => {}
+            }
+        }
+        None
     }
 
     /// The metric.

@@ -185,9 +185,11 @@ pub fn ground(
     let goal = match inst.goal()? {
         Some(g) => g,
         None => {
-            return Err(GroundError::Unsolvable {
-                goal: "the goal (statically false)".into(),
-            })
+            let goal = match inst.static_false_goal() {
+                Some(atom) => format!("{atom} (no action or timed literal changes it, and it does not hold initially)"),
+                None => "(the goal is false whatever the actions do)".into(),
+            };
+            return Err(GroundError::Unsolvable { goal });
         }
     };
     let init = inst.init_facts();

@@ -244,11 +244,25 @@ pub fn reach(
             body.extend(c.top_atoms().into_iter().filter(is_static).cloned());
             eqs.extend(c.top_equalities());
         }
-        rules.push(make_rule(np_s, &vars, body, vec![start.clone()], eqs));
+        let start_adds = s.start_eff.iter().any(|e| !e.adds.is_empty());
         if split {
-            let mut body = vec![start.clone()];
-            body.extend(fluent_later);
-            rules.push(make_rule(np_s, &vars, body, vec![act.clone()], Vec::new()));
+            // The whole action joins its start atoms with every atom its
+            // invariant and end need (no detour through the start atom, so
+            // an action whose start needs little is not enumerated first).
+            let mut act_body = body.clone();
+            act_body.extend(fluent_later);
+            rules.push(make_rule(
+                np_s,
+                &vars,
+                act_body,
+                vec![act.clone()],
+                eqs.clone(),
+            ));
+            if start_adds {
+                rules.push(make_rule(np_s, &vars, body, vec![start.clone()], eqs));
+            }
+        } else {
+            rules.push(make_rule(np_s, &vars, body, vec![start.clone()], eqs));
         }
         for (effs, from) in [(&s.start_eff, &start), (&s.end_eff, &act)] {
             for e in effs.iter().filter(|e| !e.adds.is_empty()) {
