@@ -256,6 +256,14 @@ pub fn render(r: &PlanReport, title: &str) -> String {
                 esc(&t.text),
                 time(t.time)
             );
+            let label = t.text.trim_start_matches("(= ").trim_end_matches(')');
+            let _ = writeln!(
+                o,
+                r##"<text x="{:.1}" y="{:.1}" font-size="9" fill="#2c7a2c">{}</text>"##,
+                cx + 7.0,
+                cy + 3.5,
+                esc(&truncate(&format!("{label})"), 34))
+            );
         }
     }
     if let Some(ft) = r.failure.as_ref().and_then(|f| f.time) {
