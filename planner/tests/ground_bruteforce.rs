@@ -230,11 +230,7 @@ fn adds(
                 adds(inner, w, r, &mut s2, out);
             }
         }
-        EffectKind::When(c, inner) => {
-            if holds(c, true, w, r, s) {
-                adds(inner, w, r, s, out);
-            }
-        }
+        EffectKind::When(c, inner) if holds(c, true, w, r, s) => adds(inner, w, r, s, out),
         EffectKind::Add(a) => out.push(atom(a, s)),
         _ => {}
     }

@@ -31,7 +31,15 @@ fn simplify_formula(f: Formula, r: &[bool]) -> Formula {
 }
 
 /// `c` with literals on unreachable facts decided; `None` when it became false.
-fn simplify(c: Condition, r: &[bool]) -> Option<Condition> {
+fn simplify(mut c: Condition, r: &[bool]) -> Option<Condition> {
+    let live = |x: &FactId| r.get(x.index()).copied().unwrap_or(false);
+    if c.complex.is_empty() {
+        if !c.pos.iter().all(live) {
+            return None;
+        }
+        c.neg.retain(live);
+        return Some(c);
+    }
     let mut parts: Vec<Formula> = Vec::new();
     parts.extend(c.pos.into_iter().map(Formula::Fact));
     parts.extend(c.neg.into_iter().map(Formula::NotFact));
