@@ -283,3 +283,41 @@ fn dump_is_deterministic_and_lists_everything() {
         assert!(a.contains(needle), "missing {needle} in\n{a}");
     }
 }
+
+#[test]
+fn uav_example_folds_durations_and_keeps_rewards() {
+    let g = run("uav/domain.pddl", "uav/problem.pddl").unwrap();
+    let t = &g.task;
+    assert!(!t.actions.is_empty());
+    // Every duration (distance or timeFor) is a number per ground action.
+    for a in &t.actions {
+        assert!(a.durative);
+        assert!(!a.duration.min.is_empty(), "{}", a.display_name());
+        assert!(a
+            .duration
+            .min
+            .iter()
+            .chain(&a.duration.max)
+            .all(LinExpr::is_constant));
+    }
+    // timeFor and distance are folded; rewardOf (set by TIFs) stays a variable.
+    assert!(t
+        .vars
+        .iter()
+        .all(|v| !v.name.starts_with("(timeFor") && !v.name.starts_with("(distance")));
+    let reward = t.var_id("reward", &[]).expect("(reward) is a variable");
+    let patterns: Vec<_> = t.actions.iter().filter(|a| a.schema != "fly").collect();
+    assert!(!patterns.is_empty());
+    for a in patterns {
+        let inc = &a.end_eff.num[0];
+        assert_eq!(inc.var, reward);
+        let (v, c) = inc.expr.terms[0];
+        assert_eq!(c, 1.0);
+        assert!(
+            t.vars[v.index()].name.starts_with("(rewardOf"),
+            "{}",
+            t.vars[v.index()].name
+        );
+    }
+    assert!(g.stats.timed_fluents > 0 && g.stats.timed_literals > 0);
+}
