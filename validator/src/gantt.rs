@@ -139,7 +139,9 @@ pub fn render(r: &PlanReport, title: &str) -> String {
     );
     let step = tick_step(end);
     let mut t = 0.0;
-    while t <= end + 1e-9 {
+    let mut ticks = 0;
+    while t <= end + 1e-9 && end.is_finite() && ticks < 100 {
+        ticks += 1;
         let xt = x(t);
         let _ = writeln!(
             o,
