@@ -245,6 +245,9 @@ pub fn render(r: &PlanReport, title: &str) -> String {
             r##"<text x="10" y="{:.1}" fill="#2c7a2c">timed fluent updates</text>"##,
             y + 14.0
         );
+        let mut last_label_end = 0.0;
+        let mut tifs = tifs.clone();
+        tifs.sort_by(|a, b| a.time.total_cmp(&b.time));
         for t in &tifs {
             let cx = x(t.time);
             let cy = y + ROW / 2.0;
@@ -259,12 +262,18 @@ pub fn render(r: &PlanReport, title: &str) -> String {
                 time(t.time)
             );
             let label = t.text.trim_start_matches("(= ").trim_end_matches(')');
+            let label = truncate(&format!("{label})"), 34);
+            // Labels that would overlap the previous one are left to the tooltip.
+            if cx < last_label_end {
+                continue;
+            }
+            last_label_end = cx + 10.0 + 5.5 * label.chars().count() as f64;
             let _ = writeln!(
                 o,
                 r##"<text x="{:.1}" y="{:.1}" font-size="9" fill="#2c7a2c">{}</text>"##,
                 cx + 7.0,
                 cy + 3.5,
-                esc(&truncate(&format!("{label})"), 34))
+                esc(&label)
             );
         }
     }
