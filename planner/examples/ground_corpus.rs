@@ -5,7 +5,7 @@
 //!     cargo run --release -p planner --example ground_corpus [-- FILTER] [--threads N]
 //!
 //! The corpus is `$TPLAN_CORPUS` or `../shared/benchmarks`. FILTER keeps the
-//! folders whose path contains it. Times are parse + ground wall time of
+//! problems whose path contains it (`!TEXT`: those whose path does not). Times are parse + ground wall time of
 //! each instance, instances run in parallel on N threads (default 1, so the
 //! times are not disturbed by each other). Each instance has a 60 s grounding
 //! deadline. Instances over 1 s and failures are also told on stderr as they end.
@@ -44,7 +44,12 @@ fn pairs(root: &Path, filter: &str) -> Vec<(PathBuf, PathBuf)> {
         for line in text.lines().skip(1) {
             let mut it = line.split('\t');
             if let (Some(p), Some(dom)) = (it.next(), it.next()) {
-                if !d.join(p.trim()).to_string_lossy().contains(filter) {
+                let path = d.join(p.trim()).to_string_lossy().into_owned();
+                let keep = match filter.strip_prefix('!') {
+                    Some(ex) => !path.contains(ex),
+                    None => path.contains(filter),
+                };
+                if !keep {
                     continue;
                 }
                 out.push((d.join(dom.trim()), d.join(p.trim())));
