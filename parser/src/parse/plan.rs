@@ -50,7 +50,7 @@ pub fn parse_plans(text: &str, file: FileId) -> Result<Vec<Plan>, Diagnostics> {
     let mut current = Plan::default();
     let mut diags = Vec::new();
     let mut offset = 0usize;
-    for (lineno, raw) in text.split_inclusive('\n').enumerate() {
+    for raw in text.split_inclusive('\n') {
         let line_start = offset;
         offset += raw.len();
         let line = raw.trim_end_matches(['\n', '\r']);
@@ -61,7 +61,7 @@ pub fn parse_plans(text: &str, file: FileId) -> Result<Vec<Plan>, Diagnostics> {
             }
             continue;
         }
-        match step(line, line_start, lineno + 1, file) {
+        match step(line, line_start, file) {
             Ok(Some(s)) => {
                 current.span = if current.steps.is_empty() {
                     s.span
@@ -91,12 +91,7 @@ pub fn parse_plans(text: &str, file: FileId) -> Result<Vec<Plan>, Diagnostics> {
 }
 
 /// One line: `None` when it holds no step (blank or comment only).
-fn step(
-    line: &str,
-    base: usize,
-    lineno: usize,
-    file: FileId,
-) -> Result<Option<PlanStep>, Diagnostic> {
+fn step(line: &str, base: usize, file: FileId) -> Result<Option<PlanStep>, Diagnostic> {
     let mut lex = Lexer::new(line);
     let mut toks: Vec<Token> = Vec::new();
     loop {
@@ -111,11 +106,6 @@ fn step(
     }
     let text = |t: &Token| line.get(t.start as usize..t.end as usize).unwrap_or("");
     let span = |t: &Token| Span::new(file, base + t.start as usize, base + t.end as usize);
-    let col = |t: &Token| {
-        line.get(..t.start as usize)
-            .map_or(0, |s| s.chars().count())
-            + 1
-    };
     let err = |t: &Token, what: &str| {
         let found = match t.kind {
             TokKind::Open => "`(`".to_string(),
@@ -125,7 +115,7 @@ fn step(
         };
         Diagnostic::error(
             codes::PLAN_LINE,
-            format!("line {lineno}:{}: {what}, found {found}", col(t)),
+            format!("expected {what}, found {found}"),
         )
         .at(span(t), format!("expected {what}"))
         .note(
@@ -256,11 +246,9 @@ mod tests {
         let e = parse_plans("0.0: (a) [1]\n  hello world\n", FileId(0)).unwrap_err();
         assert_eq!(e.0.len(), 1);
         assert_eq!(e.0[0].code, codes::PLAN_LINE);
-        assert!(
-            e.0[0].message.starts_with("line 2:3:"),
-            "{}",
-            e.0[0].message
-        );
+        let span = e.0[0].primary_span().expect("a primary label");
+        let file = crate::span::SourceFile::new("p", "0.0: (a) [1]\n  hello world\n");
+        assert_eq!(file.line_col(span.start as usize), (2, 3));
         for bad in [
             "0.0 (a)",
             "(a",
