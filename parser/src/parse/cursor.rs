@@ -427,11 +427,25 @@ impl<'a> Parser<'a> {
 
     fn bad_char<T>(&mut self, t: Token) -> PResult<T> {
         let text = self.text_of(t);
-        let d = Diagnostic::error(
-            codes::BAD_CHAR,
-            format!("unexpected character `{}` in PDDL", text.escape_debug()),
-        )
-        .at(self.span(t), "not allowed here")
+        let n = text.len();
+        let d = if text.bytes().all(|b| b.is_ascii_control()) {
+            Diagnostic::error(
+                codes::BAD_CHAR,
+                format!(
+                    "binary data in PDDL: {n} control byte{} starting with `{}`",
+                    if n == 1 { "" } else { "s" },
+                    text.chars().next().unwrap_or('\0').escape_debug()
+                ),
+            )
+            .at(self.span(t), "not text")
+            .help("is this the right file? PDDL files are plain text")
+        } else {
+            Diagnostic::error(
+                codes::BAD_CHAR,
+                format!("unexpected character `{}` in PDDL", text.escape_debug()),
+            )
+            .at(self.span(t), "not allowed here")
+        }
         .note("PDDL text is ASCII names, numbers, `?variables`, `:keywords`, parentheses and `;` comments");
         self.fail(d)
     }

@@ -142,9 +142,18 @@ impl<'a> Lexer<'a> {
                     };
                 }
                 _ => {
-                    // One whole UTF-8 character (the text is valid UTF-8).
-                    let len = utf8_len(b);
-                    let end = (i + len).min(src.len());
+                    // One whole UTF-8 character (the text is valid UTF-8), or
+                    // a whole run of control bytes (binary data: one token, so
+                    // one diagnostic, however long the run).
+                    let end = if is_binary(b) {
+                        let mut j = i + 1;
+                        while j < src.len() && is_binary(src[j]) {
+                            j += 1;
+                        }
+                        j
+                    } else {
+                        (i + utf8_len(b)).min(src.len())
+                    };
                     self.pos = end;
                     return Token {
                         kind: TokKind::Bad,
@@ -155,6 +164,11 @@ impl<'a> Lexer<'a> {
             }
         }
     }
+}
+
+/// A control byte that is not whitespace (NUL, ^A, DEL, ...).
+fn is_binary(b: u8) -> bool {
+    b.is_ascii_control() && !b.is_ascii_whitespace()
 }
 
 fn utf8_len(first: u8) -> usize {
@@ -254,6 +268,14 @@ mod tests {
         assert_eq!(words, ["(", "at", "?x", "b", ")", ")", "x"]);
         assert_eq!(toks[0].0, TokKind::Open);
         assert_eq!(toks[4].0, TokKind::Close);
+    }
+
+    #[test]
+    fn a_run_of_control_bytes_is_one_token() {
+        let toks = kinds("a \0\0\u{1}\u{7f} b");
+        assert_eq!(toks.len(), 3);
+        assert_eq!(toks[1], (TokKind::Bad, "\0\0\u{1}\u{7f}".to_string()));
+        assert_eq!(toks[2], (TokKind::Word, "b".to_string()));
     }
 
     #[test]
