@@ -417,6 +417,8 @@ struct Fixpoint<'a> {
 struct Out {
     buf: Vec<u32>,
     emitted: u64,
+    /// Join and enumeration steps, for deadline checks where nothing is emitted.
+    work: u64,
     /// Variables bound since the last mark, to undo.
     trail: Vec<Slot>,
 }
@@ -514,6 +516,10 @@ impl Fixpoint<'_> {
                 .map_or(&[], |v| v.as_slice()),
         };
         for &c in cands {
+            out.work += 1;
+            if out.work.is_multiple_of(1 << 14) {
+                self.deadline.check("reachability fixpoint")?;
+            }
             let mark = out.trail.len();
             if self.unify(ri, pat, self.store.args_of(c), b, &mut out.trail) {
                 self.join(ri, trigger, k + 1, b, out)?;
@@ -557,6 +563,10 @@ impl Fixpoint<'_> {
                 None => &[],
             };
             for &o in members {
+                out.work += 1;
+                if out.work.is_multiple_of(1 << 14) {
+                    self.deadline.check("reachability fixpoint")?;
+                }
                 b[v as usize] = o;
                 self.enumerate(ri, k + 1, b, out)?;
             }
