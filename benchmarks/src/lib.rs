@@ -17,12 +17,5 @@ use std::path::PathBuf;
 
 /// The benchmark corpus: `$TPLAN_CORPUS`, else `../shared/benchmarks` beside the repository.
 pub fn corpus_dir() -> PathBuf {
-    std::env::var_os("TPLAN_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../shared/benchmarks"
-            ))
-        })
+    pddl::corpus::benchmarks_dir()
 }

@@ -16,14 +16,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 fn corpus() -> PathBuf {
-    std::env::var("TPLAN_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../shared/benchmarks"
-            ))
-        })
+    pddl::corpus::benchmarks_dir()
 }
 
 const CASES: &[(&str, &str, &str)] = &[

@@ -35,14 +35,7 @@ fn parse_once(text: &str, is_domain: bool) -> bool {
 }
 
 fn corpus() -> PathBuf {
-    std::env::var("TPLAN_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../shared/benchmarks"
-            ))
-        })
+    pddl::corpus::benchmarks_dir()
 }
 
 /// (label, relative path, is_domain)

@@ -9,6 +9,7 @@
 
 pub mod ast;
 pub mod check;
+pub mod corpus;
 pub mod diagnostic;
 pub mod load;
 pub mod parse;

@@ -10,13 +10,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 fn corpus() -> PathBuf {
-    match std::env::var("TPLAN_CORPUS") {
-        Ok(p) => PathBuf::from(p),
-        Err(_) => PathBuf::from(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../shared/benchmarks"
-        )),
-    }
+    pddl::corpus::benchmarks_dir()
 }
 
 /// `(folder, [(problem, domain)])` for every `pairs.tsv` under the corpus, sorted.

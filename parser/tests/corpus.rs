@@ -23,22 +23,7 @@ use std::path::{Path, PathBuf};
 const KNOWN_FAILURES: &[(&str, &str)] = &[];
 
 fn corpus_dir() -> PathBuf {
-    std::env::var("TPLAN_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../shared/benchmarks"
-            ))
-        })
-}
-
-fn oracle_dir() -> PathBuf {
-    std::env::var("TPLAN_ORACLE")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| {
-            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/oracle"))
-        })
+    pddl::corpus::benchmarks_dir()
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -142,7 +127,7 @@ fn check(kind: Kind, path: &Path) -> Result<(), String> {
 #[test]
 fn corpus_parses_and_round_trips() {
     let root = corpus_dir();
-    let oracle = oracle_dir().join("plans");
+    let oracle = pddl::corpus::oracle_dir().join("plans");
     let mut files = corpus_files(&root);
     if files.is_empty() {
         println!("corpus absent at {}: skipping", root.display());

@@ -13,7 +13,7 @@ use pddl::print::{domain_to_string, plan_to_string, problem_to_string};
 use pddl::FileId;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
 #[derive(Clone, Copy, Debug)]
@@ -48,12 +48,6 @@ const EMBEDDED: &[(Kind, &str)] = &[
         "; Plan found with metric 12.3\n0.000: (fly u1 a b)  [12.500]\n; Time 0.04\n",
     ),
 ];
-
-fn dir(var: &str, rel: &str) -> PathBuf {
-    std::env::var(var)
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| Path::new(env!("CARGO_MANIFEST_DIR")).join(rel))
-}
 
 fn collect(dir: &Path, out: &mut Vec<(Kind, String)>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
@@ -94,11 +88,8 @@ fn inputs() -> &'static [(Kind, String)] {
     static INPUTS: OnceLock<Vec<(Kind, String)>> = OnceLock::new();
     INPUTS.get_or_init(|| {
         let mut v = Vec::new();
-        collect(&dir("TPLAN_CORPUS", "../../shared/benchmarks"), &mut v);
-        collect(
-            &dir("TPLAN_ORACLE", "../../shared/oracle").join("plans"),
-            &mut v,
-        );
+        collect(&pddl::corpus::benchmarks_dir(), &mut v);
+        collect(&pddl::corpus::oracle_dir().join("plans"), &mut v);
         if v.is_empty() {
             println!("corpus absent: mutating the embedded examples");
             v = EMBEDDED.iter().map(|(k, t)| (*k, t.to_string())).collect();

@@ -36,14 +36,7 @@ const CASES: [(&str, &str, &str); 5] = [
 ];
 
 fn corpus() -> PathBuf {
-    std::env::var("TPLAN_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../shared/benchmarks"
-            ))
-        })
+    pddl::corpus::benchmarks_dir()
 }
 
 fn bench(c: &mut Criterion) {

@@ -23,9 +23,7 @@ struct Row {
 }
 
 fn corpus() -> PathBuf {
-    std::env::var("TPLAN_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/benchmarks"))
+    pddl::corpus::benchmarks_dir()
 }
 
 fn pairs(root: &Path, filter: &str) -> Vec<(PathBuf, PathBuf)> {

@@ -17,14 +17,7 @@ use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 fn corpus() -> PathBuf {
-    std::env::var("TPLAN_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../shared/benchmarks"
-            ))
-        })
+    pddl::corpus::benchmarks_dir()
 }
 
 /// Folders whose domains need non-linear numeric expressions.

@@ -29,25 +29,7 @@ const EXPECTED_VALUE_DISAGREEMENTS: &[(&str, &str)] = &[
 ];
 
 fn corpus_dir() -> PathBuf {
-    std::env::var("TPLAN_CORPUS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../shared/benchmarks"
-            ))
-        })
-}
-
-fn oracle_dir(corpus: &Path) -> PathBuf {
-    std::env::var("TPLAN_ORACLE")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| {
-            corpus
-                .parent()
-                .map(|p| p.join("oracle"))
-                .unwrap_or_default()
-        })
+    pddl::corpus::benchmarks_dir()
 }
 
 #[derive(Debug)]
@@ -131,7 +113,7 @@ fn run_one(oracle: &Path, parsed: &Parsed, e: &Entry) -> Outcome {
 #[test]
 fn agrees_with_val_on_the_oracle() {
     let corpus = corpus_dir();
-    let oracle = oracle_dir(&corpus);
+    let oracle = pddl::corpus::oracle_dir();
     let verdicts = oracle.join("verdicts.jsonl");
     if !corpus.is_dir() || !verdicts.is_file() {
         println!(
