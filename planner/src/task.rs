@@ -41,14 +41,62 @@ impl ActionId {
     }
 }
 
-/// `constant + duration * ?duration + Σ coef * var`.
+/// `constant + duration * ?duration + Σ coef * var (+ nonlinear)`.
 /// `duration` is non-zero only inside durative actions' effects and conditions.
+/// The linear part is what the search and its heuristic read; `nonlinear`,
+/// when present, is the rest of the value (a product or quotient of
+/// non-constant parts), which the grounder keeps so that every corpus
+/// instance grounds; the search refuses tasks that have one, by name.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct LinExpr {
     pub constant: f64,
     pub duration: f64,
     /// Sorted by variable, no duplicates, no zero coefficients.
     pub terms: Vec<(VarId, f64)>,
+    /// The non-linear remainder, added to the linear part; `None` for a linear form.
+    pub nonlinear: Option<Box<Expr>>,
+}
+
+/// A binary arithmetic operator of a non-linear [`Expr`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+}
+
+/// A ground numeric expression tree, for what a linear form cannot say.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    Const(f64),
+    Var(VarId),
+    /// `?duration` of the enclosing durative action.
+    Duration,
+    Neg(Box<Expr>),
+    Bin(BinOp, Box<Expr>, Box<Expr>),
+}
+
+impl Expr {
+    /// Value given variable values and the duration; `None` when a variable
+    /// is undefined or a divisor is zero (VAL treats both as undefined).
+    pub fn eval(&self, values: &[Option<f64>], duration: f64) -> Option<f64> {
+        match self {
+            Expr::Const(c) => Some(*c),
+            Expr::Var(v) => values.get(v.index()).copied().flatten(),
+            Expr::Duration => Some(duration),
+            Expr::Neg(e) => e.eval(values, duration).map(|x| -x),
+            Expr::Bin(op, a, b) => {
+                let (a, b) = (a.eval(values, duration)?, b.eval(values, duration)?);
+                match op {
+                    BinOp::Add => Some(a + b),
+                    BinOp::Sub => Some(a - b),
+                    BinOp::Mul => Some(a * b),
+                    BinOp::Div => (b != 0.0).then(|| a / b),
+                }
+            }
+        }
+    }
 }
 
 impl LinExpr {
@@ -68,7 +116,12 @@ impl LinExpr {
 
     /// True when the value depends on neither variables nor `?duration`.
     pub fn is_constant(&self) -> bool {
-        self.terms.is_empty() && self.duration == 0.0
+        self.terms.is_empty() && self.duration == 0.0 && self.nonlinear.is_none()
+    }
+
+    /// True when there is no non-linear remainder.
+    pub fn is_linear(&self) -> bool {
+        self.nonlinear.is_none()
     }
 
     /// Value given variable values and the action's duration (0 outside
@@ -76,7 +129,10 @@ impl LinExpr {
     pub fn eval(&self, values: &[Option<f64>], duration: f64) -> Option<f64> {
         let mut sum = self.constant + self.duration * duration;
         for &(v, c) in &self.terms {
-            sum += c * values[v.index()]?;
+            sum += c * values.get(v.index()).copied().flatten()?;
+        }
+        if let Some(e) = &self.nonlinear {
+            sum += e.eval(values, duration)?;
         }
         Some(sum)
     }
@@ -175,10 +231,10 @@ pub struct DurationBounds {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundAction {
-    /// Schema name as written in the domain.
-    pub schema: String,
-    /// Argument object names as written in the problem/domain.
-    pub args: Vec<String>,
+    /// Schema name as written in the domain (interned exactly, not lowercased).
+    pub schema: Symbol,
+    /// Argument object names as written in the problem/domain (interned exactly).
+    pub args: Vec<Symbol>,
     pub durative: bool,
     /// Precondition (instantaneous) or `at start` condition (durative).
     pub start_cond: Condition,
@@ -197,11 +253,13 @@ pub struct GroundAction {
 impl GroundAction {
     /// `(schema arg1 arg2)`, the form a plan file uses.
     pub fn display_name(&self) -> String {
-        if self.args.is_empty() {
-            format!("({})", self.schema)
-        } else {
-            format!("({} {})", self.schema, self.args.join(" "))
+        let mut out = format!("({}", self.schema.as_str());
+        for a in &self.args {
+            out.push(' ');
+            out.push_str(a.as_str());
         }
+        out.push(')');
+        out
     }
 }
 
@@ -246,6 +304,33 @@ pub struct Metric {
     pub expr: LinExpr,
 }
 
+/// A PDDL3 state-trajectory constraint (hard, from `:constraints` of the
+/// domain or problem), ground: quantifiers expanded into one constraint per
+/// instance, conjunctions split. Times are absolute, in plan time units.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Constraint {
+    /// Holds in the final state.
+    AtEnd(Formula),
+    /// Holds in every state of the plan.
+    Always(Formula),
+    /// Holds in some state.
+    Sometime(Formula),
+    /// Holds in some state no later than the time.
+    Within(f64, Formula),
+    /// Becomes true at most once (holds over at most one interval).
+    AtMostOnce(Formula),
+    /// Whenever the first holds, the second holds then or later.
+    SometimeAfter(Formula, Formula),
+    /// Whenever the first holds, the second held strictly earlier.
+    SometimeBefore(Formula, Formula),
+    /// Whenever the first holds, the second holds within the time after.
+    AlwaysWithin(f64, Formula, Formula),
+    /// Holds throughout the interval from the first time to the second.
+    HoldDuring(f64, f64, Formula),
+    /// Holds in every state strictly after the time.
+    HoldAfter(f64, Formula),
+}
+
 /// A ground atom or ground numeric fluent as a structured key: the predicate
 /// (or function) and its argument objects, canonical (lowercase) symbols.
 /// Never a concatenated string, so `(p o aob)` and `(p oa ob)` stay apart.
@@ -278,6 +363,8 @@ pub struct Task {
     /// Axioms grouped by stratum; a stratum reads only lower strata negatively.
     pub axiom_strata: Vec<Vec<Axiom>>,
     pub goal: Condition,
+    /// PDDL3 hard trajectory constraints (empty for PDDL 2.2 tasks).
+    pub constraints: Vec<Constraint>,
     pub metric: Option<Metric>,
     /// The ground atom of every fact (`fact_index[k]` is the fact with id `k`).
     pub fact_index: IndexMap<GroundKey, FactId>,
@@ -289,6 +376,38 @@ impl Task {
     /// The fact of a ground atom, if the task has it (`task.fact_id("at", &["uav", "s1"])`).
     pub fn fact_id(&self, pred: &str, args: &[&str]) -> Option<FactId> {
         self.fact_index.get(&GroundKey::new(pred, args)).copied()
+    }
+
+    /// True when some expression of an action, the goal or the metric has a
+    /// non-linear remainder (see [`LinExpr::nonlinear`]).
+    pub fn has_nonlinear(&self) -> bool {
+        fn cond(c: &Condition) -> bool {
+            c.num.iter().any(|n| !n.expr.is_linear()) || c.complex.iter().any(formula)
+        }
+        fn formula(f: &Formula) -> bool {
+            match f {
+                Formula::Num(n) => !n.expr.is_linear(),
+                Formula::And(v) | Formula::Or(v) => v.iter().any(formula),
+                _ => false,
+            }
+        }
+        fn effs(e: &Effects) -> bool {
+            e.num.iter().any(|n| !n.expr.is_linear())
+                || e.conditional
+                    .iter()
+                    .any(|c| cond(&c.cond) || c.num.iter().any(|n| !n.expr.is_linear()))
+        }
+        self.actions.iter().any(|a| {
+            cond(&a.start_cond)
+                || cond(&a.inv)
+                || cond(&a.end_cond)
+                || effs(&a.start_eff)
+                || effs(&a.end_eff)
+                || a.duration.min.iter().chain(&a.duration.max).any(|e| !e.is_linear())
+                || a.continuous.iter().any(|c| !c.rate.is_linear())
+        }) || cond(&self.goal)
+            || self.timeline.iter().any(|t| effs(&t.effects))
+            || self.metric.as_ref().is_some_and(|m| !m.expr.is_linear())
     }
 
     /// The action with this display name (`(fly origin s1s)`), if any.

@@ -306,7 +306,7 @@ fn uav_example_folds_durations_and_keeps_rewards() {
         .iter()
         .all(|v| !v.name.starts_with("(timeFor") && !v.name.starts_with("(distance")));
     let reward = t.var_id("reward", &[]).expect("(reward) is a variable");
-    let patterns: Vec<_> = t.actions.iter().filter(|a| a.schema != "fly").collect();
+    let patterns: Vec<_> = t.actions.iter().filter(|a| a.schema.as_str() != "fly").collect();
     assert!(!patterns.is_empty());
     for a in patterns {
         let inc = &a.end_eff.num[0];

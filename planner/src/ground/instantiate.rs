@@ -539,8 +539,8 @@ impl<'a> Inst<'a> {
             it.next().unwrap_or_default(),
         );
         Ok(Some(GroundAction {
-            schema: s.name.orig.as_str().to_string(),
-            args: args.iter().map(|&o| self.u.name(o).to_string()).collect(),
+            schema: s.name.orig,
+            args: args.iter().map(|&o| pddl::Symbol::intern(self.u.name(o))).collect(),
             durative: s.durative,
             start_cond,
             start_eff,

@@ -144,6 +144,7 @@ mod tests {
             constant: -1.0,
             duration: 0.0,
             terms: vec![(VarId(0), 1.0)],
+            nonlinear: None,
         };
         let v = eval_interval(&e, &[Some(hull)], Interval::point(0.0)).unwrap();
         assert_eq!(v, Interval { lo: -1.0, hi: 1.0 });

@@ -92,6 +92,16 @@ pub fn solve(task: &Task, opts: &SearchOptions) -> Result<SearchResult, SearchEr
     if task.actions.iter().any(|a| !a.continuous.is_empty()) {
         return Err(SearchError::Unsupported("continuous effects"));
     }
+    if !task.constraints.is_empty() {
+        return Err(SearchError::Unsupported(
+            "PDDL3 trajectory constraints (`:constraints`)",
+        ));
+    }
+    if task.has_nonlinear() {
+        return Err(SearchError::Unsupported(
+            "non-linear numeric expressions (products or quotients of fluents)",
+        ));
+    }
     let table = SnapTable::new(task)?;
     let succ = Successors::new(table);
     let trpg = Trpg::new(task);

@@ -40,7 +40,7 @@ fn durative(
     end: (Condition, Effects),
 ) -> GroundAction {
     GroundAction {
-        schema: name.into(),
+        schema: pddl::Symbol::intern(name),
         args: vec![],
         durative: true,
         start_cond: start.0,
@@ -90,7 +90,7 @@ fn two_jobs() -> Task {
             ),
             // c deletes `shared`, which a's invariant needs.
             GroundAction {
-                schema: "c".into(),
+                schema: pddl::Symbol::intern("c"),
                 args: vec![],
                 durative: false,
                 start_cond: cond(&[], &[]),
@@ -233,7 +233,7 @@ fn numeric_goals_are_not_assumed() {
             init: Some(0.0),
         }],
         actions: vec![GroundAction {
-            schema: "earn".into(),
+            schema: pddl::Symbol::intern("earn"),
             args: vec![],
             durative: false,
             start_cond: Condition::default(),
