@@ -137,7 +137,7 @@ fn stats_text(domain: &str, problem: &str, parse_s: f64, s: &GroundStats) -> Str
     for (name, t) in phases {
         out.push_str(&format!("  {name:<14} {t:>9.3} s\n"));
     }
-    let counts: [(&str, String); 14] = [
+    let counts: [(&str, String); 15] = [
         ("objects", s.objects.to_string()),
         ("schemas", s.schemas.to_string()),
         (
@@ -161,6 +161,7 @@ fn stats_text(domain: &str, problem: &str, parse_s: f64, s: &GroundStats) -> Str
         ("timeline", format!("{} events", s.timeline_events)),
         ("axioms", s.axioms.to_string()),
         ("axiom strata", s.axiom_strata.to_string()),
+        ("constraints", s.constraints.to_string()),
     ];
     for (name, v) in counts {
         out.push_str(&format!("  {name:<14} {v}\n"));

@@ -40,7 +40,54 @@ impl Task {
                 format!("{}*{}", num(c), self.var_name(v))
             });
         }
+        if let Some(x) = &e.nonlinear {
+            parts.push(self.expr_to_string(x));
+        }
         parts.join(" + ")
+    }
+
+    /// A non-linear remainder in prefix form: `(* (speed a) (time a))`.
+    pub fn expr_to_string(&self, e: &Expr) -> String {
+        match e {
+            Expr::Const(c) => num(*c),
+            Expr::Var(v) => self.var_name(*v).to_string(),
+            Expr::Duration => "?duration".into(),
+            Expr::Neg(x) => format!("(- {})", self.expr_to_string(x)),
+            Expr::Bin(op, a, b) => {
+                let op = match op {
+                    BinOp::Add => "+",
+                    BinOp::Sub => "-",
+                    BinOp::Mul => "*",
+                    BinOp::Div => "/",
+                };
+                format!(
+                    "({op} {} {})",
+                    self.expr_to_string(a),
+                    self.expr_to_string(b)
+                )
+            }
+        }
+    }
+
+    /// A ground trajectory constraint in PDDL3 syntax.
+    pub fn constraint_to_string(&self, c: &Constraint) -> String {
+        let f = |x: &Formula| self.formula_to_string(x);
+        match c {
+            Constraint::AtEnd(a) => format!("(at end {})", f(a)),
+            Constraint::Always(a) => format!("(always {})", f(a)),
+            Constraint::Sometime(a) => format!("(sometime {})", f(a)),
+            Constraint::Within(t, a) => format!("(within {} {})", num(*t), f(a)),
+            Constraint::AtMostOnce(a) => format!("(at-most-once {})", f(a)),
+            Constraint::SometimeAfter(a, b) => format!("(sometime-after {} {})", f(a), f(b)),
+            Constraint::SometimeBefore(a, b) => format!("(sometime-before {} {})", f(a), f(b)),
+            Constraint::AlwaysWithin(t, a, b) => {
+                format!("(always-within {} {} {})", num(*t), f(a), f(b))
+            }
+            Constraint::HoldDuring(t0, t1, a) => {
+                format!("(hold-during {} {} {})", num(*t0), num(*t1), f(a))
+            }
+            Constraint::HoldAfter(t, a) => format!("(hold-after {} {})", num(*t), f(a)),
+        }
     }
 
     fn formula_to_string(&self, f: &Formula) -> String {
@@ -211,6 +258,12 @@ impl Task {
             }
         }
         let _ = writeln!(out, "goal {}", self.condition_to_string(&self.goal));
+        if !self.constraints.is_empty() {
+            let _ = writeln!(out, "constraints {}", self.constraints.len());
+            for c in &self.constraints {
+                let _ = writeln!(out, "  {}", self.constraint_to_string(c));
+            }
+        }
         match &self.metric {
             Some(m) => {
                 let dir = match m.direction {

@@ -16,6 +16,7 @@ pub struct Provisional {
     pub init: Vec<FactId>,
     pub timeline: Timeline,
     pub goal: Condition,
+    pub constraints: Vec<Constraint>,
     pub metric: Option<Metric>,
 }
 
@@ -103,6 +104,20 @@ impl Map {
             t.0 = self.var(t.0);
         }
         e.terms.sort_by_key(|t| t.0);
+        if let Some(x) = &mut e.nonlinear {
+            self.expr(x);
+        }
+    }
+    fn expr(&self, e: &mut Expr) {
+        match e {
+            Expr::Var(v) => *v = self.var(*v),
+            Expr::Neg(x) => self.expr(x),
+            Expr::Bin(_, a, b) => {
+                self.expr(a);
+                self.expr(b);
+            }
+            Expr::Const(_) | Expr::Duration => {}
+        }
     }
     fn formula(&self, f: &mut Formula) {
         match f {
@@ -143,6 +158,41 @@ fn mark_lin(e: &LinExpr, used: &mut [bool]) {
         if let Some(u) = used.get_mut(t.0.index()) {
             *u = true;
         }
+    }
+    if let Some(x) = &e.nonlinear {
+        mark_expr(x, used);
+    }
+}
+
+fn mark_expr(e: &Expr, used: &mut [bool]) {
+    match e {
+        Expr::Var(v) => {
+            if let Some(u) = used.get_mut(v.index()) {
+                *u = true;
+            }
+        }
+        Expr::Neg(x) => mark_expr(x, used),
+        Expr::Bin(_, a, b) => {
+            mark_expr(a, used);
+            mark_expr(b, used);
+        }
+        Expr::Const(_) | Expr::Duration => {}
+    }
+}
+
+/// The formulas of a constraint, mutably.
+fn constraint_formulas(c: &mut Constraint) -> Vec<&mut Formula> {
+    match c {
+        Constraint::AtEnd(f)
+        | Constraint::Always(f)
+        | Constraint::Sometime(f)
+        | Constraint::Within(_, f)
+        | Constraint::AtMostOnce(f)
+        | Constraint::HoldDuring(_, _, f)
+        | Constraint::HoldAfter(_, f) => vec![f],
+        Constraint::SometimeAfter(a, b)
+        | Constraint::SometimeBefore(a, b)
+        | Constraint::AlwaysWithin(_, a, b) => vec![a, b],
     }
 }
 
@@ -227,6 +277,13 @@ pub fn finish(
             .retain(|f| r.get(f.index()).copied().unwrap_or(false));
     }
     let goal = simplify(std::mem::take(&mut p.goal), r).unwrap_or_default();
+    // Constraints: literals on facts no happening can make true are decided
+    // (sound in every state, since `r` over-approximates what can hold).
+    for c in &mut p.constraints {
+        for f in constraint_formulas(c) {
+            *f = simplify_formula(std::mem::replace(f, Formula::True), r);
+        }
+    }
 
     // Renumber facts: reached ones, sorted by key.
     let mut fact_ids: Vec<u32> = (0..inst.facts.len() as u32)
@@ -267,6 +324,11 @@ pub fn finish(
         .iter()
         .for_each(|(_, ax)| mark_cond(&ax.body, &mut used));
     mark_cond(&goal, &mut used);
+    for c in &mut p.constraints {
+        constraint_formulas(c)
+            .into_iter()
+            .for_each(|f| mark_formula(f, &mut used));
+    }
     if let Some(m) = &p.metric {
         mark_lin(&m.expr, &mut used);
     }
@@ -325,6 +387,12 @@ pub fn finish(
     let mut goal = goal;
     map.cond(&mut goal);
     task.goal = goal;
+    for mut c in std::mem::take(&mut p.constraints) {
+        constraint_formulas(&mut c)
+            .into_iter()
+            .for_each(|f| map.formula(f));
+        task.constraints.push(c);
+    }
     let mut init = p.init;
     map.facts(&mut init);
     task.init = init;

@@ -24,6 +24,7 @@
 
 mod axioms;
 mod cond;
+mod constraints;
 pub mod dump;
 mod error;
 mod finish;
@@ -104,6 +105,8 @@ pub struct GroundStats {
     pub timeline_events: usize,
     pub axioms: usize,
     pub axiom_strata: usize,
+    /// Ground PDDL3 trajectory constraints.
+    pub constraints: usize,
 }
 
 /// The ground task and how it was obtained.
@@ -192,6 +195,7 @@ pub fn ground(
             return Err(GroundError::Unsolvable { goal });
         }
     };
+    let constraints = constraints::ground(&l, &mut inst)?;
     let init = inst.init_facts();
     let timeline = inst.timeline();
     let metric = inst.metric()?;
@@ -231,6 +235,7 @@ pub fn ground(
         init,
         timeline,
         goal,
+        constraints,
         metric,
     };
     let task = finish::finish(
@@ -256,5 +261,6 @@ pub fn ground(
     stats.timeline_events = task.timeline.len();
     stats.axioms = task.axiom_strata.iter().map(Vec::len).sum();
     stats.axiom_strata = task.axiom_strata.len();
+    stats.constraints = task.constraints.len();
     Ok(Grounded { task, stats })
 }
