@@ -231,7 +231,9 @@ pub fn finish(
     strata: &[usize],
     domain_name: String,
     problem_name: String,
-) -> Task {
+    deadline: &super::Deadline,
+) -> Result<Task, super::GroundError> {
+    deadline.check("finish")?;
     let r = &refined.reached;
     let mut actions = Vec::new();
     for (i, mut a) in std::mem::take(&mut p.actions).into_iter().enumerate() {
@@ -438,7 +440,7 @@ pub fn finish(
             VarId(new as u32),
         );
     }
-    task
+    Ok(task)
 }
 
 /// `(head a b)`.

@@ -245,7 +245,8 @@ pub fn ground(
         &strata,
         domain.name.orig.as_str().to_string(),
         problem.name.orig.as_str().to_string(),
-    );
+        &deadline,
+    )?;
     let t5 = Instant::now();
     stats.finish_s = secs(t5 - t4);
     stats.total_s = secs(t5 - t0);
