@@ -1,31 +1,11 @@
 //! End-to-end tests of `tplan check`: the real binary on the fixtures of
 //! `parser/tests/fixtures` (no corpus needed).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn fixture(rel: &str) -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/parser/tests/fixtures"
-    ))
-    .join(rel)
-}
-
-fn tplan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tplan"))
-        .args(args)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the tplan binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+mod util;
+use util::{repo, text, tplan};
 
 fn path(rel: &str) -> String {
-    fixture(rel).display().to_string()
+    repo(&format!("parser/tests/fixtures/{rel}"))
 }
 
 #[test]

@@ -2,20 +2,9 @@
 //! it; `tplan validate` accepts the plan with a positive reward; `--plan`
 //! draws the route; the same seed gives byte-identical files.
 
+mod util;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn tplan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tplan"))
-        .args(args)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the tplan binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+use util::{text, tplan};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tplan-cli-gen-{}-{name}", std::process::id()));

@@ -1,22 +1,11 @@
 //! End-to-end tests of `tplan ground`: the real binary on the hand-written
 //! domains of `domains/ground-tests` (no corpus needed).
 
-use std::process::{Command, Output};
+mod util;
+use util::{repo, text, tplan};
 
 fn path(rel: &str) -> String {
-    format!("{}/domains/ground-tests/{rel}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn tplan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tplan"))
-        .args(args)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("the tplan binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+    repo(&format!("domains/ground-tests/{rel}"))
 }
 
 #[test]

@@ -1,25 +1,21 @@
 //! End-to-end tests of `tplan validate` with the real binary.
 
+mod util;
 use std::path::PathBuf;
-use std::process::Command;
 
 fn tests_dir() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/domains/validator-tests"
-    ))
+    PathBuf::from(util::repo("domains/validator-tests"))
 }
 
-fn tplan(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_tplan"))
-        .arg("validate")
-        .args(args)
-        .output()
-        .expect("run tplan");
+/// `tplan validate ARGS`: (exit code, stdout, stderr).
+fn validate(args: &[&str]) -> (i32, String, String) {
+    let mut all = vec!["validate"];
+    all.extend_from_slice(args);
+    let out = util::tplan(&all);
     (
         out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
+        util::text(&out.stdout),
+        util::text(&out.stderr),
     )
 }
 
@@ -33,7 +29,7 @@ fn uav(file: &str) -> String {
 
 #[test]
 fn valid_plan_prints_val_lines_and_exits_zero() {
-    let (code, out, err) = tplan(&[
+    let (code, out, err) = validate(&[
         &uav("domain.pddl"),
         &uav("problem.pddl"),
         &uav("plan.valid.txt"),
@@ -46,7 +42,7 @@ fn valid_plan_prints_val_lines_and_exits_zero() {
 
 #[test]
 fn invalid_plan_explains_and_exits_one() {
-    let (code, out, err) = tplan(&[
+    let (code, out, err) = validate(&[
         &uav("domain.pddl"),
         &uav("problem.pddl"),
         &uav("plan.invalid.txt"),
@@ -63,7 +59,7 @@ fn invalid_plan_explains_and_exits_one() {
 
 #[test]
 fn several_plans_are_ranked_and_json_is_structured() {
-    let (code, out, _) = tplan(&[
+    let (code, out, _) = validate(&[
         "--json",
         &uav("domain.pddl"),
         &uav("problem.pddl"),
@@ -77,7 +73,7 @@ fn several_plans_are_ranked_and_json_is_structured() {
     assert_eq!(arr[0]["verdict"], "valid");
     assert_eq!(arr[1]["verdict"], "invalid");
     assert_eq!(arr[1]["failure"]["kind"], "invariant");
-    let (_, text, _) = tplan(&[
+    let (_, text, _) = validate(&[
         &uav("domain.pddl"),
         &uav("problem.pddl"),
         &uav("plan.valid.txt"),
@@ -92,7 +88,7 @@ fn verbose_trace_and_gantt_chart() {
     let dir = std::env::temp_dir().join(format!("tplan-cli-validate-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let svg = dir.join("plan.svg");
-    let (code, out, err) = tplan(&[
+    let (code, out, err) = validate(&[
         "-v",
         "--gantt",
         &svg.display().to_string(),
@@ -121,10 +117,10 @@ fn tolerance_flag_changes_the_verdict() {
         f("rover/p1.pddl"),
         f("fixtures/epsilon-ok.plan"),
     ];
-    let (code, out, _) = tplan(&[&args[0], &args[1], &args[2]]);
+    let (code, out, _) = validate(&[&args[0], &args[1], &args[2]]);
     assert_eq!(code, 0, "{out}");
     // With -t 0.01 the 0.0005 gap falls inside the ε/10 = 0.001 window.
-    let (code, out, _) = tplan(&["-t", "0.01", &args[0], &args[1], &args[2]]);
+    let (code, out, _) = validate(&["-t", "0.01", &args[0], &args[1], &args[2]]);
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("Tolerance: 0.01"), "{out}");
     assert!(out.contains("tolerance below 0.005"), "{out}");
@@ -132,14 +128,14 @@ fn tolerance_flag_changes_the_verdict() {
 
 #[test]
 fn input_errors_and_unsupported_features_have_their_exit_codes() {
-    let (code, _, err) = tplan(&[
+    let (code, _, err) = validate(&[
         &uav("domain.pddl"),
         &uav("problem.pddl"),
         "/nonexistent/plan.txt",
     ]);
     assert_eq!(code, 3, "{err}");
     let f = |x: &str| tests_dir().join("nonlinear").join(x).display().to_string();
-    let (code, _, err) = tplan(&[&f("domain.pddl"), &f("problem.pddl"), &f("plan.txt")]);
+    let (code, _, err) = validate(&[&f("domain.pddl"), &f("problem.pddl"), &f("plan.txt")]);
     assert_eq!(code, 4, "{err}");
     assert!(err.contains("non-linear"), "{err}");
 }
