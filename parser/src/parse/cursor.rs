@@ -59,6 +59,11 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// Bytes from the current token to the end of the text.
+    pub fn remaining_len(&self) -> usize {
+        self.text.len().saturating_sub(self.tok.start as usize)
+    }
+
     // ----- tokens -------------------------------------------------------
 
     #[inline]

@@ -72,6 +72,10 @@ pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
                 // so independent mistakes in a long `:init` all show at once.
                 let depth = p.depth();
                 let mut failed = false;
+                // Large problems are mostly `:init`; reserving for the
+                // elements the rest of the text can hold (at least 24 bytes
+                // each, in practice) avoids repeated moves of the growing list.
+                pr.init.reserve(p.remaining_len() / 48);
                 while !p.at_close() {
                     let before = p.peek();
                     match init_elem(p) {
