@@ -1,5 +1,7 @@
 //! End-to-end: `tplan DOMAIN PROBLEM` on every feature domain in
 //! domains/tests/, each emitted plan validated by the `validator` library.
+//! Feature tests run with `--first` (one plan); the anytime tests at the end
+//! check that successive plans strictly improve and all validate.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -25,13 +27,24 @@ struct Run {
 }
 
 fn plan(feature: &str, extra: &[&str]) -> Run {
-    let dir = tests_dir().join(feature);
-    let out = scratch(feature).join("plan.txt");
+    plan_in(&tests_dir().join(feature), feature, extra)
+}
+
+/// Runs the planner on `dir`'s domain and problem with `extra` flags (a
+/// 60 s limit unless `extra` sets one), writing `--output` to a scratch file.
+fn plan_in(dir: &Path, name: &str, extra: &[&str]) -> Run {
+    let out = scratch(name).join("plan.txt");
     let _ = std::fs::remove_file(&out);
+    let limit: &[&str] = if extra.contains(&"--time-limit") {
+        &[]
+    } else {
+        &["--time-limit", "60"]
+    };
     let o = Command::new(env!("CARGO_BIN_EXE_tplan"))
         .arg(dir.join("domain.pddl"))
         .arg(dir.join("problem.pddl"))
-        .args(["--time-limit", "60", "--output"])
+        .args(limit)
+        .arg("--output")
         .arg(&out)
         .args(extra)
         .output()
@@ -44,9 +57,16 @@ fn plan(feature: &str, extra: &[&str]) -> Run {
     }
 }
 
-/// Validates `plan_text` with the validator library; returns its value.
+/// Validates `plan_text` (one plan) with the validator library; returns its value.
 fn validate(feature: &str, plan_text: &str) -> Option<f64> {
-    let dir = tests_dir().join(feature);
+    let values = validate_all(&tests_dir().join(feature), feature, plan_text);
+    assert_eq!(values.len(), 1, "{feature}: expected one plan\n{plan_text}");
+    values[0]
+}
+
+/// Validates every plan of `plan_text` (a multi-plan file) with the
+/// validator library; returns their values in order.
+fn validate_all(dir: &Path, feature: &str, plan_text: &str) -> Vec<Option<f64>> {
     let file = scratch(feature).join("validate.plan");
     std::fs::write(&file, plan_text).unwrap();
     let loaded = pddl::load::load(
@@ -61,24 +81,40 @@ fn validate(feature: &str, plan_text: &str) -> Option<f64> {
         )
     });
     let problem = loaded.problem.as_ref().unwrap();
-    let p = &loaded.plans[0].1[0];
-    let report =
-        validator::validate_plan(&loaded.domain, problem, p, &validator::Options::default())
+    loaded.plans[0]
+        .1
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let report = validator::validate_plan(
+                &loaded.domain,
+                problem,
+                p,
+                &validator::Options::default(),
+            )
             .unwrap_or_else(|e| panic!("{feature}: validator error: {e}"));
-    assert!(
-        report.is_valid(),
-        "{feature}: invalid plan {:?}\n{plan_text}",
-        report.failure
-    );
-    report.value()
+            assert!(
+                report.is_valid(),
+                "{feature}: invalid plan {} {:?}\n{plan_text}",
+                i + 1,
+                report.failure
+            );
+            report.value()
+        })
+        .collect()
 }
 
-/// Plans, checks exit 0, validates stdout's plan and the --output file (identical).
+/// Plans with `--first`, checks exit 0, validates stdout's plan and the
+/// --output file (identical).
 fn solve(feature: &str) -> (String, Option<f64>) {
-    let r = plan(feature, &[]);
+    let r = plan(feature, &["--first"]);
     assert_eq!(r.code, 0, "{feature}: exit {}\n{}", r.code, r.stderr);
     let file = r.plan.expect("plan file written");
-    assert_eq!(file, r.stdout, "{feature}: --output and stdout differ");
+    assert_eq!(
+        file.trim_end(),
+        r.stdout.trim_end(),
+        "{feature}: --output and stdout differ"
+    );
     let value = validate(feature, &r.stdout);
     (r.stdout, value)
 }
@@ -248,20 +284,36 @@ fn missing_file_is_an_input_error() {
 
 #[test]
 fn json_output_and_determinism() {
-    let a = plan("uav-mission", &["--json"]);
+    let a = plan("uav-mission", &["--json", "--first"]);
     assert_eq!(a.code, 0, "{}", a.stderr);
     let v: serde_json::Value = serde_json::from_str(&a.stdout).unwrap();
     assert_eq!(v["status"], "solved");
+    assert_eq!(v["stop"], "first");
     assert!(v["plan"]["steps"].as_array().is_some_and(|s| !s.is_empty()));
+    assert_eq!(v["plans"].as_array().map(Vec::len), Some(1));
     assert!(v["stats"]["expanded"].as_u64().is_some());
-    let b = plan("uav-mission", &["--json"]);
-    assert_eq!(a.plan, b.plan, "two runs differ");
+    let b = plan("uav-mission", &["--json", "--first"]);
+    assert_eq!(
+        strip_times(a.plan.as_deref()),
+        strip_times(b.plan.as_deref()),
+        "two runs differ"
+    );
     validate("uav-mission", a.plan.as_deref().unwrap());
+}
+
+/// A plan file without its `; time` lines (the only run-dependent part).
+fn strip_times(plan: Option<&str>) -> Option<String> {
+    plan.map(|p| {
+        p.lines()
+            .filter(|l| !l.starts_with("; time "))
+            .collect::<Vec<_>>()
+            .join("\n")
+    })
 }
 
 #[test]
 fn verbose_reports_phases() {
-    let r = plan("til-window", &["-v"]);
+    let r = plan("til-window", &["-v", "--first"]);
     assert_eq!(r.code, 0);
     assert!(
         r.stderr.contains("ground") && r.stderr.contains("search") && r.stderr.contains("expanded"),
@@ -280,4 +332,150 @@ fn zero_duration_actions() {
         "{plan}"
     );
     assert!(s.iter().any(|x| x.1 == "(assemble)"), "{plan}");
+}
+
+/// The plans of a multi-plan output, each as its own text.
+fn split_plans(text: &str) -> Vec<String> {
+    let mut plans: Vec<String> = Vec::new();
+    for line in text.lines() {
+        if line.starts_with("; plan ") {
+            plans.push(String::new());
+        }
+        if let Some(p) = plans.last_mut() {
+            p.push_str(line);
+            p.push('\n');
+        }
+    }
+    plans
+}
+
+fn makespan_line(plan: &str) -> f64 {
+    plan.lines()
+        .find_map(|l| l.strip_prefix("; makespan = "))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no makespan line\n{plan}"))
+}
+
+#[test]
+fn anytime_finds_cheaper_plans_until_optimal() {
+    let r = plan("anytime-cost", &[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let values = validate_all(&tests_dir().join("anytime-cost"), "anytime-cost", &r.stdout);
+    let plans = split_plans(&r.stdout);
+    assert_eq!(values.len(), plans.len());
+    // The direct hop first, then the two cheaper routes, each strictly cheaper.
+    assert_eq!(
+        values,
+        vec![Some(10.0), Some(5.0), Some(2.0)],
+        "{}",
+        r.stdout
+    );
+    for (p, v) in plans.iter().zip(&values) {
+        assert_eq!(
+            metric_line(p),
+            *v,
+            "printed metric differs from the validator's\n{p}"
+        );
+    }
+    assert!(r.stderr.contains("optimal"), "{}", r.stderr);
+    // -o holds the best plan.
+    let file = r.plan.expect("plan file written");
+    assert_eq!(file.trim_end(), plans[2].trim_end());
+    assert_eq!(
+        validate_all(&tests_dir().join("anytime-cost"), "anytime-cost", &file),
+        vec![Some(2.0)]
+    );
+}
+
+#[test]
+fn first_stops_at_the_first_plan() {
+    let r = plan("anytime-cost", &["--first"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(split_plans(&r.stdout).len(), 1, "{}", r.stdout);
+    assert_eq!(validate("anytime-cost", &r.stdout), Some(10.0));
+}
+
+#[test]
+fn without_a_metric_the_makespan_improves() {
+    let r = plan("anytime-makespan", &[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let plans = split_plans(&r.stdout);
+    let values = validate_all(
+        &tests_dir().join("anytime-makespan"),
+        "anytime-makespan",
+        &r.stdout,
+    );
+    assert_eq!(values.len(), plans.len());
+    let spans: Vec<f64> = plans.iter().map(|p| makespan_line(p)).collect();
+    assert_eq!(spans, vec![10.0, 3.001], "{}", r.stdout);
+    for p in &plans {
+        assert!(p.contains("; no :metric: plans improve by makespan"), "{p}");
+        assert!(metric_line(p).is_none(), "{p}");
+        let end = steps(p)
+            .iter()
+            .map(|x| x.0 + x.2.unwrap_or(0.0))
+            .fold(0.0, f64::max);
+        assert!((end - makespan_line(p)).abs() < 1e-9, "{p}");
+    }
+    let file = r.plan.expect("plan file written");
+    assert_eq!(file.trim_end(), plans[1].trim_end());
+}
+
+#[test]
+fn anytime_json_lists_every_plan() {
+    let r = plan("anytime-cost", &["--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let plans = v["plans"].as_array().expect("plans");
+    let metrics: Vec<f64> = plans
+        .iter()
+        .filter_map(|p| p["plan"]["metric"].as_f64())
+        .collect();
+    assert_eq!(metrics, vec![10.0, 5.0, 2.0]);
+    assert_eq!(v["plan"], plans[2]["plan"]);
+    assert_eq!(v["stop"], "optimal");
+    assert_eq!(v["criterion"], "metric");
+    let file = r.plan.expect("plan file written");
+    assert_eq!(
+        validate_all(&tests_dir().join("anytime-cost"), "anytime-cost", &file),
+        vec![Some(2.0)]
+    );
+}
+
+#[test]
+fn generated_uav_mission_reward_improves() {
+    let dir = scratch("gen-uav");
+    let g = Command::new(env!("CARGO_BIN_EXE_tplan"))
+        .args(["gen", "uav", "--seed", "1", "--out"])
+        .arg(&dir)
+        .output()
+        .expect("run tplan gen");
+    assert!(g.status.success(), "{}", String::from_utf8_lossy(&g.stderr));
+    let r = plan_in(&dir, "gen-uav", &["--time-limit", "3"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let plans = split_plans(&r.stdout);
+    assert!(plans.len() >= 2, "{}\n{}", r.stdout, r.stderr);
+    let values = validate_all(&dir, "gen-uav", &r.stdout);
+    assert_eq!(values.len(), plans.len());
+    for (p, v) in plans.iter().zip(&values) {
+        let printed = metric_line(p).expect("metric line");
+        let v = v.expect("a value");
+        assert!(
+            (printed - v).abs() < 1e-3,
+            "printed {printed}, validator {v}\n{p}"
+        );
+    }
+    for w in values.windows(2) {
+        assert!(w[1] > w[0], "reward does not increase: {values:?}");
+    }
+    // The first plan flies one pattern (0.5617); later ones fly more.
+    assert!(
+        values[0].is_some_and(|v| (v - 0.5617).abs() < 1e-6),
+        "{values:?}"
+    );
+    let file = r.plan.expect("plan file written");
+    assert_eq!(
+        file.trim_end(),
+        plans.last().map(|p| p.trim_end()).unwrap_or("")
+    );
 }

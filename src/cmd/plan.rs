@@ -1,13 +1,20 @@
 //! `tplan DOMAIN PROBLEM` / `tplan plan`: parse, ground, search, print.
 //!
+//! Anytime by default: every strictly better plan is printed as it is found
+//! (`; plan N` headers, docs/formats.md) and, with `-o FILE`, written to
+//! FILE atomically, until the time limit or until no better plan exists;
+//! `--first` stops at the first plan.
+//!
 //! Exit codes (docs/exit-codes.md): 0 plan found, 3 input error,
 //! 4 unsupported feature, 10 proved unsolvable, 11 no plan within the limits.
 
 use crate::exit::Code;
-use anyhow::Context;
 use clap::Args;
 use planner::ground::{ground, GroundError, GroundOptions};
-use planner::search::{plan_json, print_ipc, solve, LimitHit, Limits, Outcome, SearchOptions};
+use planner::search::{
+    plan_json, print_numbered, solve_anytime, AnytimeResult, CriterionKind, Found, LimitHit,
+    Limits, Outcome, SearchOptions, Stop,
+};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -26,16 +33,21 @@ pub struct PlanArgs {
     /// Problem file.
     #[arg(required = true)]
     pub problem: Option<PathBuf>,
-    /// Wall-clock limit in seconds, grounding included.
+    /// Wall-clock limit in seconds, grounding included; the anytime search
+    /// keeps improving its plan until then (or until no better plan exists).
     #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_TIME_LIMIT)]
     pub time_limit: f64,
     /// Approximate memory budget in MB for the states the search stores.
     #[arg(long, value_name = "MB", default_value_t = DEFAULT_MEMORY_LIMIT)]
     pub memory_limit: u64,
-    /// Also write the plan to FILE (atomically: a temporary file, then rename).
+    /// Also write the best plan so far to FILE, replaced atomically (a
+    /// temporary file, then rename) after each improvement.
     #[arg(long, short = 'o', value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// Print the plan and statistics as JSON on stdout instead of IPC text.
+    /// Stop at the first plan instead of improving it.
+    #[arg(long)]
+    pub first: bool,
+    /// Print all plans and statistics as JSON on stdout (at the end) instead of IPC text.
     #[arg(long)]
     pub json: bool,
     /// Per-phase timings and search statistics on stderr.
@@ -113,33 +125,63 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
         weight: args.weight,
         ehc: !args.no_ehc,
     };
-    let result = match solve(&grounded.task, &search_opts) {
+    let mut write_error: Option<anyhow::Error> = None;
+    let mut on_plan = |found: &Found, number: usize, criterion: CriterionKind| {
+        let text = print_numbered(&found.plan, number, found.elapsed, criterion);
+        if !args.json {
+            let mut out = std::io::stdout().lock();
+            let _ = out
+                .write_all(text.as_bytes())
+                .and_then(|_| out.write_all(b"\n"))
+                .and_then(|_| out.flush());
+        }
+        if let Some(path) = &args.output {
+            if let Err(e) = write_atomically(path, &text) {
+                write_error.get_or_insert(
+                    anyhow::Error::new(e).context(format!("cannot write `{}`", path.display())),
+                );
+            }
+        }
+    };
+    let criterion = planner::search::criterion::Criterion::new(&grounded.task).kind();
+    let mut count = 0usize;
+    let result = match solve_anytime(&grounded.task, &search_opts, args.first, &mut |f| {
+        count += 1;
+        on_plan(f, count, criterion)
+    }) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
             return Ok(Code::Unsupported.into());
         }
     };
+    if let Some(e) = write_error {
+        return Err(e);
+    }
     timings.search = result.elapsed.as_secs_f64();
     if args.verbose {
-        print_verbose(&timings, &result.stats, t0.elapsed().as_secs_f64());
+        print_verbose(&timings, &result, t0.elapsed().as_secs_f64());
     }
 
-    let (status, code) = match &result.outcome {
+    let (status, code) = match &result.first {
         Outcome::Solved(_) => ("solved", Code::Success),
         Outcome::Unsolvable(_) => ("unsolvable", Code::Unsolvable),
         Outcome::Exhausted => ("exhausted", Code::NoPlanWithinLimits),
         Outcome::Limit(LimitHit::Time) => ("time-limit", Code::NoPlanWithinLimits),
         Outcome::Limit(LimitHit::Memory) => ("memory-limit", Code::NoPlanWithinLimits),
     };
-    if let (Outcome::Solved(plan), Some(path)) = (&result.outcome, &args.output) {
-        write_atomically(path, &print_ipc(plan))
-            .with_context(|| format!("cannot write `{}`", path.display()))?;
-    }
     if args.json {
         let value = serde_json::json!({
             "status": status,
-            "plan": match &result.outcome { Outcome::Solved(p) => plan_json(p), _ => serde_json::Value::Null },
+            "criterion": result.criterion,
+            "stop": result.stop,
+            "plan": result.best().map(|f| plan_json(&f.plan)),
+            "plans": result.plans.iter().enumerate().map(|(i, f)| serde_json::json!({
+                "number": i + 1,
+                "time_s": f.elapsed.as_secs_f64(),
+                "plan": plan_json(&f.plan),
+            })).collect::<Vec<_>>(),
+            "rounds": result.rounds,
             "stats": result.stats,
             "timings": {
                 "parse_s": timings.parse,
@@ -149,13 +191,9 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             },
         });
         println!("{}", serde_json::to_string_pretty(&value)?);
-    } else if let Outcome::Solved(plan) = &result.outcome {
-        let mut out = std::io::stdout().lock();
-        out.write_all(print_ipc(plan).as_bytes())?;
-        out.flush()?;
     }
-    match &result.outcome {
-        Outcome::Solved(_) => {}
+    match &result.first {
+        Outcome::Solved(_) => eprintln!("{}", stop_line(&result, &args)),
         Outcome::Unsolvable(reason) => eprintln!("unsolvable: {reason}"),
         Outcome::Exhausted => eprintln!(
             "no plan: the search space was exhausted, but duplicate pruning ignores temporal constraints, so this is not a proof of unsolvability"
@@ -164,6 +202,29 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
         Outcome::Limit(LimitHit::Memory) => eprintln!("no plan within the memory limit ({} MB)", args.memory_limit),
     }
     Ok(code.into())
+}
+
+/// One line on stderr: how many plans, and why the search stopped.
+fn stop_line(r: &AnytimeResult, args: &PlanArgs) -> String {
+    let n = r.plans.len();
+    let what = match r.criterion {
+        CriterionKind::Metric => "metric",
+        CriterionKind::Makespan => "makespan (no :metric)",
+    };
+    let why = match r.stop {
+        Some(Stop::First) | None => "--first".to_string(),
+        Some(Stop::Optimal) => format!(
+            "no better plan exists: the bounded search space was exhausted, so plan {n} is optimal for the {what} among the plans this search builds"
+        ),
+        Some(Stop::Exhausted) => "the bounded search space was exhausted; duplicate pruning ignores temporal constraints, so a better plan may still exist".to_string(),
+        Some(Stop::Limit(LimitHit::Time)) => format!("time limit ({} s)", args.time_limit),
+        Some(Stop::Limit(LimitHit::Memory)) => format!("memory limit ({} MB)", args.memory_limit),
+        Some(Stop::Unmeasurable) => "the plan's metric is undefined, so no plan can be compared with it".to_string(),
+    };
+    format!(
+        "; {n} plan{} (improving the {what}); stopped: {why}",
+        if n == 1 { "" } else { "s" }
+    )
 }
 
 fn ground_failure(e: &GroundError, sources: &pddl::SourceMap) -> ExitCode {
@@ -194,7 +255,8 @@ fn ground_failure(e: &GroundError, sources: &pddl::SourceMap) -> ExitCode {
     }
 }
 
-fn print_verbose(t: &Timings, s: &planner::search::SearchStats, total: f64) {
+fn print_verbose(t: &Timings, r: &AnytimeResult, total: f64) {
+    let s = &r.stats;
     eprintln!(
         "; parse {:.3} s, ground {:.3} s, search {:.3} s, total {:.3} s",
         t.parse, t.ground, t.search, total
@@ -215,6 +277,20 @@ fn print_verbose(t: &Timings, s: &planner::search::SearchStats, total: f64) {
         s.inconsistent,
         if s.ehc_failed { "; EHC failed, weighted A* used" } else { "" }
     );
+    eprintln!(
+        "; anytime: {} plans, {} improvement rounds, {} states pruned by the incumbent's bound",
+        r.plans.len(),
+        r.rounds,
+        s.pruned_by_bound
+    );
+    for (i, f) in r.plans.iter().enumerate() {
+        eprintln!(
+            "; plan {} at {:.3} s: cost {}",
+            i + 1,
+            f.elapsed.as_secs_f64(),
+            f.cost.map_or("undefined".to_string(), |c| format!("{c}"))
+        );
+    }
 }
 
 /// Writes `text` to `path` through a temporary file in the same directory.

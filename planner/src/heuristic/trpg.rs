@@ -84,6 +84,11 @@ pub struct Trpg<'t> {
     needs_check: Vec<bool>,
     /// Per task action: some expression of it reads `?duration`.
     uses_duration: Vec<bool>,
+    /// The numeric goal conditions: the task's, then the anytime bound's
+    /// (see [`Trpg::set_bound`]).
+    goal_num: Vec<NumCond>,
+    /// How many of `goal_num` are the task's own.
+    task_goal_num: usize,
 }
 
 struct Graph {
@@ -112,6 +117,8 @@ impl<'t> Trpg<'t> {
             base_count: Vec::new(),
             needs_check: Vec::new(),
             uses_duration: vec![false; task.actions.len()],
+            goal_num: task.goal.num.clone(),
+            task_goal_num: task.goal.num.len(),
         };
         let mut next_pseudo = n_facts as u32;
         for (i, a) in task.actions.iter().enumerate() {
@@ -269,6 +276,16 @@ impl<'t> Trpg<'t> {
     }
 
     /// Evaluates `s`: `None` when the relaxation proves the goal unreachable.
+    /// Adds `bound` (e.g. "the metric beats the incumbent") to the goal of
+    /// the relaxation, replacing any previous bound; `None` removes it. A
+    /// state whose relaxation cannot meet the bound is a dead end.
+    pub fn set_bound(&mut self, bound: Option<NumCond>) {
+        self.goal_num.truncate(self.task_goal_num);
+        self.goal_num.extend(bound);
+    }
+
+    /// The relaxed plan estimate of `s`; `None` when the relaxation cannot
+    /// reach the goal (and the bound, if set).
     pub fn estimate(&self, s: &State) -> Option<Estimate> {
         let g = self.build(s)?;
         Some(self.extract(s, &g))
@@ -577,7 +594,7 @@ impl<'t> Trpg<'t> {
             }
         };
         let goal = &self.task.goal;
-        if goal.num.iter().any(|c| moves(c, Interval::point(0.0)))
+        if self.goal_num.iter().any(|c| moves(c, Interval::point(0.0)))
             || goal.complex.iter().any(|f| {
                 formula_nums(f)
                     .iter()
@@ -611,7 +628,7 @@ impl<'t> Trpg<'t> {
             return false;
         }
         let d = Interval::point(0.0);
-        let nums_ok = goal.num.iter().all(|c| num_holds(c, vars, d))
+        let nums_ok = self.goal_num.iter().all(|c| num_holds(c, vars, d))
             && goal
                 .complex
                 .iter()
@@ -662,7 +679,7 @@ impl<'t> Trpg<'t> {
         ex.condition(
             &goal.pos,
             &goal.neg,
-            &goal.num,
+            &self.goal_num,
             &goal.complex,
             top,
             Interval::point(0.0),
@@ -849,7 +866,7 @@ impl Extraction<'_, '_> {
             }
             Goal::Num(owner, k) => {
                 let cond = if owner == usize::MAX {
-                    self.t.task.goal.num.get(k)
+                    self.t.goal_num.get(k)
                 } else {
                     self.t.actions.get(owner).and_then(|a| a.num.get(k))
                 };

@@ -4,14 +4,10 @@
 use super::closed::Closed;
 use super::engine::{Engine, NoPlan, Node};
 use super::open_list::OpenList;
-use super::successor::Finished;
+use super::plan::Plan;
 
 /// Runs weighted A* from `start` with weight `w`.
-pub fn weighted_astar(
-    engine: &mut Engine<'_, '_>,
-    start: Node,
-    w: u64,
-) -> Result<Finished, NoPlan> {
+pub fn weighted_astar(engine: &mut Engine<'_, '_>, start: Node, w: u64) -> Result<Plan, NoPlan> {
     let mut closed = Closed::default();
     closed.insert(&start.state);
     let mut open = OpenList::default();
@@ -24,7 +20,7 @@ pub fn weighted_astar(
             return Err(NoPlan::Limit(hit));
         }
         for (_, next) in engine.expand(&node, false, &mut closed) {
-            if let Some(goal) = engine.succ.finish(&next) {
+            if let Some(goal) = engine.goal(&next) {
                 return Ok(goal);
             }
             let Some(est) = engine.evaluate(&next) else {

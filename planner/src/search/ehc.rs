@@ -5,11 +5,11 @@
 
 use super::closed::Closed;
 use super::engine::{Engine, NoPlan, Node};
-use super::successor::Finished;
+use super::plan::Plan;
 use std::collections::VecDeque;
 
 /// Runs EHC from `start`; `Ok(goal state)` or why it stopped.
-pub fn ehc(engine: &mut Engine<'_, '_>, start: Node) -> Result<Finished, NoPlan> {
+pub fn ehc(engine: &mut Engine<'_, '_>, start: Node) -> Result<Plan, NoPlan> {
     let mut closed = Closed::default();
     closed.insert(&start.state);
     let mut current = start;
@@ -24,7 +24,7 @@ pub fn ehc(engine: &mut Engine<'_, '_>, start: Node) -> Result<Finished, NoPlan>
                 return Err(NoPlan::Limit(hit));
             }
             for (_, next) in engine.expand(&node, true, &mut closed) {
-                if let Some(goal) = engine.succ.finish(&next) {
+                if let Some(goal) = engine.goal(&next) {
                     return Ok(goal);
                 }
                 let Some(est) = engine.evaluate(&next) else {

@@ -2,10 +2,13 @@
 //! duplicate detection, limits and statistics.
 
 use super::closed::Closed;
+use super::criterion::{Criterion, MakespanPrune};
 use super::limits::{LimitHit, Limits};
-use super::state::State;
-use super::successor::{Snap, Successors};
+use super::plan::Plan;
+use super::state::{trace_iter, State, StepKind};
+use super::successor::{action_makespan, Snap, Successors};
 use crate::heuristic::{Estimate, Trpg};
+use crate::schedule::to_units;
 use serde::Serialize;
 
 /// Search statistics.
@@ -18,8 +21,44 @@ pub struct SearchStats {
     pub dead_ends: u64,
     /// Successors refused because their schedule or an invariant fails.
     pub inconsistent: u64,
+    /// States pruned because they cannot beat the incumbent plan.
+    pub pruned_by_bound: u64,
     /// Enforced hill-climbing gave up and best-first search took over.
     pub ehc_failed: bool,
+}
+
+impl SearchStats {
+    /// Adds the counters of another run.
+    pub fn absorb(&mut self, o: &SearchStats) {
+        self.generated += o.generated;
+        self.expanded += o.expanded;
+        self.evaluated += o.evaluated;
+        self.duplicates += o.duplicates;
+        self.dead_ends += o.dead_ends;
+        self.inconsistent += o.inconsistent;
+        self.pruned_by_bound += o.pruned_by_bound;
+        self.ehc_failed |= o.ehc_failed;
+    }
+}
+
+/// The incumbent a search must beat.
+#[derive(Clone, Debug)]
+pub struct Bound {
+    pub criterion: Criterion,
+    /// The incumbent's cost (see [`Criterion::cost`]).
+    pub incumbent: f64,
+    makespan: Option<MakespanPrune>,
+}
+
+impl Bound {
+    pub fn new(criterion: Criterion, incumbent: f64) -> Bound {
+        let makespan = criterion.makespan_prune(incumbent);
+        Bound {
+            criterion,
+            incumbent,
+            makespan,
+        }
+    }
 }
 
 /// An evaluated state.
@@ -46,6 +85,8 @@ pub struct Engine<'a, 't> {
     pub stats: SearchStats,
     /// A pruned duplicate may have hidden a schedulable plan.
     pub lossy: bool,
+    /// Only plans beating this count as goals (anytime improvement).
+    pub bound: Option<Bound>,
     scratch: Vec<Snap>,
 }
 
@@ -57,13 +98,54 @@ impl<'a, 't> Engine<'a, 't> {
             limits,
             stats: SearchStats::default(),
             lossy: false,
+            bound: None,
             scratch: Vec::new(),
         }
     }
 
-    /// Heuristic estimate; `None` for a dead end.
+    /// The plan `s` completes to, when it is a goal state (and beats the
+    /// bound, if one is set).
+    pub fn goal(&self, s: &State) -> Option<Plan> {
+        let done = self.succ.finish(s)?;
+        let plan = Plan::from_state(self.succ.task(), &done.state, &done.metric_values);
+        match &self.bound {
+            None => Some(plan),
+            Some(b) => {
+                let cost = b.criterion.cost(&plan)?;
+                b.criterion.improves(cost, b.incumbent).then_some(plan)
+            }
+        }
+    }
+
+    /// True when the bound's makespan test shows `s` cannot beat the incumbent.
+    fn beaten(&self, s: &State) -> bool {
+        let Some(prune) = self.bound.as_ref().and_then(|b| b.makespan) else {
+            return false;
+        };
+        let lower = if prune.timed {
+            let opened = s
+                .open
+                .iter()
+                .map(|o| s.stn.earliest(o.start_node).saturating_add(o.lo))
+                .max()
+                .unwrap_or(0);
+            to_units(action_makespan(s).max(opened))
+        } else {
+            trace_iter(&s.trace)
+                .filter(|n| !matches!(n.kind, StepKind::Event(_)))
+                .count() as f64
+        };
+        prune.prunes(lower)
+    }
+
+    /// Heuristic estimate; `None` for a dead end (or, with a bound, a state
+    /// that cannot lead to a better plan).
     pub fn evaluate(&mut self, s: &State) -> Option<Estimate> {
         self.stats.evaluated += 1;
+        if self.beaten(s) {
+            self.stats.pruned_by_bound += 1;
+            return None;
+        }
         let e = self.trpg.estimate(s);
         if e.is_none() {
             self.stats.dead_ends += 1;

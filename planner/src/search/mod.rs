@@ -6,14 +6,19 @@
 //!   partial-order lifting into the STN;
 //! - [`ehc`] then [`astar`]: enforced hill-climbing with helpful actions,
 //!   falling back to weighted A* (w = 5) when it fails;
-//! - [`plan`]: the resulting plan and its printers.
+//! - [`anytime`]: after the first plan, restarts bounded by the incumbent
+//!   until a limit or until no better plan exists ([`criterion`] says what
+//!   "better" means);
+//! - [`plan`]: the resulting plans and their printers.
 //!
-//! [`solve`] runs the whole pipeline on a ground [`Task`].
+//! [`solve`] finds one plan; [`solve_anytime`] keeps improving it.
 
+pub mod anytime;
 pub mod astar;
 pub mod axioms;
 pub mod bitset;
 pub mod closed;
+pub mod criterion;
 pub mod ehc;
 pub mod engine;
 pub mod eval;
@@ -24,9 +29,11 @@ pub mod snap;
 pub mod state;
 pub mod successor;
 
+pub use anytime::{AnytimeResult, Found, Stop};
+pub use criterion::CriterionKind;
 pub use engine::{NoPlan, SearchStats};
 pub use limits::{LimitHit, Limits};
-pub use plan::{plan_json, print_ipc, Plan, PlanStep};
+pub use plan::{plan_json, print_ipc, print_numbered, Plan, PlanStep};
 
 use crate::heuristic::Trpg;
 use crate::task::Task;
@@ -86,9 +93,37 @@ pub enum SearchError {
     BadEventTime(#[from] snap::BadEventTime),
 }
 
-/// Plans for `task`.
+/// Plans for `task`: the first plan found (no improvement).
 pub fn solve(task: &Task, opts: &SearchOptions) -> Result<SearchResult, SearchError> {
+    let r = solve_anytime(task, opts, true, &mut |_| {})?;
+    Ok(SearchResult {
+        outcome: r.first,
+        stats: r.stats,
+        elapsed: r.elapsed,
+    })
+}
+
+/// Plans for `task` and keeps improving until a limit or until no better
+/// plan exists (see [`anytime`]); `first_only` stops after the first plan.
+/// `on_plan` is called with each plan as it is found.
+pub fn solve_anytime(
+    task: &Task,
+    opts: &SearchOptions,
+    first_only: bool,
+    on_plan: &mut dyn FnMut(&Found),
+) -> Result<AnytimeResult, SearchError> {
     let t0 = Instant::now();
+    check_supported(task)?;
+    let table = SnapTable::new(task)?;
+    let succ = Successors::new(table);
+    let mut trpg = Trpg::new(task);
+    Ok(anytime::run(
+        &succ, &mut trpg, opts, first_only, t0, on_plan,
+    ))
+}
+
+/// Refuses what the search cannot handle, by name.
+fn check_supported(task: &Task) -> Result<(), SearchError> {
     if task.actions.iter().any(|a| !a.continuous.is_empty()) {
         return Err(SearchError::Unsupported("continuous effects"));
     }
@@ -102,23 +137,14 @@ pub fn solve(task: &Task, opts: &SearchOptions) -> Result<SearchResult, SearchEr
             "non-linear numeric expressions (products or quotients of fluents)",
         ));
     }
-    let table = SnapTable::new(task)?;
-    let succ = Successors::new(table);
-    let trpg = Trpg::new(task);
-    let mut engine = Engine::new(&succ, &trpg, opts.limits);
-    let outcome = run(&mut engine, opts);
-    Ok(SearchResult {
-        outcome,
-        stats: engine.stats,
-        elapsed: t0.elapsed(),
-    })
+    Ok(())
 }
 
-fn run(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
-    let task = engine.succ.task();
+/// The search for a first plan: EHC, then weighted A*.
+fn first_plan(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
     let init = engine.succ.initial();
-    if let Some(goal) = engine.succ.finish(&init) {
-        return Outcome::Solved(Plan::from_state(task, &goal.state, &goal.metric_values));
+    if let Some(plan) = engine.goal(&init) {
+        return Outcome::Solved(plan);
     }
     let Some(est) = engine.evaluate(&init) else {
         return Outcome::Unsolvable(
@@ -131,16 +157,14 @@ fn run(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
             est: est.clone(),
         };
         match ehc::ehc(engine, start) {
-            Ok(goal) => {
-                return Outcome::Solved(Plan::from_state(task, &goal.state, &goal.metric_values))
-            }
+            Ok(plan) => return Outcome::Solved(plan),
             Err(NoPlan::Limit(hit)) => return Outcome::Limit(hit),
             Err(NoPlan::Exhausted) => engine.stats.ehc_failed = true,
         }
     }
     let start = Node { state: init, est };
     match astar::weighted_astar(engine, start, opts.weight) {
-        Ok(goal) => Outcome::Solved(Plan::from_state(task, &goal.state, &goal.metric_values)),
+        Ok(plan) => Outcome::Solved(plan),
         Err(NoPlan::Limit(hit)) => Outcome::Limit(hit),
         Err(NoPlan::Exhausted) if !engine.lossy => {
             Outcome::Unsolvable("the search space was exhausted".into())

@@ -81,9 +81,16 @@ impl Plan {
             .map(|s| s.start + s.duration.unwrap_or(0))
             .max()
             .unwrap_or(0);
+        // `total-time` is the makespan; for domains without durative
+        // actions VAL (and our validator) read it as the number of steps.
+        let total_time = if task.actions.iter().any(|a| a.durative) {
+            to_units(makespan)
+        } else {
+            steps.len() as f64
+        };
         let metric = task.metric.as_ref().and_then(|m| {
             let v = eval_expr(&m.expr, metric_values, 0.0)?;
-            Some(v + m.total_time * to_units(makespan))
+            Some(v + m.total_time * total_time)
         });
         Plan {
             steps,
@@ -131,6 +138,27 @@ pub fn print_ipc(plan: &Plan) -> String {
     out
 }
 
+/// Plan number `number` of an anytime run, found `elapsed` after the search
+/// started, in the multi-plan format the plan parser reads
+/// (docs/formats.md): the header lines `; plan N`, `; metric = V` (or, for a
+/// problem without `:metric`, a line saying plans improve by makespan),
+/// `; makespan = M`, `; time T s`, then the steps.
+pub fn print_numbered(
+    plan: &Plan,
+    number: usize,
+    elapsed: std::time::Duration,
+    criterion: super::CriterionKind,
+) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "; plan {number}");
+    if plan.metric.is_none() && criterion == super::CriterionKind::Makespan {
+        let _ = writeln!(out, "; no :metric: plans improve by makespan");
+    }
+    let _ = writeln!(out, "; time {:.3} s", elapsed.as_secs_f64());
+    out.push_str(&print_ipc(plan));
+    out
+}
+
 /// The plan as a JSON value (times in PDDL units).
 pub fn plan_json(plan: &Plan) -> serde_json::Value {
     serde_json::json!({
@@ -173,6 +201,18 @@ mod tests {
             "; metric = 0.5\n; makespan = 12.001\n0.000: (fly origin s1s)  [12.000]\n12.001: (photo s1s)\n"
         );
         assert_eq!(format_metric(-0.0000001), "0");
+        let numbered = print_numbered(
+            &plan,
+            2,
+            std::time::Duration::from_millis(1500),
+            crate::search::CriterionKind::Metric,
+        );
+        assert!(numbered.starts_with("; plan 2\n; time 1.500 s\n; metric = 0.5\n"));
+        let lines: Vec<&str> = numbered.lines().collect();
+        assert!(
+            pddl::parse::plan::is_plan_header(lines[0])
+                && pddl::parse::plan::is_plan_header(lines[1])
+        );
         assert_eq!(format_metric(3.0), "3");
     }
 }

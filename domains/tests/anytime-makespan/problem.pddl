@@ -1,0 +1,4 @@
+(define (problem anytime-makespan-1)
+  (:domain anytime-makespan)
+  (:init (home))
+  (:goal (away)))

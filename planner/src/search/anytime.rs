@@ -1,0 +1,200 @@
+//! The anytime loop: a first plan as fast as possible (EHC, then weighted
+//! A*), then restarts that must strictly beat the incumbent, OPTIC style.
+//!
+//! Each improvement round searches again from the initial state with the
+//! incumbent's cost as a bound ([`super::engine::Bound`]): goal states count
+//! only when their plan is strictly better, and states that provably cannot
+//! lead to one are pruned (the metric bound as a goal of the relaxation, the
+//! makespan bound on earliest times; see [`super::criterion`]). Goal states
+//! that do not improve are expanded further, so a better plan may extend a
+//! worse one (the UAV adds a pattern) or be another plan entirely.
+//!
+//! A round tries enforced hill-climbing while it keeps succeeding, then
+//! weighted A* whose weight steps down (5, 3, 2, 1) after each improvement
+//! it finds. The run ends at a limit, or when a round exhausts its bounded
+//! space: then no better plan exists, unless duplicate pruning (which
+//! ignores temporal constraints) may have hidden one, which the result says.
+
+use super::astar;
+use super::criterion::{Criterion, CriterionKind};
+use super::ehc;
+use super::engine::{Bound, Engine, NoPlan, Node, SearchStats};
+use super::limits::LimitHit;
+use super::plan::Plan;
+use super::successor::Successors;
+use super::{Outcome, SearchOptions};
+use crate::heuristic::Trpg;
+use serde::Serialize;
+use std::time::{Duration, Instant};
+
+/// A plan found by the anytime search.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Found {
+    pub plan: Plan,
+    /// Its cost under the criterion (lower is better); `None` when its
+    /// metric is undefined.
+    pub cost: Option<f64>,
+    /// Time since the search started.
+    pub elapsed: Duration,
+}
+
+/// Why the improvement phase ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stop {
+    /// Only the first plan was asked for.
+    First,
+    /// The bounded space was exhausted without losing anything: the last
+    /// plan is optimal (for the criterion, among plans scheduled at the
+    /// earliest times the search builds).
+    Optimal,
+    /// The bounded space was exhausted, but duplicate pruning ignoring
+    /// temporal constraints may have hidden a better plan.
+    Exhausted,
+    /// A time or memory limit.
+    Limit(LimitHit),
+    /// The plan's metric is undefined, so nothing can be compared with it.
+    Unmeasurable,
+}
+
+/// The result of an anytime run.
+#[derive(Clone, Debug)]
+pub struct AnytimeResult {
+    /// How the search for the first plan ended (`Solved` holds the first plan).
+    pub first: Outcome,
+    /// Every plan found, each strictly better than the one before.
+    pub plans: Vec<Found>,
+    /// Why the improvement phase ended (`None` without a first plan).
+    pub stop: Option<Stop>,
+    pub criterion: CriterionKind,
+    pub stats: SearchStats,
+    /// Improvement rounds run (after the first plan).
+    pub rounds: u32,
+    pub elapsed: Duration,
+}
+
+impl AnytimeResult {
+    /// The best (last) plan.
+    pub fn best(&self) -> Option<&Found> {
+        self.plans.last()
+    }
+}
+
+/// Weights of weighted A* in the improvement rounds, after the first.
+const WEIGHT_STEPS: [u64; 4] = [5, 3, 2, 1];
+
+/// Runs the anytime loop; `on_plan` sees every plan as it is found.
+pub(crate) fn run(
+    succ: &Successors<'_>,
+    trpg: &mut Trpg<'_>,
+    opts: &SearchOptions,
+    first_only: bool,
+    t0: Instant,
+    on_plan: &mut dyn FnMut(&Found),
+) -> AnytimeResult {
+    let task = succ.task();
+    let criterion = Criterion::new(task);
+    let mut stats = SearchStats::default();
+    let first = {
+        let mut engine = Engine::new(succ, trpg, opts.limits);
+        let outcome = super::first_plan(&mut engine, opts);
+        stats.absorb(&engine.stats);
+        outcome
+    };
+    let mut result = AnytimeResult {
+        first: first.clone(),
+        plans: Vec::new(),
+        stop: None,
+        criterion: criterion.kind(),
+        stats: SearchStats::default(),
+        rounds: 0,
+        elapsed: Duration::ZERO,
+    };
+    let Outcome::Solved(plan) = first else {
+        result.stats = stats;
+        result.elapsed = t0.elapsed();
+        return result;
+    };
+    let mut record = |plan: Plan, result: &mut AnytimeResult| -> Option<f64> {
+        let found = Found {
+            cost: criterion.cost(&plan),
+            plan,
+            elapsed: t0.elapsed(),
+        };
+        on_plan(&found);
+        let cost = found.cost;
+        result.plans.push(found);
+        cost
+    };
+    let mut incumbent = record(plan, &mut result);
+    let mut use_ehc = opts.ehc;
+    let mut weight_step = WEIGHT_STEPS
+        .iter()
+        .position(|&w| w <= opts.weight)
+        .unwrap_or(WEIGHT_STEPS.len() - 1);
+    let stop = loop {
+        if first_only {
+            break Stop::First;
+        }
+        let Some(best) = incumbent else {
+            break Stop::Unmeasurable;
+        };
+        if let Some(hit) = opts.limits.check(0) {
+            break Stop::Limit(hit);
+        }
+        result.rounds += 1;
+        trpg.set_bound(criterion.relaxed_bound(best));
+        let mut engine = Engine::new(succ, trpg, opts.limits);
+        engine.bound = Some(Bound::new(criterion.clone(), best));
+        let found = improve(&mut engine, &mut use_ehc, WEIGHT_STEPS[weight_step]);
+        stats.absorb(&engine.stats);
+        match found {
+            Ok((plan, by_astar)) => {
+                if by_astar && weight_step + 1 < WEIGHT_STEPS.len() {
+                    weight_step += 1;
+                }
+                incumbent = record(plan, &mut result);
+            }
+            Err(NoPlan::Limit(hit)) => break Stop::Limit(hit),
+            Err(NoPlan::Exhausted) if engine.lossy => break Stop::Exhausted,
+            Err(NoPlan::Exhausted) => break Stop::Optimal,
+        }
+    };
+    trpg.set_bound(None);
+    result.stop = Some(stop);
+    result.stats = stats;
+    result.elapsed = t0.elapsed();
+    result
+}
+
+/// One improvement round from the initial state; the plan and whether
+/// weighted A* (rather than EHC) found it.
+fn improve(
+    engine: &mut Engine<'_, '_>,
+    use_ehc: &mut bool,
+    weight: u64,
+) -> Result<(Plan, bool), NoPlan> {
+    let init = engine.succ.initial();
+    if let Some(plan) = engine.goal(&init) {
+        return Ok((plan, false));
+    }
+    let Some(est) = engine.evaluate(&init) else {
+        return Err(NoPlan::Exhausted);
+    };
+    if *use_ehc {
+        let start = Node {
+            state: init.clone(),
+            est: est.clone(),
+        };
+        match ehc::ehc(engine, start) {
+            Ok(plan) => return Ok((plan, false)),
+            Err(NoPlan::Limit(hit)) => return Err(NoPlan::Limit(hit)),
+            Err(NoPlan::Exhausted) => {
+                engine.stats.ehc_failed = true;
+                *use_ehc = false;
+            }
+        }
+    }
+    let start = Node { state: init, est };
+    astar::weighted_astar(engine, start, weight).map(|p| (p, true))
+}
