@@ -2,6 +2,7 @@
 //! [`task::Task`], and the OPTIC-like forward-chaining temporal planner over it
 //! ([`search`], [`heuristic`], [`schedule`]).
 
+pub mod constraints;
 pub mod ground;
 pub mod heuristic;
 pub mod schedule;

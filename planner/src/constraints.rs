@@ -1,0 +1,394 @@
+//! PDDL3 hard trajectory constraints compiled into the task itself, so the
+//! search needs no notion of them: monitor facts record what the trajectory
+//! has shown so far, conditional effects update them, preconditions and the
+//! goal check them, and timed literals mark the constraint's times.
+//!
+//! # How a state is inspected
+//! The states of a plan are the initial state and the state after each
+//! happening. Every state except the last is the state *before* the next
+//! happening, and a snap action's conditions and its conditional effects'
+//! conditions are read exactly there. So each constraint is monitored by
+//! - *updates*: conditional effects added to every snap action and every
+//!   timed event, which read the state before the happening and record
+//!   what it showed in monitor facts;
+//! - a *check* formula that every state must satisfy, added to the
+//!   condition of every snap action (timed events cannot have conditions:
+//!   an event that would see it false adds a `violated` fact instead,
+//!   which every action and the goal forbid);
+//! - a *final* formula added to the goal, for the last state.
+//!
+//! Because a monitor fact is set by the happening after the state it
+//! records, "strictly earlier" (`sometime-before`) falls out of reading the
+//! facts in the same state the update looks at.
+//!
+//! | constraint | monitor | check | final |
+//! |---|---|---|---|
+//! | `(at end φ)` | – | – | φ |
+//! | `(always φ)` | – | φ | φ |
+//! | `(sometime φ)` | `seen` ← φ | – | seen ∨ φ |
+//! | `(within t φ)` | `seen` ← φ ∧ `open`; a TIL deletes `open` one tick after t | – | seen ∨ (φ ∧ open) |
+//! | `(at-most-once φ)` | `was` ← φ; `ended` ← ¬φ ∧ was | ¬(φ ∧ ended) | ¬(φ ∧ ended) |
+//! | `(sometime-after φ ψ)` | `pending` ← φ ∧ ¬ψ, cleared by ψ | – | ψ ∨ (¬pending ∧ ¬φ) |
+//! | `(sometime-before φ ψ)` | `had` ← ψ | ¬φ ∨ had | ¬φ ∨ had |
+//! | `(hold-during t₁ t₂ φ)` | `in` added at t₁, deleted at t₂ | ¬in ∨ φ | ¬in ∨ φ |
+//! | `(hold-after t φ)` | `in` added just after t | ¬in ∨ φ | ¬in ∨ φ |
+//!
+//! The compiled task accepts exactly the plans whose trajectory satisfies
+//! the constraints as the validator reads them, except that `hold-during`
+//! and `hold-after` also inspect the state that is current when their window
+//! opens (stricter than a check at happenings only: a plan found is valid,
+//! but one that relies on a violation between happenings is not found).
+//! `always-within` needs a clock per triggering state and is refused by name.
+
+use crate::task::*;
+use indexmap::IndexMap;
+use pddl::Symbol;
+
+/// The planner's time resolution (one tick of its STN): a monitor's timed
+/// literal one tick after a deadline still sees a state made at the deadline.
+const TICK: f64 = 0.001;
+
+/// A constraint the compilation cannot express.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CompileError {
+    #[error("PDDL3 `{0}` constraints are not supported by the planner yet")]
+    Unsupported(&'static str),
+    #[error("the constraint {0} can never be satisfied")]
+    Unsatisfiable(String),
+}
+
+/// What the compilation adds for one constraint.
+#[derive(Default)]
+struct Monitor {
+    /// (condition read before a happening, facts added, facts deleted).
+    updates: Vec<(Formula, Vec<FactId>, Vec<FactId>)>,
+    check: Option<Formula>,
+    fin: Option<Formula>,
+    /// (time, facts added, facts deleted) by timed literals.
+    timed: Vec<(f64, Vec<FactId>, Vec<FactId>)>,
+    /// Monitor facts true initially.
+    init: Vec<FactId>,
+}
+
+/// The negation of `f`, in negation normal form.
+pub fn negate(f: &Formula) -> Formula {
+    match f {
+        Formula::True => Formula::False,
+        Formula::False => Formula::True,
+        Formula::Fact(p) => Formula::NotFact(*p),
+        Formula::NotFact(p) => Formula::Fact(*p),
+        Formula::Num(n) => {
+            let flip = |op| {
+                Formula::Num(NumCond {
+                    expr: n.expr.clone(),
+                    op,
+                })
+            };
+            match n.op {
+                CompOp::Lt => flip(CompOp::Ge),
+                CompOp::Le => flip(CompOp::Gt),
+                CompOp::Gt => flip(CompOp::Le),
+                CompOp::Ge => flip(CompOp::Lt),
+                CompOp::Eq => Formula::Or(vec![flip(CompOp::Lt), flip(CompOp::Gt)]),
+            }
+        }
+        Formula::And(v) => or(v.iter().map(negate).collect()),
+        Formula::Or(v) => and(v.iter().map(negate).collect()),
+    }
+}
+
+fn and(parts: Vec<Formula>) -> Formula {
+    let mut out = Vec::new();
+    for p in parts {
+        match p {
+            Formula::True => {}
+            Formula::False => return Formula::False,
+            Formula::And(v) => out.extend(v),
+            p => out.push(p),
+        }
+    }
+    match out.len() {
+        0 => Formula::True,
+        1 => out.pop().unwrap_or(Formula::True),
+        _ => Formula::And(out),
+    }
+}
+
+fn or(parts: Vec<Formula>) -> Formula {
+    let mut out = Vec::new();
+    for p in parts {
+        match p {
+            Formula::False => {}
+            Formula::True => return Formula::True,
+            Formula::Or(v) => out.extend(v),
+            p => out.push(p),
+        }
+    }
+    match out.len() {
+        0 => Formula::False,
+        1 => out.pop().unwrap_or(Formula::False),
+        _ => Formula::Or(out),
+    }
+}
+
+/// Adds `f` to a conjunction, as literals where it is made of literals.
+fn require(c: &mut Condition, f: Formula) {
+    match f {
+        Formula::True => {}
+        Formula::Fact(p) => c.pos.push(p),
+        Formula::NotFact(p) => c.neg.push(p),
+        Formula::Num(n) => c.num.push(n),
+        Formula::And(v) => v.into_iter().for_each(|g| require(c, g)),
+        f => c.complex.push(f),
+    }
+}
+
+fn as_condition(f: Formula) -> Condition {
+    let mut c = Condition::default();
+    require(&mut c, f);
+    c
+}
+
+/// New facts of the compilation, named `(tplan-<kind>-<constraint>)`.
+struct Facts<'t> {
+    task: &'t mut Task,
+}
+
+impl Facts<'_> {
+    fn new_fact(&mut self, kind: &str, k: usize) -> FactId {
+        let id = FactId(self.task.facts.len() as u32);
+        let head = format!("tplan-{kind}-{k}");
+        self.task.facts.push(Fact {
+            name: format!("({head})"),
+            derived: false,
+        });
+        self.task.fact_index.insert(
+            GroundKey {
+                head: Symbol::intern(&head),
+                args: Vec::new(),
+            },
+            id,
+        );
+        id
+    }
+}
+
+fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, CompileError> {
+    let mut m = Monitor::default();
+    match c {
+        Constraint::AtEnd(f) => m.fin = Some(f.clone()),
+        Constraint::Always(f) => {
+            m.check = Some(f.clone());
+            m.fin = Some(f.clone());
+        }
+        Constraint::Sometime(f) => {
+            let seen = facts.new_fact("seen", k);
+            m.updates.push((f.clone(), vec![seen], vec![]));
+            m.fin = Some(or(vec![Formula::Fact(seen), f.clone()]));
+        }
+        Constraint::Within(t, f) => {
+            let seen = facts.new_fact("seen", k);
+            let open = facts.new_fact("open", k);
+            m.init.push(open);
+            // A state made at t still counts: `open` closes one tick later.
+            m.timed.push((t + TICK, vec![], vec![open]));
+            m.updates.push((
+                and(vec![f.clone(), Formula::Fact(open)]),
+                vec![seen],
+                vec![],
+            ));
+            m.fin = Some(or(vec![
+                Formula::Fact(seen),
+                and(vec![f.clone(), Formula::Fact(open)]),
+            ]));
+        }
+        Constraint::AtMostOnce(f) => {
+            let was = facts.new_fact("was", k);
+            let ended = facts.new_fact("ended", k);
+            m.updates.push((f.clone(), vec![was], vec![]));
+            m.updates.push((
+                and(vec![negate(f), Formula::Fact(was)]),
+                vec![ended],
+                vec![],
+            ));
+            let ok = or(vec![negate(f), Formula::NotFact(ended)]);
+            m.check = Some(ok.clone());
+            m.fin = Some(ok);
+        }
+        Constraint::SometimeAfter(a, b) => {
+            let pending = facts.new_fact("pending", k);
+            m.updates
+                .push((and(vec![a.clone(), negate(b)]), vec![pending], vec![]));
+            m.updates.push((b.clone(), vec![], vec![pending]));
+            // The last state: ψ there answers every pending φ, and without
+            // it nothing may be pending, nor φ hold.
+            m.fin = Some(or(vec![
+                b.clone(),
+                and(vec![Formula::NotFact(pending), negate(a)]),
+            ]));
+        }
+        Constraint::SometimeBefore(a, b) => {
+            let had = facts.new_fact("had", k);
+            m.updates.push((b.clone(), vec![had], vec![]));
+            let ok = or(vec![negate(a), Formula::Fact(had)]);
+            m.check = Some(ok.clone());
+            m.fin = Some(ok);
+        }
+        Constraint::HoldDuring(t0, t1, f) => {
+            if t1 <= t0 {
+                return Ok(m);
+            }
+            let inside = facts.new_fact("in", k);
+            if *t0 <= 0.0 {
+                m.init.push(inside);
+            } else {
+                m.timed.push((*t0, vec![inside], vec![]));
+            }
+            m.timed.push((*t1, vec![], vec![inside]));
+            let ok = or(vec![Formula::NotFact(inside), f.clone()]);
+            m.check = Some(ok.clone());
+            m.fin = Some(ok);
+        }
+        Constraint::HoldAfter(t, f) => {
+            let inside = facts.new_fact("in", k);
+            // "Strictly after t": the window opens one tick after t.
+            m.timed.push((t + TICK, vec![inside], vec![]));
+            let ok = or(vec![Formula::NotFact(inside), f.clone()]);
+            m.check = Some(ok.clone());
+            m.fin = Some(ok);
+        }
+        Constraint::AlwaysWithin(..) => return Err(CompileError::Unsupported("always-within")),
+    }
+    Ok(m)
+}
+
+/// `task` with its constraints compiled away (see the module docs).
+/// A task without constraints comes back unchanged.
+pub fn compile(task: &Task) -> Result<Task, CompileError> {
+    let mut out = task.clone();
+    out.constraints.clear();
+    if task.constraints.is_empty() {
+        return Ok(out);
+    }
+    let mut monitors = Vec::new();
+    {
+        let mut facts = Facts { task: &mut out };
+        for (k, c) in task.constraints.iter().enumerate() {
+            monitors.push(monitor(c, k, &mut facts)?);
+        }
+    }
+    for c in &task.constraints {
+        if decided_false(c) {
+            return Err(CompileError::Unsatisfiable(task.constraint_to_string(c)));
+        }
+    }
+    let updates: Vec<ConditionalEffect> = monitors
+        .iter()
+        .flat_map(|m| &m.updates)
+        .filter(|(f, _, _)| *f != Formula::False)
+        .map(|(f, add, del)| ConditionalEffect {
+            cond: as_condition(f.clone()),
+            add: add.clone(),
+            del: del.clone(),
+            num: Vec::new(),
+        })
+        .collect();
+    let check = and(monitors.iter().filter_map(|m| m.check.clone()).collect());
+    // Timed events cannot have conditions: one that sees the check false
+    // records it in `violated`, which every later step and the goal forbid.
+    let needs_violated = check != Formula::True && !out.timeline.is_empty();
+    let violated = needs_violated.then(|| Facts { task: &mut out }.new_fact("violated", 0));
+    let mut check_cond = as_condition(check.clone());
+    if let Some(v) = violated {
+        check_cond.neg.push(v);
+    }
+    for a in &mut out.actions {
+        extend_condition(&mut a.start_cond, &check_cond);
+        a.start_eff.conditional.extend(updates.iter().cloned());
+        if a.durative {
+            extend_condition(&mut a.end_cond, &check_cond);
+            a.end_eff.conditional.extend(updates.iter().cloned());
+        }
+    }
+    // Timed literals of the monitors, merged into the timeline by time.
+    let mut by_time: IndexMap<u64, (f64, Vec<FactId>, Vec<FactId>)> = IndexMap::new();
+    for (t, add, del) in monitors.iter().flat_map(|m| &m.timed) {
+        let e = by_time.entry(t.to_bits()).or_insert((*t, vec![], vec![]));
+        e.1.extend(add);
+        e.2.extend(del);
+    }
+    for (_, (t, add, del)) in by_time {
+        match out
+            .timeline
+            .iter_mut()
+            .find(|ev| (ev.time - t).abs() < 1e-9)
+        {
+            Some(ev) => {
+                ev.effects.add.extend(add);
+                ev.effects.del.extend(del);
+            }
+            None => out.timeline.push(TimedEvent {
+                time: t,
+                effects: Effects {
+                    add,
+                    del,
+                    ..Effects::default()
+                },
+            }),
+        }
+    }
+    out.timeline.sort_by(|a, b| a.time.total_cmp(&b.time));
+    for ev in &mut out.timeline {
+        ev.effects.conditional.extend(updates.iter().cloned());
+        if let Some(v) = violated {
+            ev.effects.conditional.push(ConditionalEffect {
+                cond: as_condition(negate(&check)),
+                add: vec![v],
+                del: Vec::new(),
+                num: Vec::new(),
+            });
+        }
+        ev.effects.add.sort_unstable();
+        ev.effects.add.dedup();
+        ev.effects.del.sort_unstable();
+        ev.effects.del.dedup();
+    }
+    let fin = and(monitors.iter().filter_map(|m| m.fin.clone()).collect());
+    require(&mut out.goal, fin);
+    if let Some(v) = violated {
+        out.goal.neg.push(v);
+    }
+    for m in &monitors {
+        out.init.extend(&m.init);
+    }
+    out.init.sort_unstable();
+    out.init.dedup();
+    Ok(out)
+}
+
+/// True for a constraint no trajectory satisfies, whatever the plan.
+fn decided_false(c: &Constraint) -> bool {
+    match c {
+        Constraint::AtEnd(f)
+        | Constraint::Always(f)
+        | Constraint::Sometime(f)
+        | Constraint::Within(_, f) => *f == Formula::False,
+        Constraint::SometimeBefore(a, b) => *a == Formula::True && *b == Formula::False,
+        Constraint::SometimeAfter(a, b) => *a == Formula::True && *b == Formula::False,
+        _ => false,
+    }
+}
+
+fn extend_condition(c: &mut Condition, extra: &Condition) {
+    c.pos.extend(&extra.pos);
+    c.neg.extend(&extra.neg);
+    c.num.extend(extra.num.iter().cloned());
+    c.complex.extend(extra.complex.iter().cloned());
+    c.pos.sort_unstable();
+    c.pos.dedup();
+    c.neg.sort_unstable();
+    c.neg.dedup();
+}
+
+#[cfg(test)]
+mod tests;
