@@ -5,6 +5,7 @@
 
 use super::lifted::{LAtom, LCond, LEffect, LFluent, LTerm, LTimed, Lifted, PredKind, Schema};
 use super::linear::{holds, linearise, Lin, Value, EPS};
+use super::reach::Reached;
 use super::types::{ObjId, Universe};
 use super::{Deadline, GroundError};
 use crate::task::*;
@@ -53,7 +54,7 @@ pub struct Inst<'a> {
     pub var_init: FxHashMap<Box<[u32]>, f64>,
     key: Vec<u32>,
     /// Atoms the lifted fixpoint reached.
-    reached: &'a FxHashMap<Box<[u32]>, u32>,
+    reached: &'a Reached,
     /// Per schema: the top-level positive atoms of all its conditions.
     schema_atoms: Vec<Vec<LAtom>>,
     /// Candidates dropped because an atom of their invariant or end
@@ -125,11 +126,7 @@ pub fn to_condition(f: Formula) -> Option<Condition> {
 }
 
 impl<'a> Inst<'a> {
-    pub fn new(
-        l: &'a Lifted,
-        u: &'a Universe,
-        reached: &'a FxHashMap<Box<[u32]>, u32>,
-    ) -> Inst<'a> {
+    pub fn new(l: &'a Lifted, u: &'a Universe, reached: &'a Reached) -> Inst<'a> {
         let mut statics = FxHashSet::default();
         for (p, args) in &l.init_atoms {
             if l.preds
@@ -461,7 +458,7 @@ impl<'a> Inst<'a> {
         let mut dead = false;
         for a in &atoms {
             self.atom_key(a, &b);
-            if !self.reached.contains_key(self.key.as_slice()) {
+            if !self.reached.contains(self.key.as_slice()) {
                 dead = true;
                 break;
             }
@@ -540,7 +537,10 @@ impl<'a> Inst<'a> {
         );
         Ok(Some(GroundAction {
             schema: s.name.orig,
-            args: args.iter().map(|&o| pddl::Symbol::intern(self.u.name(o))).collect(),
+            args: args
+                .iter()
+                .map(|&o| pddl::Symbol::intern(self.u.name(o)))
+                .collect(),
             durative: s.durative,
             start_cond,
             start_eff,

@@ -29,6 +29,7 @@ pub mod dump;
 mod error;
 mod finish;
 mod instantiate;
+mod keyset;
 mod lifted;
 mod linear;
 mod normalise;
@@ -155,15 +156,15 @@ pub fn ground(
 
     let reached = reach::reach(&l, &u, &deadline, opts.max_ground_actions)?;
     stats.lifted_atoms = reached.atoms;
-    stats.candidate_actions = reached.actions.len();
+    stats.candidate_actions = reached.n_actions();
     let t2 = Instant::now();
     stats.reach_s = secs(t2 - t1);
 
-    let mut inst = instantiate::Inst::new(&l, &u, &reached.seen);
+    let mut inst = instantiate::Inst::new(&l, &u, &reached);
     let mut actions = Vec::new();
-    for (i, (si, args)) in reached.actions.iter().enumerate() {
+    for (i, (si, args)) in reached.actions().enumerate() {
         inst.tick(i, &deadline)?;
-        if let Some(a) = inst.action(*si, args)? {
+        if let Some(a) = inst.action(si, args)? {
             actions.push(a);
             if let Some(cap) = opts.max_ground_actions {
                 if actions.len() > cap {
@@ -178,10 +179,10 @@ pub fn ground(
     stats.actions_after_statics = actions.len();
     stats.dead_end_candidates = inst.dead_ends;
     let mut axioms = Vec::new();
-    for (i, (ci, vals)) in reached.clauses.iter().enumerate() {
+    for (i, (ci, vals)) in reached.clauses().enumerate() {
         inst.tick(i, &deadline)?;
-        if let Some(ax) = inst.axiom(*ci, vals)? {
-            let pred = l.derived.get(*ci).map_or(0, |c| c.pred as usize);
+        if let Some(ax) = inst.axiom(ci, vals)? {
+            let pred = l.derived.get(ci).map_or(0, |c| c.pred as usize);
             axioms.push((pred, ax));
         }
     }

@@ -7,6 +7,7 @@
 //! type. Negative and numeric conditions are relaxed away here; the ground
 //! pass (`refine`) checks what this over-approximation lets through.
 
+use super::keyset::KeySet;
 use super::lifted::{LAtom, LTerm, Lifted, PredKind, Slot};
 use super::types::{DomId, ObjId, Universe};
 use super::{Deadline, GroundError};
@@ -25,28 +26,81 @@ struct Rule {
     /// Variables no body atom binds (enumerated over their domain).
     free: Vec<Slot>,
     /// For each trigger position, the order to join the other body atoms.
-    plans: Vec<Vec<usize>>,
+    plans: Vec<Plan>,
 }
 
-/// What the fixpoint found.
+/// How one trigger position of a rule joins the rest of its body.
+#[derive(Debug, Default)]
+struct Plan {
+    /// The other body atoms, in join order.
+    order: Vec<usize>,
+    /// Per level `k` (`0..=order.len()`: the trigger and `order[..k]` are
+    /// joined): when some variable bound so far matters neither to the atoms still to join nor to the
+    /// heads and equalities, the memo id and the variables that do matter.
+    /// The rest of the join depends only on those (Fast Downward projects
+    /// its intermediate join results the same way), so a projection already
+    /// explored is not explored again.
+    memo: Vec<Option<(u32, Vec<Slot>)>>,
+}
+
+/// What the fixpoint found: every reached key `[pred, args...]` (real
+/// predicates, static ones included, and the pseudo-predicates of actions,
+/// action starts, derived clauses and projected joins).
 #[derive(Debug, Default)]
 pub struct Reached {
-    /// Action instantiations `(schema, args)`, sorted.
-    pub actions: Vec<(usize, Vec<ObjId>)>,
-    /// Derived-clause instantiations `(clause, values of its vars)`, sorted.
-    pub clauses: Vec<(usize, Vec<ObjId>)>,
     /// Reached atoms of real predicates (static ones included).
     pub atoms: usize,
-    /// Every reached key `[pred, args...]` (pseudo-predicates of actions and clauses included).
-    pub seen: FxHashMap<Box<[u32]>, u32>,
+    keys: KeySet,
+    /// Ids of action instantiations, sorted by (schema, args).
+    actions: Vec<u32>,
+    /// Ids of derived-clause instantiations, sorted by (clause, values).
+    clauses: Vec<u32>,
+    /// First pseudo-predicate of actions (= number of real predicates).
+    np: u32,
+    /// First pseudo-predicate of derived clauses.
+    nc0: u32,
+}
+
+impl Reached {
+    /// Number of action instantiations.
+    pub fn n_actions(&self) -> usize {
+        self.actions.len()
+    }
+
+    /// Action instantiations `(schema, args)`, sorted.
+    pub fn actions(&self) -> impl Iterator<Item = (usize, &[ObjId])> + '_ {
+        self.actions.iter().map(|&a| {
+            let k = self.keys.key(a);
+            let p = k.first().copied().unwrap_or(0);
+            (
+                (p.saturating_sub(self.np)) as usize,
+                k.get(1..).unwrap_or(&[]),
+            )
+        })
+    }
+
+    /// Derived-clause instantiations `(clause, values of its vars)`, sorted.
+    pub fn clauses(&self) -> impl Iterator<Item = (usize, &[ObjId])> + '_ {
+        self.clauses.iter().map(|&a| {
+            let k = self.keys.key(a);
+            let p = k.first().copied().unwrap_or(0);
+            (
+                (p.saturating_sub(self.nc0)) as usize,
+                k.get(1..).unwrap_or(&[]),
+            )
+        })
+    }
+
+    /// True when the key `[pred, args...]` was reached.
+    pub fn contains(&self, key: &[u32]) -> bool {
+        self.keys.contains(key)
+    }
 }
 
 #[derive(Default)]
 struct Store {
-    pred: Vec<u32>,
-    start: Vec<u32>,
-    args: Vec<ObjId>,
-    seen: FxHashMap<Box<[u32]>, u32>,
+    /// Every reached key `[pred, args...]`, ids in discovery order.
+    keys: KeySet,
     by_pred: Vec<Vec<u32>>,
     index: FxHashMap<(u32, u32, ObjId), Vec<u32>>,
     /// Per predicate: the argument positions some join looks up (indexed).
@@ -56,44 +110,35 @@ struct Store {
 }
 
 impl Store {
+    fn pred(&self, a: u32) -> u32 {
+        self.keys.key(a).first().copied().unwrap_or(UNBOUND)
+    }
+
     fn args_of(&self, a: u32) -> &[ObjId] {
-        let s = self.start[a as usize] as usize;
-        let e = self
-            .start
-            .get(a as usize + 1)
-            .map_or(self.args.len(), |&x| x as usize);
-        &self.args[s..e]
+        self.keys.key(a).get(1..).unwrap_or(&[])
+    }
+
+    fn len(&self) -> usize {
+        self.keys.len()
     }
 
     fn insert(&mut self, key: &[u32]) -> bool {
-        if self.seen.contains_key(key) {
-            return false;
-        }
-        let id = self.pred.len() as u32;
-        self.seen.insert(key.into(), id);
-        self.pred.push(key[0]);
-        self.start.push(self.args.len() as u32);
-        self.args.extend_from_slice(&key[1..]);
-        true
+        self.keys.insert(key).1
     }
 
     fn make_visible(&mut self, a: u32) {
-        let p = self.pred[a as usize];
+        let p = self.pred(a);
         if self.scan.get(p as usize).copied().unwrap_or(false) {
             if let Some(v) = self.by_pred.get_mut(p as usize) {
                 v.push(a);
             }
         }
-        let n = self.args_of(a).len();
-        for pos in 0..n {
-            let wanted = self
-                .lookup
-                .get(p as usize)
-                .and_then(|m| m.get(pos))
-                .copied()
-                .unwrap_or(false);
-            if wanted {
-                let o = self.args_of(a)[pos];
+        let Some(mask) = self.lookup.get(p as usize) else {
+            return;
+        };
+        let key = self.keys.key(a);
+        for (pos, &o) in key.get(1..).unwrap_or(&[]).iter().enumerate() {
+            if mask.get(pos).copied().unwrap_or(false) {
                 self.index.entry((p, pos as u32, o)).or_default().push(a);
             }
         }
@@ -112,12 +157,23 @@ fn add_vars(atoms: &[LAtom], seen: &mut [bool]) {
     }
 }
 
+/// Variables (slots) an atom mentions.
+fn vars_of(a: &LAtom) -> impl Iterator<Item = Slot> + '_ {
+    a.args.iter().filter_map(|t| match *t {
+        LTerm::Var(v) => Some(v),
+        LTerm::Obj(_) => None,
+    })
+}
+
+/// Builds a rule. Variables of `vars` no body atom, head or equality
+/// mentions are not enumerated (they cannot change what the rule derives).
 fn make_rule(
     n_slots: usize,
     vars: &[(Slot, DomId)],
     mut body: Vec<LAtom>,
     heads: Vec<LAtom>,
     eqs: Vec<(LTerm, LTerm, bool)>,
+    next_memo: &mut u32,
 ) -> Rule {
     body.truncate(MAX_JOIN);
     let mut doms = vec![None; n_slots];
@@ -128,6 +184,7 @@ fn make_rule(
     }
     let mut in_body = vec![false; n_slots];
     add_vars(&body, &mut in_body);
+    // Variables the heads and equalities need: every projection keeps them.
     let mut used = vec![false; n_slots];
     add_vars(&heads, &mut used);
     for &(a, b, _) in &eqs {
@@ -139,17 +196,26 @@ fn make_rule(
             }
         }
     }
-    for &(s, _) in vars {
-        if let Some(u) = used.get_mut(s as usize) {
-            *u = true;
-        }
-    }
     let free = (0..n_slots)
         .filter(|&v| used[v] && !in_body[v])
         .map(|v| v as Slot)
         .collect();
+    // Projection is sound only when every atom fills one body position, so
+    // a rule whose body repeats a predicate joins without it.
+    let repeats = body
+        .iter()
+        .enumerate()
+        .any(|(i, a)| body[..i].iter().any(|b| b.pred == a.pred));
     let plans = (0..body.len())
-        .map(|i| join_order(&body, i, n_slots))
+        .map(|i| {
+            let order = join_order(&body, i, n_slots);
+            let memo = if repeats {
+                Vec::new()
+            } else {
+                projections(&body, i, &order, &used, n_slots, next_memo)
+            };
+            Plan { order, memo }
+        })
         .collect();
     Rule {
         doms,
@@ -159,6 +225,46 @@ fn make_rule(
         free,
         plans,
     }
+}
+
+/// The memo of each join level of a plan (see [`Plan::memo`]).
+fn projections(
+    body: &[LAtom],
+    first: usize,
+    order: &[usize],
+    used: &[bool],
+    n_slots: usize,
+    next_memo: &mut u32,
+) -> Vec<Option<(u32, Vec<Slot>)>> {
+    let mut bound = vec![false; n_slots];
+    add_vars(std::slice::from_ref(&body[first]), &mut bound);
+    let mut out = Vec::with_capacity(order.len() + 1);
+    for k in 0..=order.len() {
+        // Bound here: the trigger and `order[..k]`.
+        if let Some(&prev) = k.checked_sub(1).and_then(|i| order.get(i)) {
+            add_vars(std::slice::from_ref(&body[prev]), &mut bound);
+        }
+        let mut needed = used.to_vec();
+        for &j in order.get(k..).unwrap_or(&[]) {
+            for v in vars_of(&body[j]) {
+                if let Some(n) = needed.get_mut(v as usize) {
+                    *n = true;
+                }
+            }
+        }
+        let keep: Vec<Slot> = (0..n_slots)
+            .filter(|&v| bound[v] && needed[v])
+            .map(|v| v as Slot)
+            .collect();
+        let n_bound = bound.iter().filter(|&&b| b).count();
+        if keep.len() < n_bound {
+            out.push(Some((*next_memo, keep)));
+            *next_memo += 1;
+        } else {
+            out.push(None);
+        }
+    }
+    out
 }
 
 /// Greedy join order: next the atom with the most bound variables.
@@ -208,6 +314,7 @@ pub fn reach(
             .is_some_and(|p| p.kind == PredKind::Static)
     };
     let mut rules = Vec::new();
+    let mut nm = 0u32;
     for (si, s) in l.schemas.iter().enumerate() {
         let np_s = s.params.len();
         let vars: Vec<(Slot, DomId)> = s
@@ -231,9 +338,31 @@ pub fn reach(
             .collect();
         let split = s.durative && !fluent_later.is_empty();
         let start = if split {
+            // Only the parameters the start effects read: the start atom is
+            // their projection (depots' Lift starts without its place).
+            let mut needed = vec![false; s.n_slots.max(np_s)];
+            for e in s.start_eff.iter().filter(|e| !e.adds.is_empty()) {
+                add_vars(&e.adds, &mut needed);
+                add_vars(
+                    &e.cond.top_atoms().into_iter().cloned().collect::<Vec<_>>(),
+                    &mut needed,
+                );
+                for (a, b, _) in e.cond.top_equalities() {
+                    for t in [a, b] {
+                        if let LTerm::Var(v) = t {
+                            if let Some(n) = needed.get_mut(v as usize) {
+                                *n = true;
+                            }
+                        }
+                    }
+                }
+            }
             LAtom {
                 pred: np + ns + nc + si as u32,
-                args: params,
+                args: (0..np_s)
+                    .filter(|&i| needed[i])
+                    .map(|i| LTerm::Var(i as Slot))
+                    .collect(),
             }
         } else {
             act.clone()
@@ -257,12 +386,15 @@ pub fn reach(
                 act_body,
                 vec![act.clone()],
                 eqs.clone(),
+                &mut nm,
             ));
             if start_adds {
-                rules.push(make_rule(np_s, &vars, body, vec![start.clone()], eqs));
+                let r = make_rule(np_s, &vars, body, vec![start.clone()], eqs, &mut nm);
+                rules.push(r);
             }
         } else {
-            rules.push(make_rule(np_s, &vars, body, vec![start.clone()], eqs));
+            let r = make_rule(np_s, &vars, body, vec![start.clone()], eqs, &mut nm);
+            rules.push(r);
         }
         for (effs, from) in [(&s.start_eff, &start), (&s.end_eff, &act)] {
             for e in effs.iter().filter(|e| !e.adds.is_empty()) {
@@ -272,7 +404,8 @@ pub fn reach(
                 eqs.extend(e.cond.top_equalities());
                 let mut vs = vars.clone();
                 vs.extend(e.vars.iter().copied());
-                rules.push(make_rule(s.n_slots, &vs, body, e.adds.clone(), eqs));
+                let r = make_rule(s.n_slots, &vs, body, e.adds.clone(), eqs, &mut nm);
+                rules.push(r);
             }
         }
     }
@@ -292,6 +425,7 @@ pub fn reach(
             body,
             vec![head, inst],
             c.body.top_equalities(),
+            &mut nm,
         ));
     }
     let n_preds = (np + 2 * ns + nc) as usize;
@@ -328,7 +462,7 @@ pub fn reach(
         for (i, plan) in r.plans.iter().enumerate() {
             let mut bound = vec![false; n_vars];
             add_vars(std::slice::from_ref(&r.body[i]), &mut bound);
-            for &k in plan {
+            for &k in &plan.order {
                 let a = &r.body[k];
                 let mask = &mut f.store.lookup[a.pred as usize];
                 if mask.len() < a.args.len() {
@@ -368,14 +502,14 @@ pub fn reach(
     let max_vars = rules.iter().map(|r| r.doms.len()).max().unwrap_or(0);
     let mut bind = vec![UNBOUND; max_vars];
     let mut cursor = 0u32;
-    while (cursor as usize) < f.store.pred.len() {
+    while (cursor as usize) < f.store.len() {
         if cursor.is_multiple_of(1024) {
             deadline.check("reachability fixpoint")?;
         }
         let a = cursor;
         cursor += 1;
         f.store.make_visible(a);
-        let p = f.store.pred[a as usize] as usize;
+        let p = f.store.pred(a) as usize;
         for &(ri, i) in triggers.get(p).map(|v| v.as_slice()).unwrap_or(&[]) {
             let rule = &rules[ri];
             let b = &mut bind[..rule.doms.len()];
@@ -386,21 +520,27 @@ pub fn reach(
         }
         f.flush(&mut out)?;
     }
-    let mut res = Reached::default();
-    for a in 0..f.store.pred.len() as u32 {
-        let p = f.store.pred[a as usize];
-        let args = f.store.args_of(a).to_vec();
+    let keys = std::mem::take(&mut f.store.keys);
+    let mut res = Reached {
+        np,
+        nc0: np + ns,
+        ..Reached::default()
+    };
+    for a in 0..keys.len() as u32 {
+        let p = keys.key(a).first().copied().unwrap_or(UNBOUND);
         if p < np {
             res.atoms += 1;
         } else if p < np + ns {
-            res.actions.push(((p - np) as usize, args));
+            res.actions.push(a);
         } else if p < np + ns + nc {
-            res.clauses.push(((p - np - ns) as usize, args));
+            res.clauses.push(a);
         }
     }
-    res.seen = std::mem::take(&mut f.store.seen);
-    res.actions.sort();
-    res.clauses.sort();
+    res.actions
+        .sort_unstable_by(|&a, &b| keys.key(a).cmp(keys.key(b)));
+    res.clauses
+        .sort_unstable_by(|&a, &b| keys.key(a).cmp(keys.key(b)));
+    res.keys = keys;
     Ok(res)
 }
 
@@ -421,6 +561,10 @@ struct Out {
     work: u64,
     /// Variables bound since the last mark, to undo.
     trail: Vec<Slot>,
+    /// Scratch key of a memo look-up.
+    key: Vec<u32>,
+    /// Explored projections `[memo id, values...]` of partial joins.
+    memo: KeySet,
 }
 
 impl Out {
@@ -484,7 +628,19 @@ impl Fixpoint<'_> {
         out: &mut Out,
     ) -> Result<(), GroundError> {
         let rule = &self.rules[ri];
-        let Some(&next) = rule.plans[trigger].get(k) else {
+        let plan = &rule.plans[trigger];
+        if let Some(Some((id, keep))) = plan.memo.get(k) {
+            out.key.clear();
+            out.key.push(*id);
+            out.key.extend(
+                keep.iter()
+                    .map(|&v| b.get(v as usize).copied().unwrap_or(UNBOUND)),
+            );
+            if !out.memo.insert(&out.key).1 {
+                return Ok(());
+            }
+        }
+        let Some(&next) = plan.order.get(k) else {
             return self.leaf(ri, b, out);
         };
         let pat = &rule.body[next];
@@ -612,7 +768,7 @@ impl Fixpoint<'_> {
             }
             self.store.insert(key);
             if let Some(cap) = self.cap {
-                if self.store.pred.len() > cap {
+                if self.store.len() > cap {
                     return Err(GroundError::TooLarge {
                         what: "atoms and actions",
                         limit: cap,
