@@ -9,8 +9,8 @@ pub mod run;
 pub mod validate;
 
 pub use list::{read_list, ListRow};
-pub use report::{summary_markdown, write_csv, GroupSummary};
-pub use run::{run_tplan, RunOutcome, RunStatus};
+pub use report::{quality_markdown, summary_markdown, write_csv, GroupSummary, Versus};
+pub use run::{run_tplan, PlanTimes, RunOutcome, RunStatus};
 pub use validate::{validate_plan_file, Validation};
 
 use std::path::PathBuf;

@@ -18,6 +18,57 @@ impl ResultRow {
     pub fn solved_valid(&self) -> bool {
         self.run.status == RunStatus::Solved && self.validation.as_ref().is_some_and(|v| v.valid)
     }
+
+    /// Our best plan against OPTIC's best, by the validator's value and
+    /// VAL's (both solved, both values known); with the problem's metric
+    /// direction, or fewer steps being better without `:metric`.
+    pub fn versus_optic(&self) -> Option<Versus> {
+        if !self.solved_valid() || self.row.optic_status != "solved" {
+            return None;
+        }
+        let v = self.validation.as_ref()?;
+        let ours = v.value?;
+        let theirs = self.row.optic_best?;
+        let tol = 1e-3 * theirs.abs().max(1.0);
+        let gain = if v.maximize == Some(true) {
+            ours - theirs
+        } else {
+            theirs - ours
+        };
+        Some(if gain > tol {
+            Versus::Better
+        } else if gain < -tol {
+            Versus::Worse
+        } else {
+            Versus::Equal
+        })
+    }
+
+    /// The problem has a `:metric` (as the validator read it).
+    pub fn has_metric(&self) -> bool {
+        self.validation
+            .as_ref()
+            .is_some_and(|v| v.maximize.is_some())
+    }
+}
+
+/// How our best plan compares with OPTIC's (tolerance 0.1 %, VAL prints
+/// values rounded).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Versus {
+    Better,
+    Equal,
+    Worse,
+}
+
+impl Versus {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Versus::Better => "better",
+            Versus::Equal => "equal",
+            Versus::Worse => "worse",
+        }
+    }
 }
 
 /// Coverage of one group.
@@ -41,12 +92,13 @@ fn csv_field(s: &str) -> String {
 
 /// The per-problem CSV.
 pub fn write_csv(rows: &[ResultRow]) -> String {
-    let mut out = String::from("folder,problem,status,exit,wall_s,valid,value,optic_status,optic_first_s,optic_best,note\n");
+    let mut out = String::from("folder,problem,status,exit,wall_s,valid,value,plans,first_plan_s,best_plan_s,optic_status,optic_first_s,optic_best,vs_optic,note\n");
+    let opt = |x: Option<f64>| x.map(|x| format!("{x}")).unwrap_or_default();
     for r in rows {
         let v = r.validation.as_ref();
         let _ = writeln!(
             out,
-            "{},{},{},{},{:.3},{},{},{},{},{},{}",
+            "{},{},{},{},{:.3},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.row.folder),
             csv_field(&r.row.problem),
             r.run.status.as_str(),
@@ -56,12 +108,16 @@ pub fn write_csv(rows: &[ResultRow]) -> String {
             v.and_then(|v| v.value)
                 .map(|x| format!("{x}"))
                 .unwrap_or_default(),
+            r.run.times.plans,
+            opt(r.run.times.first_s),
+            opt(r.run.times.best_s),
             csv_field(&r.row.optic_status),
             r.row
                 .optic_first_s
                 .map(|x| format!("{x}"))
                 .unwrap_or_default(),
             r.row.optic_best.map(|x| format!("{x}")).unwrap_or_default(),
+            r.versus_optic().map(Versus::as_str).unwrap_or_default(),
             csv_field(v.and_then(|v| v.reason.as_deref()).unwrap_or(&r.run.note)),
         );
     }
@@ -159,6 +215,63 @@ pub fn summary_markdown(rows: &[ResultRow]) -> String {
     out
 }
 
+/// Plan quality against OPTIC, per group: on problems both solved, how
+/// often our best plan is better, equal or worse than OPTIC's best; problems
+/// with a `:metric` and without (where both values are plan lengths, which
+/// neither planner optimises: tplan improves makespan there) apart.
+pub fn quality_markdown(rows: &[ResultRow]) -> String {
+    let mut groups: Vec<&str> = Vec::new();
+    for r in rows {
+        if !groups.contains(&r.row.group()) {
+            groups.push(r.row.group());
+        }
+    }
+    let mut out = String::from("| group | both solved, :metric | better | equal | worse | both solved, no :metric (steps) | better | equal | worse | median plans per solved problem |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    let count = |rs: &[&ResultRow], metric: bool| -> [usize; 4] {
+        let mut c = [0usize; 4];
+        for r in rs.iter().filter(|r| r.has_metric() == metric) {
+            if let Some(v) = r.versus_optic() {
+                c[0] += 1;
+                c[match v {
+                    Versus::Better => 1,
+                    Versus::Equal => 2,
+                    Versus::Worse => 3,
+                }] += 1;
+            }
+        }
+        c
+    };
+    let line = |name: &str, rs: &[&ResultRow]| -> String {
+        let m = count(rs, true);
+        let n = count(rs, false);
+        let plans = median(
+            rs.iter()
+                .filter(|r| r.solved_valid())
+                .map(|r| r.run.times.plans as f64)
+                .collect(),
+        );
+        format!(
+            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            m[0],
+            m[1],
+            m[2],
+            m[3],
+            n[0],
+            n[1],
+            n[2],
+            n[3],
+            plans.map(|p| format!("{p}")).unwrap_or_else(|| "-".into())
+        )
+    };
+    for g in &groups {
+        let rs: Vec<&ResultRow> = rows.iter().filter(|r| r.row.group() == *g).collect();
+        out.push_str(&line(g, &rs));
+    }
+    let all: Vec<&ResultRow> = rows.iter().collect();
+    out.push_str(&line("total", &all));
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -178,11 +291,13 @@ mod tests {
                 wall_s: t,
                 plan: None,
                 note: "a, \"b\"".into(),
+                times: Default::default(),
             },
             validation: valid.map(|v| Validation {
                 valid: v,
                 value: None,
                 reason: None,
+                maximize: None,
             }),
         }
     }
@@ -204,5 +319,40 @@ mod tests {
         let md = summary_markdown(&rows);
         assert!(md.contains("| total | 4 | 3 | 2 | 1 | 2.00 |"), "{md}");
         assert!(write_csv(&rows).contains("\"a, \"\"b\"\"\""));
+    }
+
+    #[test]
+    fn quality_follows_the_metric_direction() {
+        let mut r = row("g", "solved", RunStatus::Solved, Some(true), 1.0);
+        r.row.optic_best = Some(10.0);
+        let with = |r: &ResultRow, value: f64, maximize: Option<bool>| {
+            let mut r = r.clone();
+            r.validation = Some(Validation {
+                valid: true,
+                value: Some(value),
+                reason: None,
+                maximize,
+            });
+            r.versus_optic()
+        };
+        assert_eq!(with(&r, 8.0, Some(false)), Some(Versus::Better));
+        assert_eq!(with(&r, 8.0, Some(true)), Some(Versus::Worse));
+        assert_eq!(with(&r, 10.004, Some(true)), Some(Versus::Equal));
+        assert_eq!(with(&r, 12.0, None), Some(Versus::Worse));
+        let mut better = r.clone();
+        better.validation = Some(Validation {
+            valid: true,
+            value: Some(8.0),
+            reason: None,
+            maximize: Some(false),
+        });
+        better.run.times.plans = 3;
+        let md = quality_markdown(&[better]);
+        assert!(
+            md.contains("| total | 1 | 1 | 0 | 0 | 0 | 0 | 0 | 0 | 3 |"),
+            "{md}"
+        );
+        r.row.optic_status = "timeout-no-plan".into();
+        assert_eq!(with(&r, 8.0, Some(false)), None);
     }
 }

@@ -48,10 +48,44 @@ pub struct RunOutcome {
     pub plan: Option<String>,
     /// The last line of stderr (the reason for a failure).
     pub note: String,
+    /// The anytime plans printed on stdout (see [`PlanTimes`]).
+    pub times: PlanTimes,
 }
 
-/// Runs `tplan DOMAIN PROBLEM --time-limit T --output PLAN`; kills the
-/// process if it outlives the limit by 5 s.
+/// What the `; plan N` / `; time T s` headers of an anytime run's stdout say.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PlanTimes {
+    /// Plans printed.
+    pub plans: usize,
+    /// Search time of the first plan, seconds.
+    pub first_s: Option<f64>,
+    /// Search time of the last (best) plan, seconds.
+    pub best_s: Option<f64>,
+}
+
+impl PlanTimes {
+    /// Reads the headers of the planner's multi-plan output.
+    pub fn parse(stdout: &str) -> PlanTimes {
+        let mut t = PlanTimes::default();
+        for line in stdout.lines() {
+            if line.starts_with("; plan ") {
+                t.plans += 1;
+            } else if let Some(rest) = line.strip_prefix("; time ") {
+                let v = rest.trim_end_matches(" s").trim().parse::<f64>().ok();
+                if t.first_s.is_none() {
+                    t.first_s = v;
+                }
+                t.best_s = v;
+            }
+        }
+        t
+    }
+}
+
+/// Runs `tplan DOMAIN PROBLEM --time-limit T --output PLAN` (anytime: the
+/// plan file ends up holding the best plan); kills the process if it
+/// outlives the limit by 5 s. Stdout goes to `PLAN.stdout`, read for the
+/// plan count and times.
 pub fn run_tplan(
     tplan: &Path,
     domain: &Path,
@@ -60,6 +94,8 @@ pub fn run_tplan(
     plan_file: &Path,
 ) -> std::io::Result<RunOutcome> {
     let _ = std::fs::remove_file(plan_file);
+    let stdout_file = plan_file.with_extension("stdout");
+    let stdout = std::fs::File::create(&stdout_file)?;
     let t0 = Instant::now();
     let mut child = Command::new(tplan)
         .arg(domain)
@@ -68,7 +104,7 @@ pub fn run_tplan(
         .arg(format!("{time_limit}"))
         .arg("--output")
         .arg(plan_file)
-        .stdout(Stdio::null())
+        .stdout(Stdio::from(stdout))
         .stderr(Stdio::piped())
         .spawn()?;
     let mut stderr = child.stderr.take();
@@ -103,6 +139,10 @@ pub fn run_tplan(
         .to_string();
     let code = status.code();
     let plan = std::fs::read_to_string(plan_file).ok();
+    let times = std::fs::read_to_string(&stdout_file)
+        .map(|s| PlanTimes::parse(&s))
+        .unwrap_or_default();
+    let _ = std::fs::remove_file(&stdout_file);
     let status = if killed {
         RunStatus::Killed
     } else {
@@ -121,5 +161,22 @@ pub fn run_tplan(
         wall_s,
         plan,
         note,
+        times,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plan_headers_give_count_and_times() {
+        let out = "; plan 1\n; time 0.010 s\n; metric = 3\n0.000: (a)  [1.000]\n\n\
+                   ; plan 2\n; time 2.500 s\n; metric = 2\n0.000: (b)  [1.000]\n";
+        let t = PlanTimes::parse(out);
+        assert_eq!(t.plans, 2);
+        assert_eq!(t.first_s, Some(0.01));
+        assert_eq!(t.best_s, Some(2.5));
+        assert_eq!(PlanTimes::parse(""), PlanTimes::default());
+    }
 }

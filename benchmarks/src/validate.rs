@@ -10,6 +10,10 @@ pub struct Validation {
     pub value: Option<f64>,
     /// Why the plan is not valid (or could not be judged).
     pub reason: Option<String>,
+    /// The problem's metric direction: `Some(true)` to maximise,
+    /// `Some(false)` to minimise, `None` without `:metric` (the value is
+    /// then the number of steps, as VAL reports it).
+    pub maximize: Option<bool>,
 }
 
 /// Loads domain, problem and plan, and validates the first plan of the file.
@@ -31,6 +35,9 @@ pub fn validate_plan_file(domain: &Path, problem: &Path, plan: &Path) -> Validat
     ) else {
         return invalid("no plan in the file".into());
     };
+    let maximize = problem
+        .metric()
+        .map(|m| m.direction == pddl::ast::Optimization::Maximize);
     match validator::validate_plan(
         &loaded.domain,
         problem,
@@ -41,6 +48,7 @@ pub fn validate_plan_file(domain: &Path, problem: &Path, plan: &Path) -> Validat
             valid: true,
             value: r.value(),
             reason: None,
+            maximize,
         },
         Ok(r) => invalid(
             r.failure
@@ -56,5 +64,6 @@ fn invalid(reason: String) -> Validation {
         valid: false,
         value: None,
         reason: Some(reason),
+        maximize: None,
     }
 }

@@ -7,7 +7,8 @@ use anyhow::Context;
 use benchmarks::list::domain_of;
 use benchmarks::report::ResultRow;
 use benchmarks::{
-    corpus_dir, read_list, run_tplan, summary_markdown, validate_plan_file, write_csv, RunStatus,
+    corpus_dir, quality_markdown, read_list, run_tplan, summary_markdown, validate_plan_file,
+    write_csv, RunStatus,
 };
 use clap::Parser;
 use std::path::PathBuf;
@@ -130,5 +131,7 @@ fn main() -> anyhow::Result<()> {
         .with_context(|| format!("cannot write `{}`", args.out.display()))?;
     std::fs::remove_dir_all(&tmp).ok();
     print!("{}", summary_markdown(&done));
+    println!();
+    print!("{}", quality_markdown(&done));
     Ok(())
 }
