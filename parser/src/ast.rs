@@ -205,12 +205,14 @@ pub struct RequirementDecl {
 }
 
 /// A term: a variable (`?x`, stored as `x`), an object or constant name, or
-/// (PDDL 3.1 object fluents) a function application.
+/// (PDDL 3.1 object fluents) a function application. The rare function
+/// case is boxed so a term stays small (24 bytes): argument lists are the
+/// bulk of a large problem's tree.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Term {
     Var(Name),
     Const(Name),
-    Function(FluentTerm),
+    Function(Box<FluentTerm>),
 }
 
 impl Term {

@@ -90,7 +90,7 @@ pub(crate) fn term(p: &mut Parser<'_>) -> PResult<Term> {
         TokKind::Open => {
             let open = p.open("`(`")?;
             let ft = fluent_rest(p, open)?;
-            Ok(Term::Function(ft))
+            Ok(Term::Function(Box::new(ft)))
         }
         _ => p.expected("object name or `?variable`"),
     }
@@ -313,11 +313,11 @@ fn side(p: &mut Parser<'_>) -> PResult<Side> {
                     Ok(Side::Num(num_expr(p)?))
                 } else if p.object_functions.contains(&n.sym) {
                     p.name("name")?;
-                    Ok(Side::Term(Term::Function(FluentTerm {
+                    Ok(Side::Term(Term::Function(Box::new(FluentTerm {
                         func: n,
                         args: Vec::new(),
                         span: n.span,
-                    })))
+                    }))))
                 } else {
                     p.name("name")?;
                     Ok(Side::Term(Term::Const(n)))
@@ -337,7 +337,7 @@ fn side(p: &mut Parser<'_>) -> PResult<Side> {
                 let open = p.open("`(`")?;
                 let ft = fluent_rest(p, open)?;
                 if p.object_functions.contains(&ft.func.sym) {
-                    Ok(Side::Term(Term::Function(ft)))
+                    Ok(Side::Term(Term::Function(Box::new(ft))))
                 } else if p.numeric_functions.contains(&ft.func.sym) {
                     let span = ft.span;
                     Ok(Side::Num(NumExpr {
@@ -367,7 +367,8 @@ fn fluent_num(ft: FluentTerm) -> NumExpr {
 fn side_to_num(p: &mut Parser<'_>, s: Side) -> PResult<NumExpr> {
     match s {
         Side::Num(e) => Ok(e),
-        Side::Fluent(ft) | Side::Term(Term::Function(ft)) => Ok(fluent_num(ft)),
+        Side::Fluent(ft) => Ok(fluent_num(ft)),
+        Side::Term(Term::Function(ft)) => Ok(fluent_num(*ft)),
         Side::Term(Term::Const(n)) => Ok(fluent_num(FluentTerm {
             func: n,
             args: Vec::new(),
@@ -390,7 +391,7 @@ fn side_to_num(p: &mut Parser<'_>, s: Side) -> PResult<NumExpr> {
 fn side_to_term(s: Side) -> Option<Term> {
     match s {
         Side::Term(t) => Some(t),
-        Side::Fluent(ft) => Some(Term::Function(ft)),
+        Side::Fluent(ft) => Some(Term::Function(Box::new(ft))),
         Side::Num(_) => None,
     }
 }
