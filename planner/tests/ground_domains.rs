@@ -219,16 +219,34 @@ fn unsupported_features_are_named() {
         "(define (domain m) (:requirements :strips :preferences) (:predicates (p ?x) (q ?x))
       (:action s :parameters (?x) :precondition (p ?x) :effect (q ?x)))";
     assert!(unsupported(simple, pref_goal).contains("preferences"));
-    let constraints = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (q a)) (:constraints (always (p a))))";
-    assert!(unsupported(simple, constraints).contains("constraints"));
+    let pref_constraint = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (q a)) (:constraints (and (always (p a)) (preference c1 (sometime (q b))))))";
+    assert_eq!(
+        unsupported(simple, pref_constraint),
+        "PDDL3 preferences (`preference` in :constraints)"
+    );
+    let pref_metric = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (q a)) (:metric minimize (is-violated c1)))";
+    assert!(unsupported(simple, pref_metric).contains("PDDL3 preferences"));
 }
 
 #[test]
-fn non_linear_metric_is_refused() {
+fn non_linear_metric_keeps_its_remainder() {
     let d = "(define (domain m) (:requirements :strips :fluents) (:predicates (p ?x) (q ?x)) (:functions (f) (g))
       (:action s :parameters (?x) :precondition (p ?x) :effect (and (q ?x) (increase (f) 1) (increase (g) 2))))";
     let p = "(define (problem m) (:domain m) (:objects a) (:init (p a) (= (f) 0) (= (g) 0)) (:goal (q a)) (:metric minimize (* (f) (g))))";
-    assert!(matches!(inline(d, p), Err(GroundError::NonLinear { .. })));
+    let t = inline(d, p).unwrap().task;
+    let m = t.metric.as_ref().unwrap();
+    assert!(m.expr.terms.is_empty() && m.expr.constant == 0.0);
+    assert_eq!(
+        t.expr_to_string(m.expr.nonlinear.as_deref().unwrap()),
+        "(* (f) (g))"
+    );
+    assert!(t.has_nonlinear());
+    // total-time inside a product has no form the task can carry: refused.
+    let p = "(define (problem m) (:domain m) (:objects a) (:init (p a) (= (f) 0) (= (g) 0)) (:goal (q a)) (:metric minimize (* (f) (total-time))))";
+    match inline(d, p) {
+        Err(GroundError::NonLinear { what, .. }) => assert!(what.contains("total-time"), "{what}"),
+        other => panic!("{:?}", other.map(|g| g.stats)),
+    }
 }
 
 #[test]
@@ -306,7 +324,11 @@ fn uav_example_folds_durations_and_keeps_rewards() {
         .iter()
         .all(|v| !v.name.starts_with("(timeFor") && !v.name.starts_with("(distance")));
     let reward = t.var_id("reward", &[]).expect("(reward) is a variable");
-    let patterns: Vec<_> = t.actions.iter().filter(|a| a.schema.as_str() != "fly").collect();
+    let patterns: Vec<_> = t
+        .actions
+        .iter()
+        .filter(|a| a.schema.as_str() != "fly")
+        .collect();
     assert!(!patterns.is_empty());
     for a in patterns {
         let inc = &a.end_eff.num[0];

@@ -237,4 +237,33 @@ pub struct Lifted {
     /// Slots the goal's quantifiers use.
     pub goal_slots: usize,
     pub metric: Option<(pddl::ast::Optimization, LNum, Span)>,
+    /// PDDL3 hard trajectory constraints of the domain and the problem.
+    pub constraints: Vec<LConstraint>,
+    /// Slots the constraints' quantifiers use (enclosing `forall`s and those inside conditions).
+    pub constraint_slots: usize,
+}
+
+/// The operator of a PDDL3 trajectory constraint with its conditions
+/// (times are absolute, as written).
+#[derive(Clone, Debug, PartialEq)]
+pub enum LConKind {
+    AtEnd(LCond),
+    Always(LCond),
+    Sometime(LCond),
+    Within(f64, LCond),
+    AtMostOnce(LCond),
+    SometimeAfter(LCond, LCond),
+    SometimeBefore(LCond, LCond),
+    AlwaysWithin(f64, LCond, LCond),
+    HoldDuring(f64, f64, LCond),
+    HoldAfter(f64, LCond),
+}
+
+/// One lifted trajectory constraint: one ground constraint per binding of
+/// `vars` (the variables of enclosing `forall`s).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LConstraint {
+    pub vars: Vec<(Slot, DomId)>,
+    pub kind: LConKind,
+    pub span: Span,
 }

@@ -1,10 +1,12 @@
 //! Ground numeric expressions as linear forms over numeric variables.
 //! Static functions are constants; `?duration` and `total-time` have their own
-//! coefficients. Products of two non-constant factors are refused.
+//! coefficients. What is not linear (a product of two non-constant factors, a
+//! division by a non-constant) is kept as an [`Expr`] remainder in
+//! [`LinExpr::nonlinear`]; constant sub-expressions are still folded.
 
 use super::lifted::LNum;
 use super::GroundError;
-use crate::task::{LinExpr, VarId};
+use crate::task::{BinOp as XOp, Expr, LinExpr, VarId};
 use pddl::ast::{BinOp, CompOp};
 use pddl::Span;
 
@@ -23,7 +25,34 @@ pub fn holds(op: CompOp, value: f64) -> bool {
     }
 }
 
-/// A linear form: `expr + total_time * total-time`.
+/// `k * e`, folding `k` into a leading constant factor or a negation of `e`.
+/// Kept even for `k = 0`: `e` may be undefined (a zero divisor), which a
+/// product with 0 does not repair.
+fn scale_expr(e: Box<Expr>, k: f64) -> Box<Expr> {
+    if k == 1.0 {
+        return e;
+    }
+    match *e {
+        Expr::Neg(x) if k == -1.0 => x,
+        Expr::Neg(x) => scale_expr(x, -k),
+        Expr::Bin(XOp::Mul, a, x) if matches!(*a, Expr::Const(_)) => {
+            let c = match *a {
+                Expr::Const(c) => c * k,
+                _ => k,
+            };
+            if c == 1.0 {
+                x
+            } else {
+                Box::new(Expr::Bin(XOp::Mul, Box::new(Expr::Const(c)), x))
+            }
+        }
+        x if k == -1.0 => Box::new(Expr::Neg(Box::new(x))),
+        x => Box::new(Expr::Bin(XOp::Mul, Box::new(Expr::Const(k)), Box::new(x))),
+    }
+}
+
+/// A linear form: `expr + total_time * total-time` (`expr` may carry a
+/// non-linear remainder; `total-time` never occurs inside it).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Lin {
     pub expr: LinExpr,
@@ -50,6 +79,7 @@ impl Lin {
         for t in &mut self.expr.terms {
             t.1 *= k;
         }
+        self.expr.nonlinear = self.expr.nonlinear.take().map(|n| scale_expr(n, k));
         self.normalise()
     }
 
@@ -58,7 +88,63 @@ impl Lin {
         self.expr.duration += other.expr.duration;
         self.total_time += other.total_time;
         self.expr.terms.extend(other.expr.terms);
+        self.expr.nonlinear = match (self.expr.nonlinear.take(), other.expr.nonlinear) {
+            (Some(a), Some(b)) => Some(Box::new(Expr::Bin(XOp::Add, a, b))),
+            (a, b) => a.or(b),
+        };
         self.normalise()
+    }
+
+    /// The whole value as an expression tree (for a non-linear combination);
+    /// `None` when it reads `total-time`.
+    fn to_expr(&self) -> Option<Expr> {
+        if self.total_time != 0.0 {
+            return None;
+        }
+        let e = &self.expr;
+        let mut parts: Vec<Expr> = Vec::new();
+        if e.constant != 0.0 {
+            parts.push(Expr::Const(e.constant));
+        }
+        let scaled = |c: f64, x: Expr| {
+            if c == 1.0 {
+                x
+            } else {
+                Expr::Bin(XOp::Mul, Box::new(Expr::Const(c)), Box::new(x))
+            }
+        };
+        if e.duration != 0.0 {
+            parts.push(scaled(e.duration, Expr::Duration));
+        }
+        for &(v, c) in &e.terms {
+            parts.push(scaled(c, Expr::Var(v)));
+        }
+        if let Some(n) = &e.nonlinear {
+            parts.push((**n).clone());
+        }
+        let mut it = parts.into_iter();
+        let first = it.next().unwrap_or(Expr::Const(0.0));
+        Some(it.fold(first, |acc, x| {
+            Expr::Bin(XOp::Add, Box::new(acc), Box::new(x))
+        }))
+    }
+
+    /// `op(self, other)` as a non-linear remainder with no linear part.
+    fn combine(self, op: XOp, other: Lin, span: Span) -> Result<Lin, GroundError> {
+        let (Some(a), Some(b)) = (self.to_expr(), other.to_expr()) else {
+            return Err(GroundError::NonLinear {
+                what: "`total-time` inside a product or quotient of non-constant expressions"
+                    .into(),
+                span,
+            });
+        };
+        Ok(Lin {
+            expr: LinExpr {
+                nonlinear: Some(Box::new(Expr::Bin(op, Box::new(a), Box::new(b)))),
+                ..LinExpr::default()
+            },
+            total_time: 0.0,
+        })
     }
 
     fn normalise(mut self) -> Lin {
@@ -141,23 +227,17 @@ pub fn linearise(
                         } else if acc.is_constant() {
                             v.scale(acc.expr.constant)
                         } else {
-                            return Err(GroundError::NonLinear {
-                                what: "product of two non-constant expressions".into(),
-                                span,
-                            });
+                            acc.combine(XOp::Mul, v, span)?
                         }
                     }
                     BinOp::Div => {
                         if !v.is_constant() {
-                            return Err(GroundError::NonLinear {
-                                what: "division by a non-constant expression".into(),
-                                span,
-                            });
-                        }
-                        if v.expr.constant.abs() <= EPS {
+                            acc.combine(XOp::Div, v, span)?
+                        } else if v.expr.constant.abs() <= EPS {
                             return Ok(Undefined);
+                        } else {
+                            acc.scale(1.0 / v.expr.constant)
                         }
-                        acc.scale(1.0 / v.expr.constant)
                     }
                 };
             }
@@ -197,11 +277,126 @@ mod tests {
         );
     }
 
+    fn var(i: u32) -> LNum {
+        LNum::Fluent(super::super::lifted::LFluent {
+            func: i,
+            args: Vec::new(),
+            span: Span::DUMMY,
+        })
+    }
+
+    /// Fluent `i` is variable `i`.
+    fn lin(e: &LNum) -> Lin {
+        let mut f = |fl: &super::super::lifted::LFluent| {
+            Value::Lin(Lin {
+                expr: LinExpr::var(VarId(fl.func)),
+                total_time: 0.0,
+            })
+        };
+        match linearise(e, &mut f, Span::DUMMY, 0).unwrap() {
+            Value::Lin(l) => l,
+            Value::Undefined => panic!("undefined"),
+        }
+    }
+
+    fn op(o: BinOp, args: Vec<LNum>) -> LNum {
+        LNum::Op(o, args)
+    }
+
     #[test]
-    fn product_of_durations_is_non_linear() {
-        let e = LNum::Op(BinOp::Mul, vec![LNum::Duration, LNum::Duration]);
+    fn product_of_durations_is_a_remainder() {
+        let e = op(BinOp::Mul, vec![LNum::Duration, LNum::Duration]);
+        let l = lin(&e);
+        assert!(l.expr.terms.is_empty() && l.expr.duration == 0.0);
+        assert_eq!(
+            l.expr.nonlinear.as_deref(),
+            Some(&Expr::Bin(
+                XOp::Mul,
+                Box::new(Expr::Duration),
+                Box::new(Expr::Duration)
+            ))
+        );
+        assert_eq!(l.expr.eval(&[], 3.0), Some(9.0));
+    }
+
+    #[test]
+    fn linear_part_stays_linear() {
+        // 2*x + 3 + (x*y)/4 - z: x, z and 3 linear; x*y scaled by 1/4.
+        let e = op(
+            BinOp::Sub,
+            vec![
+                op(
+                    BinOp::Add,
+                    vec![
+                        op(BinOp::Mul, vec![c(2.0), var(0)]),
+                        c(3.0),
+                        op(
+                            BinOp::Div,
+                            vec![op(BinOp::Mul, vec![var(0), var(1)]), c(4.0)],
+                        ),
+                    ],
+                ),
+                var(2),
+            ],
+        );
+        let l = lin(&e);
+        assert_eq!(l.expr.terms, vec![(VarId(0), 2.0), (VarId(2), -1.0)]);
+        assert_eq!(l.expr.constant, 3.0);
+        let vals = [Some(2.0), Some(6.0), Some(1.0)];
+        // 4 + 3 + 12/4 - 1 = 9
+        assert_eq!(l.expr.eval(&vals, 0.0), Some(9.0));
+    }
+
+    #[test]
+    fn division_by_a_variable_is_undefined_at_zero() {
+        let e = op(
+            BinOp::Div,
+            vec![op(BinOp::Add, vec![var(0), c(1.0)]), var(1)],
+        );
+        let l = lin(&e);
+        assert!(l.expr.terms.is_empty());
+        assert_eq!(l.expr.eval(&[Some(3.0), Some(2.0)], 0.0), Some(2.0));
+        assert_eq!(l.expr.eval(&[Some(3.0), Some(0.0)], 0.0), None);
+        // Scaling by 0 keeps the remainder, so undefined stays undefined.
+        let z = lin(&op(BinOp::Mul, vec![c(0.0), e]));
+        assert_eq!(z.expr.eval(&[Some(3.0), Some(0.0)], 0.0), None);
+        assert_eq!(z.expr.eval(&[Some(3.0), Some(2.0)], 0.0), Some(0.0));
+    }
+
+    #[test]
+    fn constant_factors_still_fold() {
+        // (x * (6 / 3)) is linear; -(x*y) negates the remainder once.
+        let l = lin(&op(
+            BinOp::Mul,
+            vec![var(0), op(BinOp::Div, vec![c(6.0), c(3.0)])],
+        ));
+        assert!(l.expr.is_linear());
+        assert_eq!(l.expr.terms, vec![(VarId(0), 2.0)]);
+        let n = lin(&LNum::Neg(Box::new(LNum::Neg(Box::new(op(
+            BinOp::Mul,
+            vec![var(0), var(1)],
+        ))))));
+        assert_eq!(
+            n.expr.nonlinear.as_deref(),
+            Some(&Expr::Bin(
+                XOp::Mul,
+                Box::new(Expr::Var(VarId(0))),
+                Box::new(Expr::Var(VarId(1)))
+            ))
+        );
+    }
+
+    #[test]
+    fn total_time_in_a_product_is_refused() {
+        let e = op(BinOp::Mul, vec![LNum::TotalTime, var(0)]);
+        let mut f = |fl: &super::super::lifted::LFluent| {
+            Value::Lin(Lin {
+                expr: LinExpr::var(VarId(fl.func)),
+                total_time: 0.0,
+            })
+        };
         assert!(matches!(
-            linearise(&e, &mut |_| Value::Undefined, Span::DUMMY, 0),
+            linearise(&e, &mut f, Span::DUMMY, 0),
             Err(GroundError::NonLinear { .. })
         ));
     }

@@ -14,18 +14,6 @@ use rustc_hash::FxHashMap;
 
 /// Normalises a domain and problem.
 pub fn normalise(d: &Domain, p: &Problem, u: &mut Universe) -> Result<Lifted, GroundError> {
-    if let Some(c) = &d.constraints {
-        return Err(GroundError::unsupported(
-            "PDDL3 constraints (`:constraints` in the domain)",
-            c.span,
-        ));
-    }
-    if let Some(c) = &p.constraints {
-        return Err(GroundError::unsupported(
-            "PDDL3 constraints (`:constraints` in the problem)",
-            c.span,
-        ));
-    }
     let mut preds = Vec::new();
     let mut pred_index = FxHashMap::default();
     for pd in &d.predicates {
@@ -110,6 +98,8 @@ pub fn normalise(d: &Domain, p: &Problem, u: &mut Universe) -> Result<Lifted, Gr
         )),
         None => None,
     };
+    let (constraints, constraint_slots) =
+        super::constraints::lift(&mut n.r, [d.constraints.as_ref(), p.constraints.as_ref()])?;
     let mut lifted = Lifted {
         preds: preds.clone(),
         funcs: funcs.clone(),
@@ -121,6 +111,8 @@ pub fn normalise(d: &Domain, p: &Problem, u: &mut Universe) -> Result<Lifted, Gr
         goal,
         goal_slots: scope.max,
         metric,
+        constraints,
+        constraint_slots,
     };
     classify(&mut lifted)?;
     Ok(lifted)

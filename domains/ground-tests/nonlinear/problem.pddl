@@ -1,0 +1,7 @@
+(define (problem lander-1)
+  (:domain lander)
+  (:objects c1 - craft)
+  (:init (ready c1) (= (mass c1) 10) (= (thrust c1) 50) (= (vel c1) -3)
+         (= (height c1) 100) (= (isp) 2) (= (burned) 0))
+  (:goal (landed c1))
+  (:metric minimize (+ (* (burned) (mass c1)) (total-time))))

@@ -1,0 +1,290 @@
+//! PDDL3 hard trajectory constraints: lifted from the domain and the problem,
+//! `forall` expanded, conjunctions split, statics folded, equality resolved,
+//! trivially true instances dropped, statically impossible ones reported as
+//! unsolvable by name; preferences refused by name. Checked on a hand-written
+//! domain (domains/ground-tests/constraints/) with the exact ground
+//! constraints, and on the corpus folders ipc2006-metrictime-constraints
+//! (every instance grounds, with its constraints) and
+//! ipc2006-complexpreferences (every instance refused, naming preferences).
+
+use planner::ground::{ground, GroundError, GroundOptions, Grounded};
+use planner::task::Task;
+use std::path::{Path, PathBuf};
+
+fn dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../domains/ground-tests/constraints")
+}
+
+fn ground_texts(domain: &str, problem: &str) -> Result<Grounded, GroundError> {
+    let d = pddl::parse::parse_domain(domain, pddl::FileId(0)).unwrap_or_else(|e| panic!("{e}"));
+    let p = pddl::parse::parse_problem(problem, pddl::FileId(1)).unwrap_or_else(|e| panic!("{e}"));
+    ground(&d, &p, &GroundOptions::default())
+}
+
+fn boxes_domain() -> String {
+    std::fs::read_to_string(dir().join("domain.pddl")).expect("domain file")
+}
+
+/// The boxes problem with `cons` as its constraints.
+fn boxes(cons: &str) -> Result<Grounded, GroundError> {
+    let p = format!(
+        "(define (problem boxes-x) (:domain boxes) (:objects r2 r3 - room b1 b2 - box)
+          (:init (at b1 r1) (at b2 r2) (door r1 r2) (door r2 r3) (door r2 r1) (heavy b2)
+                 (= (moves) 0) (= (weight b1) 1) (= (weight b2) 3))
+          (:goal (at b1 r3)) (:constraints {cons}))"
+    );
+    // Without the domain's own constraint, so only `cons` counts.
+    let d = boxes_domain().replace("(:constraints (always (<= (moves) 10)))", "");
+    assert_ne!(d, boxes_domain());
+    ground_texts(&d, &p)
+}
+
+fn constraints(t: &Task) -> Vec<String> {
+    t.constraints
+        .iter()
+        .map(|c| t.constraint_to_string(c))
+        .collect()
+}
+
+/// What finish's simplification decided from reachability: a constraint it
+/// made trivially true may be kept as such or dropped.
+fn without_settled_true(mut v: Vec<String>) -> Vec<String> {
+    v.retain(|c| c != "(always true)");
+    v
+}
+
+#[test]
+fn every_operator_grounds_exactly() {
+    let problem = std::fs::read_to_string(dir().join("problem.pddl")).expect("problem file");
+    let g = ground_texts(&boxes_domain(), &problem).unwrap();
+    let t = &g.task;
+    let want = [
+        // The domain's constraint comes first.
+        "(always (<= -10 + (moves) 0))",
+        // forall over boxes: one each.
+        "(sometime (at b1 r3))",
+        "(sometime (at b2 r3))",
+        // heavy is static: b1's instance is (always true), dropped.
+        "(always (not (at b2 r1)))",
+        "(within 30 (at b1 r2))",
+        "(at-most-once (at b1 r2))",
+        "(sometime-after (at b1 r2) (at b1 r3))",
+        "(sometime-before (at b2 r3) (at b1 r3))",
+        "(always-within 5 (at b1 r2) (at b2 r3))",
+        "(hold-during 2 8 (not (at b2 r2)))",
+        "(hold-after 20 (at b1 r3))",
+        // A quantifier inside the condition expands into a conjunction.
+        "(at end (and (not (at b1 r2)) (not (at b2 r2))))",
+        // (always (not (ghost r2))) with ghost static false: dropped; (and): none.
+        // door is static: r2's instance holds (dropped), r1's and r3's response is false.
+        "(sometime-after (at b1 r1) false)",
+        "(sometime-after (at b1 r3) false)",
+        // Equality resolved: r1's instance dropped.
+        "(at end (not (at b2 r2)))",
+        "(at end (not (at b2 r3)))",
+        // (always (not (marked b1))): no action adds (marked b1), so finish decides it true.
+        // (weight b2) is a constant: 3m <= m + 20 is linear.
+        "(always (<= -20 + 2*(moves) 0))",
+        "(always (<= -100 + (* (moves) (moves)) 0))",
+    ];
+    assert_eq!(without_settled_true(constraints(t)), want, "{}", t.dump());
+    assert_eq!(g.stats.constraints, t.constraints.len());
+    // (marked b1) is not a fact: the constraint on it did not keep it alive.
+    assert!(t.fact_id("marked", &["b1"]).is_none());
+    assert!(t.fact_id("marked", &["b2"]).is_some());
+}
+
+#[test]
+fn forall_expands_over_typed_objects() {
+    let g = boxes("(forall (?b - box ?r - room) (at-most-once (at ?b ?r)))").unwrap();
+    let got = constraints(&g.task);
+    let want: Vec<String> = ["b1", "b2"]
+        .iter()
+        .flat_map(|b| {
+            ["r1", "r2", "r3"]
+                .iter()
+                .map(move |r| format!("(at-most-once (at {b} {r}))"))
+        })
+        .collect();
+    assert_eq!(got, want);
+    // An empty conjunction is no constraint.
+    assert!(boxes("(and)").unwrap().task.constraints.is_empty());
+    assert!(boxes("(and (and) (forall (?b - box) (and)))")
+        .unwrap()
+        .task
+        .constraints
+        .is_empty());
+}
+
+#[test]
+fn statically_impossible_constraints_are_unsolvable_by_name() {
+    let cases = [
+        ("(sometime (ghost r2))", "(sometime (ghost r2))"),
+        ("(always (ghost r2))", "(always (ghost r2))"),
+        ("(at end (ghost r2))", "(at end (ghost r2))"),
+        ("(within 5 (ghost r2))", "(within 5 (ghost r2))"),
+        (
+            "(sometime-after (door r1 r2) (ghost r3))",
+            "(sometime-after (door r1 r2) (ghost r3))",
+        ),
+        (
+            "(sometime-before (door r1 r2) (at b1 r1))",
+            "(sometime-before (door r1 r2) (at b1 r1))",
+        ),
+        (
+            "(always-within 3 (door r1 r2) (ghost r2))",
+            "(always-within 3 (door r1 r2) (ghost r2))",
+        ),
+        (
+            "(hold-during 0 5 (ghost r2))",
+            "(hold-during 0 5 (ghost r2))",
+        ),
+        (
+            "(forall (?r - room) (sometime (door ?r r3)))",
+            "(sometime (door r1 r3))",
+        ),
+    ];
+    for (con, name) in cases {
+        match boxes(con) {
+            Err(GroundError::Unsolvable { goal }) => {
+                assert!(
+                    goal.starts_with(&format!("constraint {name} (")),
+                    "{con}: {goal}"
+                )
+            }
+            other => panic!("{con}: {:?}", other.map(|g| constraints(&g.task))),
+        }
+    }
+    // Satisfiable whatever the plan: dropped.
+    for con in [
+        "(hold-during 5 8 (door r1 r2))",
+        "(hold-during 8 8 (ghost r2))",
+        "(hold-after 5 (door r1 r2))",
+        "(sometime-before (ghost r1) (at b1 r1))",
+        "(at-most-once (door r1 r2))",
+        "(at-most-once (ghost r1))",
+        "(always-within 3 (door r1 r2) (door r2 r1))",
+    ] {
+        assert!(boxes(con).unwrap().task.constraints.is_empty(), "{con}");
+    }
+    // False but not decided: a plan that ends before 5 satisfies these.
+    for (con, want) in [
+        ("(hold-during 5 8 (ghost r2))", "(hold-during 5 8 false)"),
+        ("(hold-after 0 (ghost r2))", "(hold-after 0 false)"),
+    ] {
+        assert_eq!(constraints(&boxes(con).unwrap().task), vec![want], "{con}");
+    }
+}
+
+#[test]
+fn constraints_on_unreachable_facts_are_decided() {
+    // No action adds (marked b1): a reachability question, decided by finish.
+    let g = boxes("(always (not (marked b1)))").unwrap();
+    assert!(without_settled_true(constraints(&g.task)).is_empty());
+    match boxes("(sometime (marked b1))") {
+        Ok(g) => assert_eq!(constraints(&g.task), vec!["(sometime false)"]),
+        Err(GroundError::Unsolvable { goal }) => assert!(goal.contains("(sometime"), "{goal}"),
+        Err(e) => panic!("{e}"),
+    }
+    // (marked b2) is reachable: kept as a fact.
+    let g = boxes("(sometime (marked b2))").unwrap();
+    assert_eq!(constraints(&g.task), vec!["(sometime (marked b2))"]);
+}
+
+#[test]
+fn preferences_and_bad_conditions_are_refused_by_name() {
+    match boxes("(and (sometime (at b1 r2)) (preference p1 (always (at b1 r1))))") {
+        Err(GroundError::Unsupported { feature, span }) => {
+            assert_eq!(feature, "PDDL3 preferences (`preference` in :constraints)");
+            assert!(!span.is_dummy());
+        }
+        other => panic!("{:?}", other.map(|g| g.stats)),
+    }
+    match boxes("(always (at b1 nowhere))") {
+        Err(GroundError::Undefined { kind, name, .. }) => {
+            assert_eq!((kind, name.as_str()), ("object", "nowhere"))
+        }
+        other => panic!("{:?}", other.map(|g| g.stats)),
+    }
+}
+
+/// `(problem, domain)` rows of every folder of a corpus group.
+fn group(name: &str) -> Option<Vec<(PathBuf, PathBuf)>> {
+    let root = pddl::corpus::benchmarks_dir().join(name);
+    if !root.exists() {
+        eprintln!("corpus absent at {}: skipped", root.display());
+        return None;
+    }
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&root)
+        .expect("corpus group")
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.join("pairs.tsv").exists())
+        .collect();
+    dirs.sort();
+    let mut out = Vec::new();
+    for d in dirs {
+        let text = std::fs::read_to_string(d.join("pairs.tsv")).expect("pairs.tsv");
+        for l in text.lines().skip(1) {
+            let mut it = l.split('\t');
+            if let (Some(p), Some(dm)) = (it.next(), it.next()) {
+                out.push((d.join(p), d.join(dm)));
+            }
+        }
+    }
+    assert!(!out.is_empty(), "{name}: no instances");
+    Some(out)
+}
+
+fn ground_files(prob: &Path, dom: &Path) -> Result<Grounded, GroundError> {
+    let dt = std::fs::read_to_string(dom).expect("domain file");
+    let pt = std::fs::read_to_string(prob).expect("problem file");
+    let d = pddl::parse::parse_domain(&dt, pddl::FileId(0))
+        .unwrap_or_else(|e| panic!("{}: {e}", dom.display()));
+    let p = pddl::parse::parse_problem(&pt, pddl::FileId(1))
+        .unwrap_or_else(|e| panic!("{}: {e}", prob.display()));
+    ground(&d, &p, &GroundOptions::default())
+}
+
+#[test]
+fn corpus_constraint_instances_ground() {
+    let Some(all) = group("ipc2006-metrictime-constraints") else {
+        return;
+    };
+    let mut failures = Vec::new();
+    let mut with = 0;
+    for (prob, dom) in &all {
+        // The TIL variant of trucks compiles its constraints away.
+        let has = [prob, dom].iter().any(|f| {
+            std::fs::read_to_string(f)
+                .unwrap_or_default()
+                .contains("(:constraints")
+        });
+        with += usize::from(has);
+        match ground_files(prob, dom) {
+            Ok(g) if g.task.constraints.is_empty() == has => failures.push(format!(
+                "{}: {} ground constraints",
+                prob.display(),
+                g.task.constraints.len()
+            )),
+            Ok(_) => {}
+            Err(e) => failures.push(format!("{}: {e}", prob.display())),
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+    assert!(with > 0);
+}
+
+#[test]
+fn corpus_preference_instances_are_refused_by_name() {
+    let Some(all) = group("ipc2006-complexpreferences") else {
+        return;
+    };
+    for (prob, dom) in &all {
+        match ground_files(prob, dom) {
+            Err(GroundError::Unsupported { feature, .. })
+                if feature.starts_with("PDDL3 preferences") => {}
+            other => panic!("{}: {:?}", prob.display(), other.map(|g| g.stats)),
+        }
+    }
+}
