@@ -3,6 +3,7 @@
 //! Fact and variable ids here are provisional (interning order); `finish`
 //! renumbers them in a sorted, deterministic order.
 
+use super::keyset::KeySet;
 use super::lifted::{LAtom, LCond, LEffect, LFluent, LTerm, LTimed, Lifted, PredKind, Schema};
 use super::linear::{holds, linearise, Lin, Value, EPS};
 use super::reach::Reached;
@@ -11,23 +12,22 @@ use super::{Deadline, GroundError};
 use crate::task::*;
 use pddl::ast::CompOp;
 use pddl::Span;
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashMap;
 
 /// Interns ground keys `[head, args...]` to dense provisional ids.
 #[derive(Default, Debug)]
 pub struct Interner {
-    map: FxHashMap<Box<[u32]>, u32>,
+    map: KeySet,
+    /// The key of every id (what `finish` sorts and names by).
     pub keys: Vec<Box<[u32]>>,
 }
 
 impl Interner {
     pub fn intern(&mut self, key: &[u32]) -> u32 {
-        if let Some(&id) = self.map.get(key) {
-            return id;
+        let (id, new) = self.map.insert(key);
+        if new {
+            self.keys.push(key.into());
         }
-        let id = self.keys.len() as u32;
-        self.map.insert(key.into(), id);
-        self.keys.push(key.into());
         id
     }
 
@@ -47,8 +47,15 @@ pub type Visit<'f, 'a> =
 pub struct Inst<'a> {
     pub l: &'a Lifted,
     pub u: &'a Universe,
-    statics: FxHashSet<Box<[u32]>>,
-    static_values: FxHashMap<Box<[u32]>, f64>,
+    /// Initial atoms of static predicates.
+    statics: KeySet,
+    /// Keys of the defined static function values, and the values by id.
+    static_keys: KeySet,
+    static_values: Vec<f64>,
+    /// Every object's name as a symbol, by id (the arguments of ground actions).
+    obj_syms: Vec<pddl::Symbol>,
+    /// A reused binding buffer for [`Inst::action`].
+    binding: Vec<ObjId>,
     pub facts: Interner,
     pub vars: Interner,
     pub var_init: FxHashMap<Box<[u32]>, f64>,
@@ -127,33 +134,48 @@ pub fn to_condition(f: Formula) -> Option<Condition> {
 
 impl<'a> Inst<'a> {
     pub fn new(l: &'a Lifted, u: &'a Universe, reached: &'a Reached) -> Inst<'a> {
-        let mut statics = FxHashSet::default();
+        let mut statics = KeySet::default();
+        let mut k = Vec::new();
         for (p, args) in &l.init_atoms {
             if l.preds
                 .get(*p as usize)
                 .is_some_and(|i| i.kind == PredKind::Static)
             {
-                let mut k = vec![*p];
+                k.clear();
+                k.push(*p);
                 k.extend_from_slice(args);
-                statics.insert(k.into_boxed_slice());
+                statics.insert(&k);
             }
         }
-        let mut static_values = FxHashMap::default();
+        let mut static_keys = KeySet::default();
+        let mut static_values = Vec::new();
         let mut var_init = FxHashMap::default();
         for (f, args, v) in &l.init_values {
-            let mut k = vec![*f];
+            k.clear();
+            k.push(*f);
             k.extend_from_slice(args);
             if l.funcs.get(*f as usize).is_some_and(|i| i.is_static) {
-                static_values.insert(k.into_boxed_slice(), *v);
+                // A later value for the same fluent replaces the earlier one.
+                let (id, new) = static_keys.insert(&k);
+                if new {
+                    static_values.push(*v);
+                } else if let Some(x) = static_values.get_mut(id as usize) {
+                    *x = *v;
+                }
             } else {
-                var_init.insert(k.into_boxed_slice(), *v);
+                var_init.insert(k.clone().into_boxed_slice(), *v);
             }
         }
         Inst {
             l,
             u,
             statics,
+            static_keys,
             static_values,
+            obj_syms: (0..u.count() as ObjId)
+                .map(|o| pddl::Symbol::intern(u.name(o)))
+                .collect(),
+            binding: Vec::new(),
             facts: Interner::default(),
             vars: Interner::default(),
             var_init,
@@ -209,7 +231,8 @@ impl<'a> Inst<'a> {
             .get(f.func as usize)
             .is_some_and(|i| i.is_static);
         if is_static {
-            match self.static_values.get(self.key.as_slice()) {
+            let v = self.static_keys.get(self.key.as_slice());
+            match v.and_then(|id| self.static_values.get(id as usize)) {
                 Some(&v) => Value::Lin(Lin {
                     expr: LinExpr::constant(v),
                     total_time: 0.0,
@@ -452,12 +475,27 @@ impl<'a> Inst<'a> {
             return Ok(None);
         };
         let s: &Schema = s;
-        let mut b: Vec<ObjId> = vec![0; s.n_slots.max(args.len())];
+        let mut b = std::mem::take(&mut self.binding);
+        b.clear();
+        b.resize(s.n_slots.max(args.len()), 0);
         b[..args.len()].copy_from_slice(args);
+        let out = self.action_in(si, s, args, &mut b);
+        self.binding = b;
+        out
+    }
+
+    /// [`Inst::action`] with the binding `b` filled in.
+    fn action_in(
+        &mut self,
+        si: usize,
+        s: &'a Schema,
+        args: &[ObjId],
+        b: &mut Vec<ObjId>,
+    ) -> Result<Option<GroundAction>, GroundError> {
         let atoms = std::mem::take(&mut self.schema_atoms[si]);
         let mut dead = false;
         for a in &atoms {
-            self.atom_key(a, &b);
+            self.atom_key(a, b);
             if !self.reached.contains(self.key.as_slice()) {
                 dead = true;
                 break;
@@ -470,7 +508,7 @@ impl<'a> Inst<'a> {
         }
         let mut conds = Vec::with_capacity(3);
         for c in [&s.start, &s.inv, &s.end] {
-            let f = self.cond(c, &mut b)?;
+            let f = self.cond(c, b)?;
             match to_condition(f) {
                 Some(c) => conds.push(c),
                 None => return Ok(None),
@@ -478,7 +516,7 @@ impl<'a> Inst<'a> {
         }
         let mut duration = DurationBounds::default();
         for d in &s.duration {
-            let Value::Lin(v) = self.num(&d.expr, &b, d.span)? else {
+            let Value::Lin(v) = self.num(&d.expr, b, d.span)? else {
                 return Ok(None);
             };
             match d.op {
@@ -505,17 +543,17 @@ impl<'a> Inst<'a> {
         if lo > hi + EPS || hi < -EPS {
             return Ok(None);
         }
-        let Some(start_eff) = self.effects(&s.start_eff, &mut b, s.span)? else {
+        let Some(start_eff) = self.effects(&s.start_eff, b, s.span)? else {
             return Ok(None);
         };
-        let Some(end_eff) = self.effects(&s.end_eff, &mut b, s.span)? else {
+        let Some(end_eff) = self.effects(&s.end_eff, b, s.span)? else {
             return Ok(None);
         };
         let mut continuous = Vec::new();
         for c in &s.continuous {
             let mut budget = MAX_EXPANSION;
             let mut ok = true;
-            self.expand(&c.vars, 0, &mut b, &mut budget, &mut |me, b| {
+            self.expand(&c.vars, 0, b, &mut budget, &mut |me, b| {
                 match (me.target(&c.target, b), me.num(&c.rate, b, c.target.span)?) {
                     (Some(var), Value::Lin(rate)) => continuous.push(ContinuousEffect {
                         var,
@@ -539,7 +577,10 @@ impl<'a> Inst<'a> {
             schema: s.name.orig,
             args: args
                 .iter()
-                .map(|&o| pddl::Symbol::intern(self.u.name(o)))
+                .map(|&o| {
+                    let sym = self.obj_syms.get(o as usize).copied();
+                    sym.unwrap_or_else(|| pddl::Symbol::intern(self.u.name(o)))
+                })
                 .collect(),
             durative: s.durative,
             start_cond,

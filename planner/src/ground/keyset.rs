@@ -3,7 +3,13 @@
 //! offsets, and an open-addressing table of ids. No allocation per key, so
 //! millions of reached atoms cost a few dozen bytes each.
 
-const EMPTY: u32 = u32::MAX;
+const EMPTY: u64 = u64::MAX;
+
+/// A table entry: the key's id (low half) and its hash's high half, so a
+/// probe compares key words only when the hashes agree.
+fn entry(id: u32, h: u64) -> u64 {
+    (h & 0xffff_ffff_0000_0000) | u64::from(id)
+}
 
 /// Interned keys with dense ids (`0..len()`, insertion order).
 #[derive(Debug, Clone)]
@@ -11,8 +17,8 @@ pub struct KeySet {
     words: Vec<u32>,
     /// `start[i]..start[i + 1]` are key `i`'s words (`len() + 1` entries).
     start: Vec<u32>,
-    /// Ids, `EMPTY` for a free slot; the length is a power of two.
-    table: Vec<u32>,
+    /// Entries (see [`entry`]), `EMPTY` for a free slot; the length is a power of two.
+    table: Vec<u64>,
 }
 
 impl Default for KeySet {
@@ -52,13 +58,14 @@ impl KeySet {
         }
     }
 
-    /// The slot of `key` in the table: its id's, or the free slot it would take.
+    /// The slot of `key` in the table: its entry's, or the free slot it would take.
     fn slot(&self, key: &[u32], h: u64) -> usize {
         let mask = self.table.len() - 1;
+        let hi = h & 0xffff_ffff_0000_0000;
         let mut i = (h as usize) & mask;
         loop {
-            let id = self.table[i];
-            if id == EMPTY || self.key(id) == key {
+            let e = self.table[i];
+            if e == EMPTY || (e & 0xffff_ffff_0000_0000 == hi && self.key(e as u32) == key) {
                 return i;
             }
             i = (i + 1) & mask;
@@ -67,8 +74,8 @@ impl KeySet {
 
     /// The id of `key`, if present.
     pub fn get(&self, key: &[u32]) -> Option<u32> {
-        let id = self.table[self.slot(key, hash(key))];
-        (id != EMPTY).then_some(id)
+        let e = self.table[self.slot(key, hash(key))];
+        (e != EMPTY).then_some(e as u32)
     }
 
     /// True when `key` is present.
@@ -80,14 +87,14 @@ impl KeySet {
     pub fn insert(&mut self, key: &[u32]) -> (u32, bool) {
         let h = hash(key);
         let s = self.slot(key, h);
-        let id = self.table[s];
-        if id != EMPTY {
-            return (id, false);
+        let e = self.table[s];
+        if e != EMPTY {
+            return (e as u32, false);
         }
         let id = self.len() as u32;
         self.words.extend_from_slice(key);
         self.start.push(self.words.len() as u32);
-        self.table[s] = id;
+        self.table[s] = entry(id, h);
         if self.len() * 2 > self.table.len() {
             self.grow();
         }
@@ -98,12 +105,13 @@ impl KeySet {
         let n = self.table.len() * 2;
         let mut table = vec![EMPTY; n];
         let mask = n - 1;
-        for id in 0..self.len() as u32 {
-            let mut i = (hash(self.key(id)) as usize) & mask;
+        for &e in self.table.iter().filter(|&&e| e != EMPTY) {
+            let h = hash(self.key(e as u32));
+            let mut i = (h as usize) & mask;
             while table[i] != EMPTY {
                 i = (i + 1) & mask;
             }
-            table[i] = id;
+            table[i] = e;
         }
         self.table = table;
     }

@@ -161,7 +161,7 @@ pub fn ground(
     stats.reach_s = secs(t2 - t1);
 
     let mut inst = instantiate::Inst::new(&l, &u, &reached);
-    let mut actions = Vec::new();
+    let mut actions = Vec::with_capacity(reached.n_actions());
     for (i, (si, args)) in reached.actions().enumerate() {
         inst.tick(i, &deadline)?;
         if let Some(a) = inst.action(si, args)? {
