@@ -59,6 +59,11 @@ pub struct PlanArgs {
     /// Skip enforced hill-climbing; run weighted A* only.
     #[arg(long)]
     pub no_ehc: bool,
+    /// Heuristic: a relaxed action cannot use a fact after a timed initial
+    /// literal deletes it for good (sound, stronger dead-end detection;
+    /// about 3x slower per state).
+    #[arg(long)]
+    pub til_deadlines: bool,
 }
 
 /// Phase timings in seconds.
@@ -124,6 +129,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
         },
         weight: args.weight,
         ehc: !args.no_ehc,
+        til_deadlines: args.til_deadlines,
     };
     let mut write_error: Option<anyhow::Error> = None;
     let mut on_plan = |found: &Found, number: usize, criterion: CriterionKind| {

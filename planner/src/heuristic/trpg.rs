@@ -12,6 +12,8 @@
 //! the repetitions of the best contributing action their deficit needs.
 //! Helpful actions are the relaxed plan's actions applicable in the state.
 
+mod deadline;
+
 use super::interval::{apply_op, eval_interval, Interval};
 use crate::search::eval::{eval_expr, View};
 use crate::search::state::State;
@@ -89,6 +91,8 @@ pub struct Trpg<'t> {
     goal_num: Vec<NumCond>,
     /// How many of `goal_num` are the task's own.
     task_goal_num: usize,
+    /// Facts that timed events take away for good (see [`deadline`]).
+    deadlines: deadline::Deadlines,
 }
 
 struct Graph {
@@ -119,6 +123,7 @@ impl<'t> Trpg<'t> {
             uses_duration: vec![false; task.actions.len()],
             goal_num: task.goal.num.clone(),
             task_goal_num: task.goal.num.len(),
+            deadlines: deadline::Deadlines::default(),
         };
         let mut next_pseudo = n_facts as u32;
         for (i, a) in task.actions.iter().enumerate() {
@@ -218,6 +223,7 @@ impl<'t> Trpg<'t> {
                 }
             }
         }
+        t.deadlines = deadline::Deadlines::new(&t);
         t
     }
 
@@ -275,7 +281,13 @@ impl<'t> Trpg<'t> {
         idx
     }
 
-    /// Evaluates `s`: `None` when the relaxation proves the goal unreachable.
+    /// Leaves out relaxed actions that come too late for a fact a timed
+    /// event deletes for good (see [`deadline`]); off by default: it costs
+    /// about 3x per evaluation and, measured, solved nothing more at 10 s.
+    pub fn use_deadlines(&mut self, on: bool) {
+        self.deadlines.enabled = on;
+    }
+
     /// Adds `bound` (e.g. "the metric beats the incumbent") to the goal of
     /// the relaxation, replacing any previous bound; `None` removes it. A
     /// state whose relaxation cannot meet the bound is a dead end.
@@ -289,6 +301,15 @@ impl<'t> Trpg<'t> {
     pub fn estimate(&self, s: &State) -> Option<Estimate> {
         let g = self.build(s)?;
         Some(self.extract(s, &g))
+    }
+
+    /// False for events already applied and starts of open actions.
+    fn live(&self, a: &RelaxedAction, s: &State) -> bool {
+        match a.origin {
+            Origin::Event(k) => k >= s.next_event,
+            Origin::Snap(Snap::Start(id)) => !s.open.iter().any(|o| o.action == id),
+            _ => true,
+        }
     }
 
     fn n_all(&self) -> usize {
@@ -365,13 +386,9 @@ impl<'t> Trpg<'t> {
             }
         }
         let mut count = self.base_count.clone();
+        let late = self.too_late(s);
         for (i, a) in self.actions.iter().enumerate() {
-            let live = match a.origin {
-                Origin::Event(k) => k >= s.next_event,
-                Origin::Snap(Snap::Start(id)) => !s.open.iter().any(|o| o.action == id),
-                _ => true,
-            };
-            if !live {
+            if !self.live(a, s) || late.get(i).copied().unwrap_or(false) {
                 count[i] = u32::MAX;
             }
         }

@@ -50,6 +50,9 @@ pub struct SearchOptions {
     pub weight: u64,
     /// Try enforced hill-climbing first.
     pub ehc: bool,
+    /// Make the relaxation respect deadlines of timed initial literals
+    /// ([`Trpg::use_deadlines`]).
+    pub til_deadlines: bool,
 }
 
 impl Default for SearchOptions {
@@ -58,6 +61,7 @@ impl Default for SearchOptions {
             limits: Limits::default(),
             weight: 5,
             ehc: true,
+            til_deadlines: false,
         }
     }
 }
@@ -117,6 +121,7 @@ pub fn solve_anytime(
     let table = SnapTable::new(task)?;
     let succ = Successors::new(table);
     let mut trpg = Trpg::new(task);
+    trpg.use_deadlines(opts.til_deadlines);
     Ok(anytime::run(
         &succ, &mut trpg, opts, first_only, t0, on_plan,
     ))

@@ -269,3 +269,101 @@ fn numeric_goals_are_not_assumed() {
     assert!(succ.finish(&s1).is_some());
     assert_eq!(s1.values[0], Some(1.0));
 }
+
+#[test]
+fn til_deadlines_make_late_actions_unreachable_in_the_relaxation() {
+    // `open` goes at 2; `work` (3 long) needs it at its end: hopeless from
+    // the start, but only the deadline-aware relaxation sees it.
+    let late = deadline(2.0, 3.0);
+    let succ = Successors::new(SnapTable::new(&late).unwrap());
+    let s0 = succ.initial();
+    let mut trpg = Trpg::new(&late);
+    assert!(
+        trpg.estimate(&s0).is_some(),
+        "plain relaxation ignores the TIL"
+    );
+    trpg.use_deadlines(true);
+    assert!(trpg.estimate(&s0).is_none(), "work cannot end by time 2");
+    // With time to spare the action stays in.
+    let ok = deadline(4.0, 3.0);
+    let succ = Successors::new(SnapTable::new(&ok).unwrap());
+    let mut trpg = Trpg::new(&ok);
+    trpg.use_deadlines(true);
+    let s0 = succ.initial();
+    assert_eq!(trpg.estimate(&s0).map(|e| e.h), Some(2));
+    // Started at 0, the end (at >= 3) still makes the deadline at 4.
+    let s1 = apply(&succ, &s0, Snap::Start(ActionId(0)));
+    assert_eq!(trpg.estimate(&s1).map(|e| e.h), Some(1));
+}
+
+/// `cheap` (cost 1, needs `ready`, which `prepare` gives) and `dear` (cost
+/// 5, always applicable) both reach the goal; minimise the cost.
+fn two_prices() -> Task {
+    let cost = |c: f64| Effects {
+        add: vec![FactId(1)],
+        num: vec![NumEffect {
+            var: VarId(0),
+            op: AssignOp::Increase,
+            expr: LinExpr::constant(c),
+        }],
+        ..Effects::default()
+    };
+    let instant = |name: &str, pre: Condition, eff: Effects| GroundAction {
+        schema: pddl::Symbol::intern(name),
+        args: vec![],
+        durative: false,
+        start_cond: pre,
+        start_eff: eff,
+        inv: Condition::default(),
+        end_cond: Condition::default(),
+        end_eff: Effects::default(),
+        duration: DurationBounds::default(),
+        continuous: vec![],
+    };
+    Task {
+        facts: vec![fact("ready"), fact("goal")],
+        vars: vec![NumVar {
+            name: "(total-cost)".into(),
+            init: Some(0.0),
+        }],
+        actions: vec![
+            instant("dear", cond(&[], &[]), cost(5.0)),
+            instant("prepare", cond(&[], &[]), eff(&[0], &[])),
+            instant("cheap", cond(&[0], &[]), cost(1.0)),
+        ],
+        goal: cond(&[1], &[]),
+        metric: Some(Metric {
+            direction: Optimization::Minimize,
+            total_time: 0.0,
+            expr: LinExpr::var(VarId(0)),
+        }),
+        ..Task::default()
+    }
+}
+
+#[test]
+fn anytime_improves_then_proves_optimality() {
+    let task = two_prices();
+    let mut seen = Vec::new();
+    let r = super::solve_anytime(&task, &super::SearchOptions::default(), false, &mut |f| {
+        seen.push(f.plan.metric)
+    })
+    .unwrap();
+    assert_eq!(seen, vec![Some(5.0), Some(1.0)]);
+    assert_eq!(r.plans.len(), 2);
+    assert_eq!(r.stop, Some(super::Stop::Optimal));
+    assert_eq!(r.best().and_then(|f| f.cost), Some(1.0));
+    let names: Vec<&str> = r.plans[1]
+        .plan
+        .steps
+        .iter()
+        .map(|s| s.name.as_str())
+        .collect();
+    assert_eq!(names, vec!["(prepare)", "(cheap)"]);
+    // --first: one plan, the old behaviour.
+    let first =
+        super::solve_anytime(&task, &super::SearchOptions::default(), true, &mut |_| {}).unwrap();
+    assert_eq!(first.plans.len(), 1);
+    assert_eq!(first.stop, Some(super::Stop::First));
+    assert!(matches!(first.first, super::Outcome::Solved(_)));
+}
