@@ -31,37 +31,46 @@ fn simplify_formula(f: Formula, r: &[bool]) -> Formula {
     }
 }
 
-/// `c` with literals on unreachable facts decided; `None` when it became false.
-fn simplify(mut c: Condition, r: &[bool]) -> Option<Condition> {
+/// `c` with literals on unreachable facts decided, in place; false when it
+/// became false (then `c` is left unspecified).
+fn simplify(c: &mut Condition, r: &[bool]) -> bool {
     let live = |x: &FactId| r.get(x.index()).copied().unwrap_or(false);
     if c.complex.is_empty() {
         if !c.pos.iter().all(live) {
-            return None;
+            return false;
         }
         c.neg.retain(live);
-        return Some(c);
+        return true;
     }
+    let c0 = std::mem::take(c);
     let mut parts: Vec<Formula> = Vec::new();
-    parts.extend(c.pos.into_iter().map(Formula::Fact));
-    parts.extend(c.neg.into_iter().map(Formula::NotFact));
-    parts.extend(c.num.into_iter().map(Formula::Num));
-    parts.extend(c.complex);
-    to_condition(simplify_formula(fand(parts), r))
+    parts.extend(c0.pos.into_iter().map(Formula::Fact));
+    parts.extend(c0.neg.into_iter().map(Formula::NotFact));
+    parts.extend(c0.num.into_iter().map(Formula::Num));
+    parts.extend(c0.complex);
+    match to_condition(simplify_formula(fand(parts), r)) {
+        Some(x) => {
+            *c = x;
+            true
+        }
+        None => false,
+    }
 }
 
 fn prune_effects(e: &mut Effects, fired: &[bool], r: &[bool]) {
     let live = |x: &FactId| r.get(x.index()).copied().unwrap_or(false);
     e.del.retain(live);
+    // Taking an empty vector allocates nothing: actions without conditional
+    // effects (nearly all) pay only the sorts below.
     let ces = std::mem::take(&mut e.conditional);
     for (i, mut ce) in ces.into_iter().enumerate() {
         if !fired.get(i).copied().unwrap_or(false) {
             continue;
         }
         ce.del.retain(live);
-        let Some(cond) = simplify(ce.cond, r) else {
+        if !simplify(&mut ce.cond, r) {
             continue;
-        };
-        ce.cond = cond;
+        }
         if ce.cond.is_empty() {
             e.add.extend(ce.add);
             e.del.extend(ce.del);
@@ -92,7 +101,13 @@ impl Map {
             .map(FactId)
     }
     fn facts(&self, v: &mut Vec<FactId>) {
-        *v = v.iter().filter_map(|&f| self.fact(f)).collect();
+        v.retain_mut(|f| match self.fact(*f) {
+            Some(n) => {
+                *f = n;
+                true
+            }
+            None => false,
+        });
         v.sort_unstable();
         v.dedup();
     }
@@ -235,50 +250,53 @@ pub fn finish(
 ) -> Result<Task, super::GroundError> {
     deadline.check("finish")?;
     let r = &refined.reached;
-    let mut actions = Vec::new();
-    for (i, mut a) in std::mem::take(&mut p.actions).into_iter().enumerate() {
-        if !refined.alive.get(i).copied().unwrap_or(false) {
-            continue;
+    // Dead actions and effects dropped in place (no second action vector).
+    let mut actions = std::mem::take(&mut p.actions);
+    let (mut i, mut late) = (0usize, None);
+    actions.retain_mut(|a| {
+        let k = i;
+        i += 1;
+        if late.is_some() {
+            return false;
         }
-        let (Some(s), Some(v), Some(e)) = (
-            simplify(std::mem::take(&mut a.start_cond), r),
-            simplify(std::mem::take(&mut a.inv), r),
-            simplify(std::mem::take(&mut a.end_cond), r),
-        ) else {
-            continue;
-        };
-        a.start_cond = s;
-        a.inv = v;
-        a.end_cond = e;
-        prune_effects(
-            &mut a.start_eff,
-            refined.start_ce.get(i).map_or(&[], |v| v.as_slice()),
-            r,
-        );
-        prune_effects(
-            &mut a.end_eff,
-            refined.end_ce.get(i).map_or(&[], |v| v.as_slice()),
-            r,
-        );
-        actions.push(a);
-    }
-    let mut axioms: Vec<(usize, Axiom)> = Vec::new();
-    for (i, (pred, mut ax)) in std::mem::take(&mut p.axioms).into_iter().enumerate() {
-        if !refined.axioms.get(i).copied().unwrap_or(false) {
-            continue;
+        if k % 65536 == 65535 {
+            if let Err(e) = deadline.check("finish") {
+                late = Some(e);
+                return false;
+            }
         }
-        let Some(body) = simplify(ax.body, r) else {
-            continue;
-        };
-        ax.body = body;
-        axioms.push((pred, ax));
+        if !refined.alive(k)
+            || !simplify(&mut a.start_cond, r)
+            || !simplify(&mut a.inv, r)
+            || !simplify(&mut a.end_cond, r)
+        {
+            return false;
+        }
+        prune_effects(&mut a.start_eff, refined.start_ce(k), r);
+        prune_effects(&mut a.end_eff, refined.end_ce(k), r);
+        true
+    });
+    if let Some(e) = late {
+        return Err(e);
     }
+    if actions.len() < actions.capacity() / 4 * 3 {
+        actions.shrink_to_fit();
+    }
+    let mut axioms = std::mem::take(&mut p.axioms);
+    let mut k = 0usize;
+    axioms.retain_mut(|(_, ax)| {
+        k += 1;
+        refined.axiom(k - 1) && simplify(&mut ax.body, r)
+    });
     for ev in &mut p.timeline {
         ev.effects
             .del
             .retain(|f| r.get(f.index()).copied().unwrap_or(false));
     }
-    let goal = simplify(std::mem::take(&mut p.goal), r).unwrap_or_default();
+    let mut goal = std::mem::take(&mut p.goal);
+    if !simplify(&mut goal, r) {
+        goal = Condition::default();
+    }
     // Constraints: literals on facts no happening can make true are decided
     // (sound in every state, since `r` over-approximates what can hold).
     for c in &mut p.constraints {
@@ -301,7 +319,10 @@ pub fn finish(
     }
     // Variables: those the final task reads or writes.
     let mut used = vec![false; inst.vars.len()];
-    for a in &actions {
+    for (k, a) in actions.iter().enumerate() {
+        if k % 65536 == 65535 {
+            deadline.check("finish")?;
+        }
         for c in [&a.start_cond, &a.inv, &a.end_cond] {
             mark_cond(c, &mut used);
         }
@@ -347,7 +368,10 @@ pub fn finish(
         problem_name,
         ..Task::default()
     };
-    for a in &mut actions {
+    for (k, a) in actions.iter_mut().enumerate() {
+        if k % 65536 == 65535 {
+            deadline.check("finish")?;
+        }
         map.cond(&mut a.start_cond);
         map.cond(&mut a.inv);
         map.cond(&mut a.end_cond);

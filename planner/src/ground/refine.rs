@@ -2,31 +2,74 @@
 //! (it ignores conditions under quantifiers and disjunctions, and effects of
 //! the end of an action whose end can never happen), so this pass computes
 //! exact delete-relaxed reachability over the ground actions, axioms and
-//! timed literals, counting unsatisfied conditions per snap action.
+//! timed literals, counting unsatisfied conditions per trigger.
 //!
 //! Relaxation: negative literals and numeric conditions count as satisfiable;
 //! a durative action's end needs its start plus its invariant and end
 //! condition; a conditional effect needs its snap part and its condition.
+//!
+//! Layout (no allocation per action): the triggers of action `i` are
+//! consecutive, from `first[i]`: its start, its start conditional effects,
+//! then (durative only) its end at `ends[i]` and its end conditional effects;
+//! the axioms' triggers follow all actions. A trigger's counter holds its
+//! unreached positive condition facts plus one for the snap part it depends
+//! on; the fact→trigger watch lists are one CSR array.
 
 use super::{Deadline, GroundError};
 use crate::task::{Axiom, Condition, FactId, Formula, GroundAction, Timeline};
 
+const NONE: u32 = u32::MAX;
+
 /// What is relaxed-reachable.
 #[derive(Debug, Default)]
 pub struct Refined {
+    /// Per provisional fact: reachable?
     pub reached: Vec<bool>,
-    /// Per action: can it both start and end (instantaneous: be applied)?
-    pub alive: Vec<bool>,
-    /// Per action: which start / end conditional effects can fire.
-    pub start_ce: Vec<Vec<bool>>,
-    pub end_ce: Vec<Vec<bool>>,
-    pub axioms: Vec<bool>,
+    /// Per trigger: did it fire?
+    fired: Vec<bool>,
+    /// Per action (and one past the last): its first trigger.
+    first: Vec<u32>,
+    /// Per action: its end trigger (`NONE` for an instantaneous action).
+    ends: Vec<u32>,
 }
 
-struct Trig<'a> {
-    need: Vec<u32>,
-    complex: Vec<&'a Formula>,
-    adds: Vec<u32>,
+fn slice(v: &[bool], from: u32, to: u32) -> &[bool] {
+    v.get(from as usize..to as usize).unwrap_or(&[])
+}
+
+impl Refined {
+    /// Can action `i` both start and end (instantaneous: be applied)?
+    pub fn alive(&self, i: usize) -> bool {
+        let fired = |t: u32| self.fired.get(t as usize).copied().unwrap_or(false);
+        match (self.first.get(i), self.ends.get(i)) {
+            (Some(&s), Some(&e)) => fired(s) && (e == NONE || fired(e)),
+            _ => false,
+        }
+    }
+
+    /// Which start conditional effects of action `i` can fire.
+    pub fn start_ce(&self, i: usize) -> &[bool] {
+        match (self.first.get(i), self.first.get(i + 1), self.ends.get(i)) {
+            (Some(&s), Some(&next), Some(&e)) => {
+                slice(&self.fired, s + 1, if e == NONE { next } else { e })
+            }
+            _ => &[],
+        }
+    }
+
+    /// Which end conditional effects of action `i` can fire.
+    pub fn end_ce(&self, i: usize) -> &[bool] {
+        match (self.first.get(i + 1), self.ends.get(i)) {
+            (Some(&next), Some(&e)) if e != NONE => slice(&self.fired, e + 1, next),
+            _ => &[],
+        }
+    }
+
+    /// Can axiom `i` fire?
+    pub fn axiom(&self, i: usize) -> bool {
+        let base = self.first.last().copied().unwrap_or(0) as usize;
+        self.fired.get(base + i).copied().unwrap_or(false)
+    }
 }
 
 /// Relaxed truth of a formula: negations and numeric conditions hold.
@@ -40,9 +83,84 @@ pub fn relaxed(f: &Formula, reached: &[bool]) -> bool {
     }
 }
 
-fn cond_parts<'a>(c: &'a Condition, need: &mut Vec<u32>, complex: &mut Vec<&'a Formula>) {
-    need.extend(c.pos.iter().map(|f| f.0));
-    complex.extend(c.complex.iter());
+/// One trigger, resolved to what it reads and adds.
+enum Part<'a> {
+    /// A snap part (start, end or instantaneous) or a conditional effect:
+    /// its conditions, its adds, and the triggers it enables when it fires.
+    Snap {
+        conds: [Option<&'a Condition>; 2],
+        adds: &'a [FactId],
+        enables: (u32, u32),
+    },
+    Axiom(&'a Axiom),
+}
+
+struct Graph<'a> {
+    actions: &'a [GroundAction],
+    axioms: &'a [Axiom],
+    first: Vec<u32>,
+    ends: Vec<u32>,
+    /// Per trigger: its action (or `actions.len() + axiom`).
+    owner: Vec<u32>,
+}
+
+impl<'a> Graph<'a> {
+    fn part(&self, t: u32) -> Option<Part<'a>> {
+        let o = *self.owner.get(t as usize)? as usize;
+        let Some(a) = self.actions.get(o) else {
+            return self.axioms.get(o - self.actions.len()).map(Part::Axiom);
+        };
+        let (s, e, next) = (self.first[o], self.ends[o], self.first[o + 1]);
+        let start_ce_end = if e == NONE { next } else { e };
+        Some(if t == s {
+            Part::Snap {
+                conds: [Some(&a.start_cond), None],
+                adds: &a.start_eff.add,
+                enables: (s + 1, if e == NONE { next } else { e + 1 }),
+            }
+        } else if t < start_ce_end {
+            let ce = a.start_eff.conditional.get((t - s - 1) as usize)?;
+            Part::Snap {
+                conds: [Some(&ce.cond), None],
+                adds: &ce.add,
+                enables: (t, t),
+            }
+        } else if t == e {
+            Part::Snap {
+                conds: [Some(&a.inv), Some(&a.end_cond)],
+                adds: &a.end_eff.add,
+                enables: (e + 1, next),
+            }
+        } else {
+            let ce = a.end_eff.conditional.get((t - e - 1) as usize)?;
+            Part::Snap {
+                conds: [Some(&ce.cond), None],
+                adds: &ce.add,
+                enables: (t, t),
+            }
+        })
+    }
+}
+
+fn conds_of<'a>(p: &Part<'a>) -> [Option<&'a Condition>; 2] {
+    match p {
+        Part::Snap { conds, .. } => *conds,
+        Part::Axiom(ax) => [Some(&ax.body), None],
+    }
+}
+
+fn too_large() -> GroundError {
+    GroundError::TooLarge {
+        what: "ground conditions and effects (refinement)",
+        limit: NONE as usize - 1,
+    }
+}
+
+fn u32_of(n: usize) -> Result<u32, GroundError> {
+    u32::try_from(n)
+        .ok()
+        .filter(|&x| x != NONE)
+        .ok_or_else(too_large)
 }
 
 /// Runs the ground fixpoint; `name` renders a provisional fact for messages.
@@ -57,124 +175,170 @@ pub fn refine(
     deadline: &Deadline,
     name: &dyn Fn(FactId) -> String,
 ) -> Result<Refined, GroundError> {
-    let mut trigs: Vec<Trig<'_>> = Vec::new();
-    let mut marker = n_facts as u32;
-    // (action, start trigger marker, end trigger marker, start ce range, end ce range)
-    let mut act_info = Vec::with_capacity(actions.len());
-    for a in actions {
-        let s_marker = marker;
-        marker += 1;
-        let mut t = Trig {
-            need: Vec::new(),
-            complex: Vec::new(),
-            adds: a.start_eff.add.iter().map(|f| f.0).collect(),
-        };
-        cond_parts(&a.start_cond, &mut t.need, &mut t.complex);
-        t.adds.push(s_marker);
-        let s_trig = trigs.len();
-        trigs.push(t);
-        let s_ce = trigs.len();
-        for ce in &a.start_eff.conditional {
-            let mut t = Trig {
-                need: vec![s_marker],
-                complex: Vec::new(),
-                adds: ce.add.iter().map(|f| f.0).collect(),
-            };
-            cond_parts(&ce.cond, &mut t.need, &mut t.complex);
-            trigs.push(t);
+    const PHASE: &str = "ground reachability";
+    // Trigger layout.
+    let mut g = Graph {
+        actions,
+        axioms,
+        first: Vec::with_capacity(actions.len() + 1),
+        ends: Vec::with_capacity(actions.len()),
+        owner: Vec::new(),
+    };
+    let mut n_trigs = 0usize;
+    for (i, a) in actions.iter().enumerate() {
+        if i % 65536 == 65535 {
+            deadline.check(PHASE)?;
         }
-        let mut end = None;
-        let e_ce = trigs.len();
+        g.first.push(u32_of(n_trigs)?);
+        n_trigs += 1 + a.start_eff.conditional.len();
         if a.durative {
-            let e_marker = marker;
-            marker += 1;
-            let mut t = Trig {
-                need: vec![s_marker],
-                complex: Vec::new(),
-                adds: a.end_eff.add.iter().map(|f| f.0).collect(),
-            };
-            cond_parts(&a.inv, &mut t.need, &mut t.complex);
-            cond_parts(&a.end_cond, &mut t.need, &mut t.complex);
-            t.adds.push(e_marker);
-            end = Some(trigs.len());
-            trigs.push(t);
-            for ce in &a.end_eff.conditional {
-                let mut t = Trig {
-                    need: vec![e_marker],
-                    complex: Vec::new(),
-                    adds: ce.add.iter().map(|f| f.0).collect(),
-                };
-                cond_parts(&ce.cond, &mut t.need, &mut t.complex);
-                trigs.push(t);
+            g.ends.push(u32_of(n_trigs)?);
+            n_trigs += 1 + a.end_eff.conditional.len();
+        } else {
+            g.ends.push(NONE);
+        }
+    }
+    g.first.push(u32_of(n_trigs)?);
+    u32_of(n_trigs + axioms.len())?;
+    g.owner = Vec::with_capacity(n_trigs + axioms.len());
+    for (i, w) in g.first.windows(2).enumerate() {
+        g.owner
+            .extend(std::iter::repeat_n(i as u32, (w[1] - w[0]) as usize));
+    }
+    g.owner
+        .extend((0..axioms.len()).map(|x| (actions.len() + x) as u32));
+    let n_trigs = g.owner.len();
+
+    // Counters (dependencies on snap parts first) and watch-list degrees.
+    let mut count = vec![0u32; n_trigs];
+    for w in g.first.windows(2) {
+        for t in w[0] + 1..w[1] {
+            count[t as usize] = 1;
+        }
+    }
+    let in_range = |f: &FactId| f.index() < n_facts;
+    let mut degree = vec![0u32; n_facts + 1];
+    for t in 0..n_trigs as u32 {
+        if t % 65536 == 65535 {
+            deadline.check(PHASE)?;
+        }
+        let Some(p) = g.part(t) else { continue };
+        for c in conds_of(&p).into_iter().flatten() {
+            for f in c.pos.iter().filter(|f| in_range(f)) {
+                degree[f.index()] += 1;
+                count[t as usize] += 1;
             }
         }
-        act_info.push((s_trig, end, s_ce, e_ce, trigs.len()));
     }
-    let ax_start = trigs.len();
-    for ax in axioms {
-        let mut t = Trig {
-            need: Vec::new(),
-            complex: Vec::new(),
-            adds: vec![ax.head.0],
-        };
-        cond_parts(&ax.body, &mut t.need, &mut t.complex);
-        trigs.push(t);
+    // CSR: degree becomes the start offsets.
+    let mut total = 0u32;
+    for d in degree.iter_mut() {
+        let k = *d;
+        *d = total;
+        total = total
+            .checked_add(k)
+            .filter(|&x| x != NONE)
+            .ok_or_else(too_large)?;
     }
-    let space = marker as usize;
-    let mut reached = vec![false; space];
-    let mut watchers: Vec<Vec<u32>> = vec![Vec::new(); space];
-    let mut count = vec![0u32; trigs.len()];
-    for (ti, t) in trigs.iter_mut().enumerate() {
-        t.need.sort_unstable();
-        t.need.dedup();
-        t.need.retain(|&f| (f as usize) < space);
-        count[ti] = t.need.len() as u32;
-        for &f in &t.need {
-            watchers[f as usize].push(ti as u32);
+    let mut fill = degree.clone();
+    let mut watch = vec![0u32; total as usize];
+    for t in 0..n_trigs as u32 {
+        if t % 65536 == 65535 {
+            deadline.check(PHASE)?;
+        }
+        let Some(p) = g.part(t) else { continue };
+        for c in conds_of(&p).into_iter().flatten() {
+            for f in c.pos.iter().filter(|f| in_range(f)) {
+                let slot = &mut fill[f.index()];
+                watch[*slot as usize] = t;
+                *slot += 1;
+            }
         }
     }
-    let mut fired = vec![false; trigs.len()];
+    drop(fill);
+
+    // The fixpoint.
+    let mut reached = vec![false; n_facts];
+    let mut fired = vec![false; n_trigs];
     let mut queue: Vec<u32> = Vec::new();
-    let reach = |f: u32, reached: &mut Vec<bool>, queue: &mut Vec<u32>| {
-        if let Some(r) = reached.get_mut(f as usize) {
+    let reach = |f: &FactId, reached: &mut [bool], queue: &mut Vec<u32>| {
+        if let Some(r) = reached.get_mut(f.index()) {
             if !*r {
                 *r = true;
-                queue.push(f);
+                queue.push(f.0);
             }
         }
     };
     for f in init {
-        reach(f.0, &mut reached, &mut queue);
+        reach(f, &mut reached, &mut queue);
     }
     for ev in timeline {
         for f in &ev.effects.add {
-            reach(f.0, &mut reached, &mut queue);
+            reach(f, &mut reached, &mut queue);
         }
     }
-    let mut pending: Vec<u32> = Vec::new();
-    let mut ready: Vec<u32> = (0..trigs.len() as u32)
+    let mut ready: Vec<u32> = (0..n_trigs as u32)
         .filter(|&t| count[t as usize] == 0)
         .collect();
+    let mut pending: Vec<u32> = Vec::new();
     let mut steps = 0usize;
+    // Fires `t` if its complex parts hold; false when they do not (yet).
+    let try_fire = |t: u32,
+                    reached: &mut [bool],
+                    queue: &mut Vec<u32>,
+                    fired: &mut [bool],
+                    count: &mut [u32],
+                    ready: &mut Vec<u32>|
+     -> bool {
+        let Some(p) = g.part(t) else { return true };
+        let ok = conds_of(&p)
+            .into_iter()
+            .flatten()
+            .all(|c| c.complex.iter().all(|f| relaxed(f, reached)));
+        if !ok {
+            return false;
+        }
+        fired[t as usize] = true;
+        match p {
+            Part::Snap { adds, enables, .. } => {
+                adds.iter().for_each(|f| reach(f, reached, queue));
+                for x in enables.0..enables.1 {
+                    let c = &mut count[x as usize];
+                    *c = c.saturating_sub(1);
+                    if *c == 0 {
+                        ready.push(x);
+                    }
+                }
+            }
+            Part::Axiom(ax) => reach(&ax.head, reached, queue),
+        }
+        true
+    };
     loop {
         while !ready.is_empty() || !queue.is_empty() {
-            for t in std::mem::take(&mut ready) {
-                let tr = &trigs[t as usize];
-                if tr.complex.iter().all(|f| relaxed(f, &reached)) {
-                    fired[t as usize] = true;
-                    for &f in &tr.adds {
-                        reach(f, &mut reached, &mut queue);
-                    }
-                } else {
+            while let Some(t) = ready.pop() {
+                steps += 1;
+                if steps.is_multiple_of(4096) {
+                    deadline.check(PHASE)?;
+                }
+                if !try_fire(
+                    t,
+                    &mut reached,
+                    &mut queue,
+                    &mut fired,
+                    &mut count,
+                    &mut ready,
+                ) {
                     pending.push(t);
                 }
             }
             while let Some(f) = queue.pop() {
                 steps += 1;
                 if steps.is_multiple_of(4096) {
-                    deadline.check("ground reachability")?;
+                    deadline.check(PHASE)?;
                 }
-                for &t in &watchers[f as usize] {
+                let (lo, hi) = (degree[f as usize], degree[f as usize + 1]);
+                for &t in &watch[lo as usize..hi as usize] {
                     let c = &mut count[t as usize];
                     *c = c.saturating_sub(1);
                     if *c == 0 {
@@ -183,24 +347,27 @@ pub fn refine(
                 }
             }
         }
+        deadline.check(PHASE)?;
         let before = pending.len();
         let mut still = Vec::new();
         for t in std::mem::take(&mut pending) {
-            let tr = &trigs[t as usize];
-            if tr.complex.iter().all(|f| relaxed(f, &reached)) {
-                fired[t as usize] = true;
-                for &f in &tr.adds {
-                    reach(f, &mut reached, &mut queue);
-                }
-            } else {
+            if !try_fire(
+                t,
+                &mut reached,
+                &mut queue,
+                &mut fired,
+                &mut count,
+                &mut ready,
+            ) {
                 still.push(t);
             }
         }
         pending = still;
-        if pending.len() == before && queue.is_empty() {
+        if pending.len() == before && queue.is_empty() && ready.is_empty() {
             break;
         }
     }
+    drop((watch, degree, count));
     for f in &goal.pos {
         if !reached.get(f.index()).copied().unwrap_or(false) {
             return Err(GroundError::Unsolvable { goal: name(*f) });
@@ -213,17 +380,10 @@ pub fn refine(
             });
         }
     }
-    let mut out = Refined::default();
-    for (s_trig, end, s_ce, e_ce, stop) in act_info {
-        let alive = fired[s_trig] && end.is_none_or(|e| fired[e]);
-        out.alive.push(alive);
-        let s_end = end.unwrap_or(e_ce);
-        out.start_ce.push((s_ce..s_end).map(|t| fired[t]).collect());
-        let e_first = end.map_or(stop, |e| e + 1);
-        out.end_ce.push((e_first..stop).map(|t| fired[t]).collect());
-    }
-    out.axioms = (ax_start..trigs.len()).map(|t| fired[t]).collect();
-    reached.truncate(n_facts);
-    out.reached = reached;
-    Ok(out)
+    Ok(Refined {
+        reached,
+        fired,
+        first: g.first,
+        ends: g.ends,
+    })
 }
