@@ -184,6 +184,33 @@ fn unreachable_goal_is_named() {
     }
 }
 
+#[test]
+fn goal_over_an_undeclared_predicate_is_unsolvable() {
+    // IPC 2004 satellite p31 has `(senty_image ...)` in its goal; the checker
+    // warns that such a goal never holds.
+    let d = "(define (domain m) (:requirements :strips) (:predicates (p ?x) (q ?x))
+      (:action s :parameters (?x) :precondition (p ?x) :effect (q ?x)))";
+    let p = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (and (q a) (qq a b))))";
+    match inline(d, p) {
+        Err(GroundError::Unsolvable { goal }) => assert_eq!(
+            goal,
+            "(qq a b) (its predicate is not declared, so it never holds)"
+        ),
+        other => panic!("{:?}", other.map(|g| g.stats)),
+    }
+    // Negated or in a disjunction it does not decide the goal: read as false.
+    let p = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (and (q a) (not (qq a)))))";
+    assert_eq!(inline(d, p).unwrap().task.goal.pos.len(), 1);
+    let p =
+        "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (or (q a) (qq a))))";
+    assert_eq!(inline(d, p).unwrap().task.goal.pos.len(), 1);
+    // In a precondition it is still an error.
+    let d2 = "(define (domain m) (:requirements :strips) (:predicates (p ?x) (q ?x))
+      (:action s :parameters (?x) :precondition (pp ?x) :effect (q ?x)))";
+    let p = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (q a)))";
+    assert!(matches!(inline(d2, p), Err(GroundError::Undefined { .. })));
+}
+
 fn inline(domain: &str, problem: &str) -> Result<Grounded, GroundError> {
     let d = pddl::parse::parse_domain(domain, pddl::FileId(0)).unwrap_or_else(|e| panic!("{e}"));
     let p = pddl::parse::parse_problem(problem, pddl::FileId(1)).unwrap_or_else(|e| panic!("{e}"));

@@ -78,6 +78,10 @@ pub struct Resolver<'a> {
     pub pred_index: &'a FxHashMap<Symbol, PredId>,
     pub funcs: &'a [FuncInfo],
     pub func_index: &'a FxHashMap<Symbol, u32>,
+    /// Read an atom over an undeclared predicate as false instead of
+    /// refusing it (the problem's goal: the checker warns that such a goal
+    /// can never hold, as VAL does).
+    pub undeclared_false: bool,
 }
 
 fn too_deep(span: Span) -> GroundError {
@@ -279,6 +283,15 @@ impl Resolver<'_> {
                     LCond::Forall(bound, body)
                 } else {
                     LCond::Exists(bound, body)
+                }
+            }
+            GdKind::Atom(a)
+                if self.undeclared_false && !self.pred_index.contains_key(&a.pred.sym) =>
+            {
+                if pos {
+                    LCond::False
+                } else {
+                    LCond::True
                 }
             }
             GdKind::Atom(a) => LCond::Lit {

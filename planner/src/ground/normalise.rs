@@ -66,6 +66,7 @@ pub fn normalise(d: &Domain, p: &Problem, u: &mut Universe) -> Result<Lifted, Gr
             pred_index: &pred_index,
             funcs: &funcs,
             func_index: &func_index,
+            undeclared_false: false,
         },
     };
     let mut schemas = Vec::new();
@@ -86,10 +87,13 @@ pub fn normalise(d: &Domain, p: &Problem, u: &mut Universe) -> Result<Lifted, Gr
         n.init(e, &mut init_atoms, &mut init_values, &mut timed)?;
     }
     let mut scope = Scope::default();
+    n.r.undeclared_false = true;
     let goal = match &p.goal {
-        Some(g) => n.r.cond(g, true, &mut scope, NumCtx::Plain, 0)?,
-        None => LCond::True,
+        Some(g) => n.r.cond(g, true, &mut scope, NumCtx::Plain, 0),
+        None => Ok(LCond::True),
     };
+    n.r.undeclared_false = false;
+    let goal = goal?;
     let metric = match p.metric() {
         Some(m) => Some((
             m.direction,
@@ -114,8 +118,47 @@ pub fn normalise(d: &Domain, p: &Problem, u: &mut Universe) -> Result<Lifted, Gr
         constraints,
         constraint_slots,
     };
+    // A top-level conjunct of the goal over an undeclared predicate: false.
+    if let Some(atom) = p
+        .goal
+        .as_ref()
+        .and_then(|g| undeclared_goal_atom(g, &pred_index))
+    {
+        return Err(GroundError::Unsolvable {
+            goal: format!("{atom} (its predicate is not declared, so it never holds)"),
+        });
+    }
     classify(&mut lifted)?;
     Ok(lifted)
+}
+
+/// A top-level goal atom over an undeclared predicate, rendered.
+fn undeclared_goal_atom(
+    g: &pddl::ast::Gd,
+    preds: &FxHashMap<pddl::Symbol, PredId>,
+) -> Option<String> {
+    use pddl::ast::{GdKind, Term};
+    let mut stack = vec![g];
+    while let Some(g) = stack.pop() {
+        match &g.kind {
+            GdKind::And(parts) => stack.extend(parts.iter().rev()),
+            GdKind::Atom(a) if !preds.contains_key(&a.pred.sym) => {
+                let mut s = format!("({}", a.pred);
+                for t in &a.args {
+                    s.push(' ');
+                    match t {
+                        Term::Var(n) => s.push_str(&format!("?{n}")),
+                        Term::Const(n) => s.push_str(&n.to_string()),
+                        Term::Function(f) => s.push_str(&format!("({} ...)", f.func)),
+                    }
+                }
+                s.push(')');
+                return Some(s);
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 /// Marks predicates and functions that effects or timed events change.
