@@ -8,7 +8,7 @@
 //! ipc2006-complexpreferences (every instance refused, naming preferences).
 
 use planner::ground::{ground, GroundError, GroundOptions, Grounded};
-use planner::task::Task;
+use planner::task::{AssignOp, Condition, Constraint, FactId, Formula, GroundAction, Task};
 use std::path::{Path, PathBuf};
 
 fn dir() -> PathBuf {
@@ -287,4 +287,212 @@ fn corpus_preference_instances_are_refused_by_name() {
             other => panic!("{}: {:?}", prob.display(), other.map(|g| g.stats)),
         }
     }
+}
+
+/// Truth of a ground formula in a state (facts by id, variable values).
+fn holds(f: &Formula, facts: &[bool], vals: &[Option<f64>]) -> bool {
+    let fact = |x: &FactId| facts.get(x.index()).copied().unwrap_or(false);
+    match f {
+        Formula::True => true,
+        Formula::False => false,
+        Formula::Fact(x) => fact(x),
+        Formula::NotFact(x) => !fact(x),
+        Formula::Num(n) => n
+            .expr
+            .eval(vals, 0.0)
+            .is_some_and(|v| planner::ground::holds(n.op, v)),
+        Formula::And(v) => v.iter().all(|g| holds(g, facts, vals)),
+        Formula::Or(v) => v.iter().any(|g| holds(g, facts, vals)),
+    }
+}
+
+fn cond_holds(c: &Condition, facts: &[bool], vals: &[Option<f64>]) -> bool {
+    c.pos.iter().all(|f| facts[f.index()])
+        && c.neg.iter().all(|f| !facts[f.index()])
+        && c.num
+            .iter()
+            .all(|n| holds(&Formula::Num(n.clone()), facts, vals))
+        && c.complex.iter().all(|g| holds(g, facts, vals))
+}
+
+/// Whether a ground constraint holds over a trajectory of `(time, facts,
+/// values)` states (the initial state first), read as PDDL3 defines it over
+/// the sequence of states.
+fn satisfied(c: &Constraint, traj: &[(f64, Vec<bool>, Vec<Option<f64>>)]) -> bool {
+    let at = |f: &Formula| -> Vec<bool> { traj.iter().map(|(_, s, v)| holds(f, s, v)).collect() };
+    let time = |i: usize| traj[i].0;
+    match c {
+        Constraint::AtEnd(a) => *at(a).last().unwrap_or(&false),
+        Constraint::Always(a) => at(a).iter().all(|&x| x),
+        Constraint::Sometime(a) => at(a).iter().any(|&x| x),
+        Constraint::Within(d, a) => at(a).iter().enumerate().any(|(i, &x)| x && time(i) <= *d),
+        Constraint::AtMostOnce(a) => {
+            let v = at(a);
+            let rises = (0..v.len())
+                .filter(|&i| v[i] && (i == 0 || !v[i - 1]))
+                .count();
+            rises <= 1
+        }
+        Constraint::SometimeAfter(a, b) => {
+            let (va, vb) = (at(a), at(b));
+            (0..va.len()).all(|i| !va[i] || (i..vb.len()).any(|j| vb[j]))
+        }
+        Constraint::SometimeBefore(a, b) => {
+            let (va, vb) = (at(a), at(b));
+            (0..va.len()).all(|i| !va[i] || (0..i).any(|j| vb[j]))
+        }
+        Constraint::AlwaysWithin(d, a, b) => {
+            let (va, vb) = (at(a), at(b));
+            (0..va.len())
+                .all(|i| !va[i] || (i..vb.len()).any(|j| vb[j] && time(j) <= time(i) + d + 1e-9))
+        }
+        Constraint::HoldDuring(t0, t1, a) => at(a)
+            .iter()
+            .enumerate()
+            .all(|(i, &x)| x || !(time(i) >= *t0 && time(i) < *t1)),
+        Constraint::HoldAfter(t, a) => at(a).iter().enumerate().all(|(i, &x)| x || time(i) <= *t),
+    }
+}
+
+/// Applies instantaneous action `a` (STRIPS with numeric effects) to a state.
+fn apply(a: &GroundAction, facts: &mut [bool], vals: &mut [Option<f64>]) {
+    let before = vals.to_vec();
+    for f in &a.start_eff.del {
+        facts[f.index()] = false;
+    }
+    for f in &a.start_eff.add {
+        facts[f.index()] = true;
+    }
+    for n in &a.start_eff.num {
+        let x = n.expr.eval(&before, 0.0);
+        let cur = before[n.var.index()];
+        vals[n.var.index()] = match (n.op, cur, x) {
+            (AssignOp::Assign, _, x) => x,
+            (AssignOp::Increase, Some(c), Some(x)) => Some(c + x),
+            (AssignOp::Decrease, Some(c), Some(x)) => Some(c - x),
+            (AssignOp::ScaleUp, Some(c), Some(x)) => Some(c * x),
+            (AssignOp::ScaleDown, Some(c), Some(x)) if x != 0.0 => Some(c / x),
+            _ => None,
+        };
+    }
+}
+
+/// Every lifted constraint of the boxes domain (but always-within, see
+/// below), alone, on random plans: the
+/// ground constraints all hold on the plan's states exactly when the
+/// validator (which grounds the AST itself) accepts the plan. This checks
+/// the expansion, the static folding and the settling of every operator
+/// against an independent reading.
+#[test]
+fn ground_constraints_agree_with_the_validator_on_random_plans() {
+    let cons = [
+        "(forall (?b - box) (sometime (at ?b r3)))",
+        "(forall (?b - box) (always (imply (heavy ?b) (not (at ?b r1)))))",
+        "(within 5 (at b1 r2))",
+        "(forall (?b - box ?r - room) (at-most-once (at ?b ?r)))",
+        "(sometime-after (at b1 r2) (at b1 r3))",
+        "(forall (?r - room) (sometime-after (at b1 ?r) (door ?r r3)))",
+        "(sometime-before (at b2 r3) (at b1 r3))",
+        "(sometime-before (at b1 r2) (at b2 r1))",
+        // always-within is left out: the validator accepts a response that
+        // first holds in the first state after the deadline (its monitor
+        // tests `t > deadline && !response`), where PDDL3 and VAL (which
+        // checks the deadline before the response) reject the plan.
+        "(hold-during 2 8 (not (at b2 r2)))",
+        "(hold-during 4 6 (at b1 r2))",
+        "(hold-after 6 (at b1 r3))",
+        "(at end (forall (?b - box) (not (at ?b r2))))",
+        "(forall (?r - room) (at end (or (= ?r r1) (not (at b2 ?r)))))",
+        "(always (not (marked b1)))",
+        "(sometime (marked b2))",
+        "(always (<= (moves) 7))",
+        "(always (<= (* (moves) (moves)) 30))",
+        "(hold-during 5 8 (ghost r2))",
+    ];
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = move |n: usize| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % n.max(1) as u64) as usize
+    };
+    let domain_text = boxes_domain().replace("(:constraints (always (<= (moves) 10)))", "");
+    let domain = pddl::parse::parse_domain(&domain_text, pddl::FileId(0)).expect("domain");
+    let (mut valid, mut invalid) = (0, 0);
+    for con in cons {
+        let text = format!(
+            "(define (problem boxes-x) (:domain boxes) (:objects r2 r3 - room b1 b2 - box)
+              (:init (at b1 r1) (at b2 r2) (door r1 r2) (door r2 r3) (door r2 r1) (door r3 r2)
+                     (heavy b2) (= (moves) 0) (= (weight b1) 1) (= (weight b2) 2))
+              (:goal (and)) (:constraints {con}))"
+        );
+        let problem = pddl::parse::parse_problem(&text, pddl::FileId(1)).expect("problem");
+        let t = ground(&domain, &problem, &GroundOptions::default())
+            .unwrap_or_else(|e| panic!("{con}: {e}"))
+            .task;
+        for _ in 0..40 {
+            let mut facts = vec![false; t.facts.len()];
+            t.init.iter().for_each(|f| facts[f.index()] = true);
+            let mut vals = t.init_values();
+            let mut traj = vec![(0.0, facts.clone(), vals.clone())];
+            let mut plan = String::new();
+            for step in 0..next(9) {
+                let ok: Vec<&GroundAction> = t
+                    .actions
+                    .iter()
+                    .filter(|a| cond_holds(&a.start_cond, &facts, &vals))
+                    .collect();
+                if ok.is_empty() {
+                    break;
+                }
+                let a = ok[next(ok.len())];
+                apply(a, &mut facts, &mut vals);
+                let time = 1.0 + step as f64;
+                traj.push((time, facts.clone(), vals.clone()));
+                plan.push_str(&format!("{time}: {}\n", a.display_name()));
+            }
+            let ours = t.constraints.iter().all(|c| satisfied(c, &traj));
+            let plans = pddl::parse::parse_plans(&plan, pddl::FileId(2)).expect("plan");
+            let empty = pddl::ast::Plan::default();
+            let p = plans.first().unwrap_or(&empty);
+            let r = validator::validate_plan(&domain, &problem, p, &validator::Options::default())
+                .unwrap_or_else(|e| panic!("{con}: {e}"));
+            let theirs = r.verdict == validator::Verdict::Valid;
+            if !theirs {
+                let kind = r.failure.as_ref().map(|f| f.kind);
+                assert_eq!(
+                    kind,
+                    Some(validator::FailureKind::Constraint),
+                    "{con}\n{plan}"
+                );
+            }
+            assert_eq!(
+                ours,
+                theirs,
+                "{con}: ground {:?}\nplan:\n{plan}{:?}\nstates: {:?}",
+                constraints(&t),
+                r.failure.map(|f| f.message),
+                traj.iter()
+                    .map(|(tm, s, _)| (
+                        *tm,
+                        (0..s.len())
+                            .filter(|&i| s[i])
+                            .map(|i| t.facts[i].name.clone())
+                            .collect::<Vec<_>>()
+                    ))
+                    .collect::<Vec<_>>()
+            );
+            if ours {
+                valid += 1;
+            } else {
+                invalid += 1;
+            }
+        }
+    }
+    eprintln!("{valid} valid, {invalid} invalid");
+    // Both verdicts occur often enough for the comparison to mean something.
+    assert!(
+        valid > 100 && invalid > 100,
+        "{valid} valid, {invalid} invalid"
+    );
 }

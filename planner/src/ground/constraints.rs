@@ -20,7 +20,7 @@ use crate::task::{Constraint, Formula};
 use pddl::ast::{Con, ConKind};
 
 /// Largest number of ground constraints one lifted constraint may expand into.
-const MAX_INSTANCES: usize = 1_000_000;
+const MAX_INSTANCES: usize = 10_000_000;
 
 /// Lifts the constraints of the domain and the problem; returns them with
 /// the number of variable slots their quantifiers use.
