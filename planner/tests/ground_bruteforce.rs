@@ -493,3 +493,14 @@ fn uav_like_matches_brute_force() {
 fn adl_lite_matches_brute_force() {
     compare("adl-lite/domain.pddl", "adl-lite/problem.pddl");
 }
+
+#[test]
+fn constraints_domain_matches_brute_force() {
+    // Constraints add no action and keep no unreachable fact alive.
+    compare("constraints/domain.pddl", "constraints/problem.pddl");
+}
+
+#[test]
+fn nonlinear_domain_matches_brute_force() {
+    compare("nonlinear/domain.pddl", "nonlinear/problem.pddl");
+}
