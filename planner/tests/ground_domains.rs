@@ -211,6 +211,26 @@ fn goal_over_an_undeclared_predicate_is_unsolvable() {
     assert!(matches!(inline(d2, p), Err(GroundError::Undefined { .. })));
 }
 
+#[test]
+fn satellite_p31_goal_typo_is_unsolvable() {
+    let dir =
+        pddl::corpus::benchmarks_dir().join("ipc2004-temporal/satellite-time-time-windows-strips");
+    if !dir.exists() {
+        eprintln!("corpus absent at {}: skipped", dir.display());
+        return;
+    }
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).expect("corpus file");
+    let d = pddl::parse::parse_domain(&read("domain.pddl"), pddl::FileId(0)).expect("domain");
+    let p = pddl::parse::parse_problem(&read("p31.pddl"), pddl::FileId(1)).expect("problem");
+    match ground(&d, &p, &GroundOptions::default()) {
+        Err(GroundError::Unsolvable { goal }) => assert_eq!(
+            goal,
+            "(senty_image Planet154 infrared1) (its predicate is not declared, so it never holds)"
+        ),
+        other => panic!("{:?}", other.map(|g| g.stats)),
+    }
+}
+
 fn inline(domain: &str, problem: &str) -> Result<Grounded, GroundError> {
     let d = pddl::parse::parse_domain(domain, pddl::FileId(0)).unwrap_or_else(|e| panic!("{e}"));
     let p = pddl::parse::parse_problem(problem, pddl::FileId(1)).unwrap_or_else(|e| panic!("{e}"));
