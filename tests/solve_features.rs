@@ -10,9 +10,12 @@ fn tests_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("domains/tests")
 }
 
+/// A fresh scratch folder per call (tests run in parallel on the same features).
 fn scratch(name: &str) -> PathBuf {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
     let dir = std::env::temp_dir().join(format!(
-        "tplan-solve-features-{}-{name}",
+        "tplan-solve-features-{}-{name}-{n}",
         std::process::id()
     ));
     std::fs::create_dir_all(&dir).unwrap();

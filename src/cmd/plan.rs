@@ -294,7 +294,10 @@ fn print_verbose(t: &Timings, r: &AnytimeResult, total: f64) {
             "; plan {} at {:.3} s: cost {}",
             i + 1,
             f.elapsed.as_secs_f64(),
-            f.cost.map_or("undefined".to_string(), |c| format!("{c}"))
+            f.cost.map_or(
+                "undefined".to_string(),
+                planner::search::plan::format_metric
+            )
         );
     }
 }

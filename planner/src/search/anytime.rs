@@ -10,8 +10,10 @@
 //! worse one (the UAV adds a pattern) or be another plan entirely.
 //!
 //! A round tries enforced hill-climbing while it keeps succeeding, then
-//! weighted A* whose weight steps down (5, 3, 2, 1) after each improvement
-//! it finds. The run ends at a limit, or when a round exhausts its bounded
+//! best-first search: greedy (weight 1000) when the metric bound is part of
+//! the relaxed goal (then `h` estimates the distance to a better plan),
+//! otherwise weighted A* whose weight steps down (5, 3, 2, 1) after each
+//! improvement it finds. The run ends at a limit, or when a round exhausts its bounded
 //! space: then no better plan exists, unless duplicate pruning (which
 //! ignores temporal constraints) may have hidden one, which the result says.
 
@@ -82,6 +84,9 @@ impl AnytimeResult {
 
 /// Weights of weighted A* in the improvement rounds, after the first.
 const WEIGHT_STEPS: [u64; 4] = [5, 3, 2, 1];
+/// The weight of rounds whose relaxed goal includes the metric bound
+/// (practically greedy best-first search on `h`, ties by `g`).
+const GREEDY_WEIGHT: u64 = 1000;
 
 /// Runs the anytime loop; `on_plan` sees every plan as it is found.
 pub(crate) fn run(
@@ -143,10 +148,20 @@ pub(crate) fn run(
             break Stop::Limit(hit);
         }
         result.rounds += 1;
-        trpg.set_bound(criterion.relaxed_bound(best));
+        let bound = criterion.relaxed_bound(best);
+        // With the bound in the relaxed goal, h measures the distance to an
+        // improvement, and greedy search on it finds one fastest (UAV: 10
+        // plans in 10 s instead of 5); otherwise h only measures the
+        // distance to the goal and the weights step down as in LAMA.
+        let weight = if bound.is_some() {
+            GREEDY_WEIGHT
+        } else {
+            WEIGHT_STEPS[weight_step]
+        };
+        trpg.set_bound(bound);
         let mut engine = Engine::new(succ, trpg, opts.limits);
         engine.bound = Some(Bound::new(criterion.clone(), best));
-        let found = improve(&mut engine, &mut use_ehc, WEIGHT_STEPS[weight_step]);
+        let found = improve(&mut engine, &mut use_ehc, weight);
         stats.absorb(&engine.stats);
         match found {
             Ok((plan, by_astar)) => {
