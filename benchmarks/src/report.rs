@@ -164,7 +164,7 @@ pub fn summarise(rows: &[ResultRow]) -> Vec<GroupSummary> {
                     in_group
                         .iter()
                         .filter(|r| r.solved_valid())
-                        .map(|r| r.run.wall_s)
+                        .map(|r| r.run.first_plan_s())
                         .collect(),
                 ),
                 group: g,
@@ -174,7 +174,7 @@ pub fn summarise(rows: &[ResultRow]) -> Vec<GroupSummary> {
 }
 
 /// The Markdown table: group, problems, OPTIC solved, tplan solved (valid),
-/// invalid plans, median first-plan time.
+/// invalid plans, median time to the first plan (search seconds from its `; time` header).
 pub fn summary_markdown(rows: &[ResultRow]) -> String {
     let sums = summarise(rows);
     let mut out = String::from("| group | problems | OPTIC solved | tplan solved (valid) | tplan invalid plans | tplan median first-plan s |\n|---|---:|---:|---:|---:|---:|\n");
@@ -200,7 +200,7 @@ pub fn summary_markdown(rows: &[ResultRow]) -> String {
     let all = median(
         rows.iter()
             .filter(|r| r.solved_valid())
-            .map(|r| r.run.wall_s)
+            .map(|r| r.run.first_plan_s())
             .collect(),
     );
     let _ = writeln!(

@@ -52,6 +52,14 @@ pub struct RunOutcome {
     pub times: PlanTimes,
 }
 
+impl RunOutcome {
+    /// Seconds to the first plan: its `; time` header (search time), else
+    /// the wall time of the run.
+    pub fn first_plan_s(&self) -> f64 {
+        self.times.first_s.unwrap_or(self.wall_s)
+    }
+}
+
 /// What the `; plan N` / `; time T s` headers of an anytime run's stdout say.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlanTimes {
