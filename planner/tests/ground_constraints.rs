@@ -315,10 +315,13 @@ fn cond_holds(c: &Condition, facts: &[bool], vals: &[Option<f64>]) -> bool {
         && c.complex.iter().all(|g| holds(g, facts, vals))
 }
 
+/// A state of a trajectory: its time, facts by id, variable values.
+type State = (f64, Vec<bool>, Vec<Option<f64>>);
+
 /// Whether a ground constraint holds over a trajectory of `(time, facts,
 /// values)` states (the initial state first), read as PDDL3 defines it over
 /// the sequence of states.
-fn satisfied(c: &Constraint, traj: &[(f64, Vec<bool>, Vec<Option<f64>>)]) -> bool {
+fn satisfied(c: &Constraint, traj: &[State]) -> bool {
     let at = |f: &Formula| -> Vec<bool> { traj.iter().map(|(_, s, v)| holds(f, s, v)).collect() };
     let time = |i: usize| traj[i].0;
     match c {

@@ -16,7 +16,7 @@ use super::instantiate::Inst;
 use super::lifted::{LAtom, LConKind, LCond, LConstraint, LNum, LTerm, Lifted, Slot};
 use super::types::{DomId, ObjId};
 use super::GroundError;
-use crate::task::{Constraint, Formula};
+use crate::task::{BinOp as XOp, Constraint, Expr, FactId, Formula, VarId};
 use pddl::ast::{Con, ConKind};
 
 /// Largest number of ground constraints one lifted constraint may expand into.
@@ -197,6 +197,128 @@ pub fn settle(c: Constraint) -> Result<Option<Constraint>, &'static str> {
     }
 }
 
+/// For `finish`, once literals on facts that nothing can make true are
+/// decided (`before` became `after`): `after` [`settle`]d, or
+/// [`GroundError::Unsolvable`] naming `before` (rendered with `fact` and
+/// `var`, the names of provisional ids) when no plan can satisfy it.
+// Not called yet: finish.rs (another owner) is to call it where it decides
+// the constraints' literals; until then a constraint decided false there
+// stays in the task as e.g. `(sometime false)`.
+#[allow(dead_code)]
+pub fn settle_decided(
+    before: &Constraint,
+    after: Constraint,
+    fact: &dyn Fn(FactId) -> String,
+    var: &dyn Fn(VarId) -> String,
+) -> Result<Option<Constraint>, GroundError> {
+    settle(after).map_err(|why| GroundError::Unsolvable {
+        goal: format!(
+            "constraint {} ({why}, even when deletes are ignored)",
+            show_ground(before, fact, var)
+        ),
+    })
+}
+
+/// A ground constraint in PDDL3 syntax, facts and variables named by the callers.
+pub fn show_ground(
+    c: &Constraint,
+    fact: &dyn Fn(FactId) -> String,
+    var: &dyn Fn(VarId) -> String,
+) -> String {
+    let f = |x: &Formula| show_formula(x, fact, var, 0);
+    match c {
+        Constraint::AtEnd(a) => format!("(at end {})", f(a)),
+        Constraint::Always(a) => format!("(always {})", f(a)),
+        Constraint::Sometime(a) => format!("(sometime {})", f(a)),
+        Constraint::Within(t, a) => format!("(within {t} {})", f(a)),
+        Constraint::AtMostOnce(a) => format!("(at-most-once {})", f(a)),
+        Constraint::SometimeAfter(a, b) => format!("(sometime-after {} {})", f(a), f(b)),
+        Constraint::SometimeBefore(a, b) => format!("(sometime-before {} {})", f(a), f(b)),
+        Constraint::AlwaysWithin(t, a, b) => {
+            format!("(always-within {t} {} {})", f(a), f(b))
+        }
+        Constraint::HoldDuring(t0, t1, a) => format!("(hold-during {t0} {t1} {})", f(a)),
+        Constraint::HoldAfter(t, a) => format!("(hold-after {t} {})", f(a)),
+    }
+}
+
+fn show_formula(
+    f: &Formula,
+    fact: &dyn Fn(FactId) -> String,
+    var: &dyn Fn(VarId) -> String,
+    depth: usize,
+) -> String {
+    if depth > MAX_DEPTH {
+        return "...".into();
+    }
+    let list = |kw: &str, v: &[Formula]| {
+        let parts: Vec<String> = v
+            .iter()
+            .map(|g| show_formula(g, fact, var, depth + 1))
+            .collect();
+        format!("({kw} {})", parts.join(" "))
+    };
+    match f {
+        Formula::True => "(and)".into(),
+        Formula::False => "(or)".into(),
+        Formula::Fact(x) => fact(*x),
+        Formula::NotFact(x) => format!("(not {})", fact(*x)),
+        Formula::Num(n) => {
+            let e = &n.expr;
+            let mut parts: Vec<String> = Vec::new();
+            if e.constant != 0.0 {
+                parts.push(format!("{}", e.constant));
+            }
+            if e.duration != 0.0 {
+                parts.push(format!("(* {} ?duration)", e.duration));
+            }
+            for &(v, c) in &e.terms {
+                parts.push(if c == 1.0 {
+                    var(v)
+                } else {
+                    format!("(* {c} {})", var(v))
+                });
+            }
+            if let Some(x) = &e.nonlinear {
+                parts.push(show_expr(x, var, depth + 1));
+            }
+            let lhs = match parts.len() {
+                0 => "0".to_string(),
+                1 => parts.remove(0),
+                _ => format!("(+ {})", parts.join(" ")),
+            };
+            format!("({} {lhs} 0)", n.op.symbol())
+        }
+        Formula::And(v) => list("and", v),
+        Formula::Or(v) => list("or", v),
+    }
+}
+
+fn show_expr(e: &Expr, var: &dyn Fn(VarId) -> String, depth: usize) -> String {
+    if depth > MAX_DEPTH {
+        return "...".into();
+    }
+    match e {
+        Expr::Const(c) => format!("{c}"),
+        Expr::Var(v) => var(*v),
+        Expr::Duration => "?duration".into(),
+        Expr::Neg(x) => format!("(- {})", show_expr(x, var, depth + 1)),
+        Expr::Bin(op, a, b) => {
+            let op = match op {
+                XOp::Add => "+",
+                XOp::Sub => "-",
+                XOp::Mul => "*",
+                XOp::Div => "/",
+            };
+            format!(
+                "({op} {} {})",
+                show_expr(a, var, depth + 1),
+                show_expr(b, var, depth + 1)
+            )
+        }
+    }
+}
+
 /// The lifted constraint with its variables bound, for messages:
 /// `(sometime (p a))`.
 fn show_kind(inst: &Inst<'_>, k: &LConKind, b: &[ObjId]) -> String {
@@ -312,7 +434,7 @@ fn show_cond(inst: &Inst<'_>, c: &LCond, b: &[ObjId], depth: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::task::{CompOp, FactId, LinExpr, NumCond};
+    use crate::task::{CompOp, LinExpr, NumCond};
 
     fn p() -> Formula {
         Formula::Fact(FactId(0))
@@ -372,5 +494,43 @@ mod tests {
         for c in kept {
             assert_eq!(settle(c.clone()), Ok(Some(c.clone())), "{c:?}");
         }
+    }
+
+    #[test]
+    fn settle_decided_names_the_constraint_before_deciding() {
+        let fact = |f: FactId| format!("(p o{})", f.0);
+        let var = |v: VarId| format!("(f o{})", v.0);
+        let num = Formula::Num(NumCond {
+            expr: LinExpr {
+                constant: -3.0,
+                terms: vec![(VarId(1), 2.0)],
+                nonlinear: Some(Box::new(Expr::Bin(
+                    XOp::Mul,
+                    Box::new(Expr::Var(VarId(0))),
+                    Box::new(Expr::Var(VarId(0))),
+                ))),
+                ..LinExpr::default()
+            },
+            op: CompOp::Le,
+        });
+        let before = Constraint::Sometime(Formula::And(vec![Formula::Fact(FactId(4)), num]));
+        match settle_decided(&before, Constraint::Sometime(Formula::False), &fact, &var) {
+            Err(GroundError::Unsolvable { goal }) => assert_eq!(
+                goal,
+                "constraint (sometime (and (p o4) (<= (+ -3 (* 2 (f o1)) (* (f o0) (f o0))) 0))) \
+                 (it holds in no state, even when deletes are ignored)"
+            ),
+            other => panic!("{other:?}"),
+        }
+        let before = Constraint::Always(Formula::NotFact(FactId(2)));
+        assert_eq!(
+            settle_decided(&before, Constraint::Always(Formula::True), &fact, &var),
+            Ok(None)
+        );
+        let kept = Constraint::HoldAfter(3.0, Formula::Fact(FactId(1)));
+        assert_eq!(
+            settle_decided(&kept, kept.clone(), &fact, &var),
+            Ok(Some(kept.clone()))
+        );
     }
 }
