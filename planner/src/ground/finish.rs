@@ -224,6 +224,26 @@ fn mark_cond(c: &Condition, used: &mut [bool]) {
     c.complex.iter().for_each(|f| mark_formula(f, used));
 }
 
+/// Marks the variables an action reads or writes.
+fn mark_action(a: &GroundAction, used: &mut [bool]) {
+    for c in [&a.start_cond, &a.inv, &a.end_cond] {
+        mark_cond(c, used);
+    }
+    mark_effects(&a.start_eff, used);
+    mark_effects(&a.end_eff, used);
+    a.duration
+        .min
+        .iter()
+        .chain(&a.duration.max)
+        .for_each(|e| mark_lin(e, used));
+    for c in &a.continuous {
+        if let Some(u) = used.get_mut(c.var.index()) {
+            *u = true;
+        }
+        mark_lin(&c.rate, used);
+    }
+}
+
 fn mark_effects(e: &Effects, used: &mut [bool]) {
     let num = |n: &NumEffect, used: &mut [bool]| {
         if let Some(u) = used.get_mut(n.var.index()) {
@@ -250,7 +270,9 @@ pub fn finish(
 ) -> Result<Task, super::GroundError> {
     deadline.check("finish")?;
     let r = &refined.reached;
-    // Dead actions and effects dropped in place (no second action vector).
+    // Dead actions and effects dropped in place (no second action vector);
+    // the variables the kept ones use are marked on the way.
+    let mut used = vec![false; inst.vars.len()];
     let mut actions = std::mem::take(&mut p.actions);
     let (mut i, mut late) = (0usize, None);
     actions.retain_mut(|a| {
@@ -274,6 +296,7 @@ pub fn finish(
         }
         prune_effects(&mut a.start_eff, refined.start_ce(k), r);
         prune_effects(&mut a.end_eff, refined.end_ce(k), r);
+        mark_action(a, &mut used);
         true
     });
     if let Some(e) = late {
@@ -318,28 +341,7 @@ pub fn finish(
         map.facts[old as usize] = new as u32;
     }
     // Variables: those the final task reads or writes.
-    let mut used = vec![false; inst.vars.len()];
-    for (k, a) in actions.iter().enumerate() {
-        if k % 65536 == 65535 {
-            deadline.check("finish")?;
-        }
-        for c in [&a.start_cond, &a.inv, &a.end_cond] {
-            mark_cond(c, &mut used);
-        }
-        mark_effects(&a.start_eff, &mut used);
-        mark_effects(&a.end_eff, &mut used);
-        a.duration
-            .min
-            .iter()
-            .chain(&a.duration.max)
-            .for_each(|e| mark_lin(e, &mut used));
-        for c in &a.continuous {
-            if let Some(u) = used.get_mut(c.var.index()) {
-                *u = true;
-            }
-            mark_lin(&c.rate, &mut used);
-        }
-    }
+    // (actions marked `used` while they were pruned)
     p.timeline
         .iter()
         .for_each(|ev| mark_effects(&ev.effects, &mut used));

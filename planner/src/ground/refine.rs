@@ -83,69 +83,50 @@ pub fn relaxed(f: &Formula, reached: &[bool]) -> bool {
     }
 }
 
-/// One trigger, resolved to what it reads and adds.
-enum Part<'a> {
-    /// A snap part (start, end or instantaneous) or a conditional effect:
-    /// its conditions, its adds, and the triggers it enables when it fires.
-    Snap {
+/// The triggers, flat: built in one pass over the actions, so that the
+/// fixpoint reads only these arrays (an action is touched once, when the
+/// layout is built, instead of at every firing).
+#[derive(Default)]
+struct Trigs<'a> {
+    /// Unsatisfied positive condition facts, plus one for the snap part a
+    /// conditional effect or an end depends on.
+    count: Vec<u32>,
+    /// Firing trigger `t` enables (decrements) the triggers `t+1..en_hi[t]`.
+    en_hi: Vec<u32>,
+    /// `adds[add_off[t]..add_off[t+1]]`: the facts trigger `t` adds.
+    add_off: Vec<u32>,
+    adds: Vec<u32>,
+    /// (fact, trigger) for every positive condition fact.
+    edges: Vec<(u32, u32)>,
+    /// Triggers with complex (disjunctive) conditions, in trigger order.
+    complex: Vec<(u32, [Option<&'a Condition>; 2])>,
+}
+
+impl<'a> Trigs<'a> {
+    fn push(
+        &mut self,
         conds: [Option<&'a Condition>; 2],
-        adds: &'a [FactId],
-        enables: (u32, u32),
-    },
-    Axiom(&'a Axiom),
-}
-
-struct Graph<'a> {
-    actions: &'a [GroundAction],
-    axioms: &'a [Axiom],
-    first: Vec<u32>,
-    ends: Vec<u32>,
-    /// Per trigger: its action (or `actions.len() + axiom`).
-    owner: Vec<u32>,
-}
-
-impl<'a> Graph<'a> {
-    fn part(&self, t: u32) -> Option<Part<'a>> {
-        let o = *self.owner.get(t as usize)? as usize;
-        let Some(a) = self.actions.get(o) else {
-            return self.axioms.get(o - self.actions.len()).map(Part::Axiom);
-        };
-        let (s, e, next) = (self.first[o], self.ends[o], self.first[o + 1]);
-        let start_ce_end = if e == NONE { next } else { e };
-        Some(if t == s {
-            Part::Snap {
-                conds: [Some(&a.start_cond), None],
-                adds: &a.start_eff.add,
-                enables: (s + 1, if e == NONE { next } else { e + 1 }),
+        adds: &[FactId],
+        dep: u32,
+        en_hi: u32,
+        n_facts: usize,
+    ) -> Result<(), GroundError> {
+        let t = u32_of(self.count.len())?;
+        let mut n = dep;
+        for c in conds.into_iter().flatten() {
+            for f in c.pos.iter().filter(|f| f.index() < n_facts) {
+                self.edges.push((f.0, t));
+                n += 1;
             }
-        } else if t < start_ce_end {
-            let ce = a.start_eff.conditional.get((t - s - 1) as usize)?;
-            Part::Snap {
-                conds: [Some(&ce.cond), None],
-                adds: &ce.add,
-                enables: (t, t),
-            }
-        } else if t == e {
-            Part::Snap {
-                conds: [Some(&a.inv), Some(&a.end_cond)],
-                adds: &a.end_eff.add,
-                enables: (e + 1, next),
-            }
-        } else {
-            let ce = a.end_eff.conditional.get((t - e - 1) as usize)?;
-            Part::Snap {
-                conds: [Some(&ce.cond), None],
-                adds: &ce.add,
-                enables: (t, t),
-            }
-        })
-    }
-}
-
-fn conds_of<'a>(p: &Part<'a>) -> [Option<&'a Condition>; 2] {
-    match p {
-        Part::Snap { conds, .. } => *conds,
-        Part::Axiom(ax) => [Some(&ax.body), None],
+        }
+        if conds.into_iter().flatten().any(|c| !c.complex.is_empty()) {
+            self.complex.push((t, conds));
+        }
+        self.count.push(n);
+        self.en_hi.push(en_hi);
+        self.adds.extend(adds.iter().map(|f| f.0));
+        self.add_off.push(u32_of(self.adds.len())?);
+        Ok(())
     }
 }
 
@@ -176,86 +157,96 @@ pub fn refine(
     name: &dyn Fn(FactId) -> String,
 ) -> Result<Refined, GroundError> {
     const PHASE: &str = "ground reachability";
-    // Trigger layout.
-    let mut g = Graph {
-        actions,
-        axioms,
-        first: Vec::with_capacity(actions.len() + 1),
-        ends: Vec::with_capacity(actions.len()),
-        owner: Vec::new(),
+    // Trigger layout, counters, adds and condition edges in one pass.
+    let mut first = Vec::with_capacity(actions.len() + 1);
+    let mut ends = Vec::with_capacity(actions.len());
+    let mut tr = Trigs {
+        add_off: vec![0],
+        ..Trigs::default()
     };
-    let mut n_trigs = 0usize;
     for (i, a) in actions.iter().enumerate() {
         if i % 65536 == 65535 {
             deadline.check(PHASE)?;
         }
-        g.first.push(u32_of(n_trigs)?);
-        n_trigs += 1 + a.start_eff.conditional.len();
-        if a.durative {
-            g.ends.push(u32_of(n_trigs)?);
-            n_trigs += 1 + a.end_eff.conditional.len();
+        let s = u32_of(tr.count.len())?;
+        let n_sce = u32_of(a.start_eff.conditional.len())?;
+        let n_ece = if a.durative {
+            u32_of(a.end_eff.conditional.len())?
         } else {
-            g.ends.push(NONE);
+            0
+        };
+        let e = s.checked_add(1 + n_sce).ok_or_else(too_large)?;
+        let next = if a.durative {
+            e.checked_add(1 + n_ece).ok_or_else(too_large)?
+        } else {
+            e
+        };
+        first.push(s);
+        let start_en = if a.durative { e + 1 } else { next };
+        tr.push(
+            [Some(&a.start_cond), None],
+            &a.start_eff.add,
+            0,
+            start_en,
+            n_facts,
+        )?;
+        for ce in &a.start_eff.conditional {
+            let t = u32_of(tr.count.len())?;
+            tr.push([Some(&ce.cond), None], &ce.add, 1, t + 1, n_facts)?;
         }
-    }
-    g.first.push(u32_of(n_trigs)?);
-    u32_of(n_trigs + axioms.len())?;
-    g.owner = Vec::with_capacity(n_trigs + axioms.len());
-    for (i, w) in g.first.windows(2).enumerate() {
-        g.owner
-            .extend(std::iter::repeat_n(i as u32, (w[1] - w[0]) as usize));
-    }
-    g.owner
-        .extend((0..axioms.len()).map(|x| (actions.len() + x) as u32));
-    let n_trigs = g.owner.len();
-
-    // Counters (dependencies on snap parts first) and watch-list degrees.
-    let mut count = vec![0u32; n_trigs];
-    for w in g.first.windows(2) {
-        for t in w[0] + 1..w[1] {
-            count[t as usize] = 1;
-        }
-    }
-    let in_range = |f: &FactId| f.index() < n_facts;
-    let mut degree = vec![0u32; n_facts + 1];
-    for t in 0..n_trigs as u32 {
-        if t % 65536 == 65535 {
-            deadline.check(PHASE)?;
-        }
-        let Some(p) = g.part(t) else { continue };
-        for c in conds_of(&p).into_iter().flatten() {
-            for f in c.pos.iter().filter(|f| in_range(f)) {
-                degree[f.index()] += 1;
-                count[t as usize] += 1;
+        if a.durative {
+            ends.push(e);
+            tr.push(
+                [Some(&a.inv), Some(&a.end_cond)],
+                &a.end_eff.add,
+                1,
+                next,
+                n_facts,
+            )?;
+            for ce in &a.end_eff.conditional {
+                let t = u32_of(tr.count.len())?;
+                tr.push([Some(&ce.cond), None], &ce.add, 1, t + 1, n_facts)?;
             }
+        } else {
+            ends.push(NONE);
         }
+    }
+    first.push(u32_of(tr.count.len())?);
+    for ax in axioms {
+        let t = u32_of(tr.count.len())?;
+        tr.push([Some(&ax.body), None], &[ax.head], 0, t + 1, n_facts)?;
+    }
+    let n_trigs = tr.count.len();
+    let Trigs {
+        mut count,
+        en_hi,
+        add_off,
+        adds,
+        edges,
+        complex,
+    } = tr;
+
+    // Watch lists (fact -> triggers) by a counting sort of the edges.
+    u32_of(edges.len())?;
+    let mut degree = vec![0u32; n_facts + 1];
+    for &(f, _) in &edges {
+        degree[f as usize] += 1;
     }
     // CSR: degree becomes the start offsets.
     let mut total = 0u32;
     for d in degree.iter_mut() {
         let k = *d;
         *d = total;
-        total = total
-            .checked_add(k)
-            .filter(|&x| x != NONE)
-            .ok_or_else(too_large)?;
+        total += k;
     }
     let mut fill = degree.clone();
     let mut watch = vec![0u32; total as usize];
-    for t in 0..n_trigs as u32 {
-        if t % 65536 == 65535 {
-            deadline.check(PHASE)?;
-        }
-        let Some(p) = g.part(t) else { continue };
-        for c in conds_of(&p).into_iter().flatten() {
-            for f in c.pos.iter().filter(|f| in_range(f)) {
-                let slot = &mut fill[f.index()];
-                watch[*slot as usize] = t;
-                *slot += 1;
-            }
-        }
+    for &(f, t) in &edges {
+        let slot = &mut fill[f as usize];
+        watch[*slot as usize] = t;
+        *slot += 1;
     }
-    drop(fill);
+    drop((edges, fill));
 
     // The fixpoint.
     let mut reached = vec![false; n_facts];
@@ -290,27 +281,27 @@ pub fn refine(
                     count: &mut [u32],
                     ready: &mut Vec<u32>|
      -> bool {
-        let Some(p) = g.part(t) else { return true };
-        let ok = conds_of(&p)
-            .into_iter()
-            .flatten()
-            .all(|c| c.complex.iter().all(|f| relaxed(f, reached)));
-        if !ok {
-            return false;
+        if let Ok(k) = complex.binary_search_by_key(&t, |x| x.0) {
+            let ok = complex[k]
+                .1
+                .into_iter()
+                .flatten()
+                .all(|c| c.complex.iter().all(|f| relaxed(f, reached)));
+            if !ok {
+                return false;
+            }
         }
         fired[t as usize] = true;
-        match p {
-            Part::Snap { adds, enables, .. } => {
-                adds.iter().for_each(|f| reach(f, reached, queue));
-                for x in enables.0..enables.1 {
-                    let c = &mut count[x as usize];
-                    *c = c.saturating_sub(1);
-                    if *c == 0 {
-                        ready.push(x);
-                    }
-                }
+        let (lo, hi) = (add_off[t as usize], add_off[t as usize + 1]);
+        for &f in &adds[lo as usize..hi as usize] {
+            reach(&FactId(f), reached, queue);
+        }
+        for x in t + 1..en_hi[t as usize] {
+            let c = &mut count[x as usize];
+            *c = c.saturating_sub(1);
+            if *c == 0 {
+                ready.push(x);
             }
-            Part::Axiom(ax) => reach(&ax.head, reached, queue),
         }
         true
     };
@@ -367,7 +358,7 @@ pub fn refine(
             break;
         }
     }
-    drop((watch, degree, count));
+    drop((watch, degree, count, en_hi, add_off, adds));
     for f in &goal.pos {
         if !reached.get(f.index()).copied().unwrap_or(false) {
             return Err(GroundError::Unsolvable { goal: name(*f) });
@@ -383,7 +374,7 @@ pub fn refine(
     Ok(Refined {
         reached,
         fired,
-        first: g.first,
-        ends: g.ends,
+        first,
+        ends,
     })
 }
