@@ -10,10 +10,14 @@ pub enum GroundError {
     /// The input uses a feature the grounder does not support.
     #[error("unsupported feature: {feature}")]
     Unsupported { feature: String, span: Span },
-    /// A goal is unreachable even in the delete relaxation (TILs counted).
+    /// A goal is unreachable even in the delete relaxation (TILs counted),
+    /// or a PDDL3 constraint no plan can satisfy (`goal` then starts with
+    /// `constraint` and says why).
     #[error("no relaxed solution: goal {goal} is unreachable")]
     Unsolvable { goal: String },
-    /// A numeric expression that is not linear once static functions are folded.
+    /// A numeric expression the task cannot carry: `total-time` inside a
+    /// product or quotient of non-constant parts (other non-linear
+    /// expressions are kept as [`crate::task::LinExpr::nonlinear`]).
     #[error("non-linear numeric expression: {what}")]
     NonLinear { what: String, span: Span },
     /// Derived predicates that depend negatively on each other through a cycle.
