@@ -56,13 +56,16 @@ pub struct Inst<'a> {
     obj_syms: Vec<pddl::Symbol>,
     /// A reused binding buffer for [`Inst::action`].
     binding: Vec<ObjId>,
+    /// Checked while quantifiers expand (see [`Inst::with_deadline`]).
+    deadline: Deadline,
     pub facts: Interner,
     pub vars: Interner,
     pub var_init: FxHashMap<Box<[u32]>, f64>,
     key: Vec<u32>,
     /// Atoms the lifted fixpoint reached.
     reached: &'a Reached,
-    /// Per schema: the top-level positive atoms of all its conditions.
+    /// Per schema: the top-level positive atoms of its conditions that the
+    /// lifted fixpoint did not join (the others hold for every candidate).
     schema_atoms: Vec<Vec<LAtom>>,
     /// Candidates dropped because an atom of their invariant or end
     /// condition is not even lifted-reachable.
@@ -176,24 +179,22 @@ impl<'a> Inst<'a> {
                 .map(|o| pddl::Symbol::intern(u.name(o)))
                 .collect(),
             binding: Vec::new(),
+            deadline: Deadline(None),
             facts: Interner::default(),
             vars: Interner::default(),
             var_init,
             key: Vec::new(),
             reached,
-            schema_atoms: l
-                .schemas
-                .iter()
-                .map(|s| {
-                    [&s.start, &s.inv, &s.end]
-                        .iter()
-                        .flat_map(|c| c.top_atoms())
-                        .cloned()
-                        .collect()
-                })
-                .collect(),
+            schema_atoms: reached.unjoined.clone(),
             dead_ends: 0,
         }
+    }
+
+    /// Checks `deadline` every 64k quantifier instances too (a single
+    /// formula may expand up to ten million of them).
+    pub fn with_deadline(mut self, deadline: Deadline) -> Self {
+        self.deadline = deadline;
+        self
     }
 
     fn atom_key(&mut self, a: &LAtom, b: &[ObjId]) {
@@ -387,6 +388,9 @@ impl<'a> Inst<'a> {
                 });
             }
             *budget -= 1;
+            if budget.is_multiple_of(1 << 16) {
+                self.deadline.check("instantiation")?;
+            }
             return f(self, b);
         };
         if b.len() <= slot as usize {

@@ -19,6 +19,8 @@ pub struct KeySet {
     start: Vec<u32>,
     /// Entries (see [`entry`]), `EMPTY` for a free slot; the length is a power of two.
     table: Vec<u64>,
+    /// Keys in the table (those [`KeySet::push_unique`] appended are not).
+    tabled: usize,
 }
 
 impl Default for KeySet {
@@ -27,6 +29,7 @@ impl Default for KeySet {
             words: Vec::new(),
             start: vec![0],
             table: vec![EMPTY; 16],
+            tabled: 0,
         }
     }
 }
@@ -95,10 +98,23 @@ impl KeySet {
         self.words.extend_from_slice(key);
         self.start.push(self.words.len() as u32);
         self.table[s] = entry(id, h);
-        if self.len() * 2 > self.table.len() {
+        self.tabled += 1;
+        if self.tabled * 2 > self.table.len() {
             self.grow();
         }
         (id, true)
+    }
+
+    /// Appends a key the caller knows is new, without entering it in the
+    /// table: it gets an id and [`KeySet::key`] reads it, but [`KeySet::get`]
+    /// does not find it. For keys that are produced exactly once and never
+    /// looked up (millions of ground actions), this saves the table's memory
+    /// and its cache misses.
+    pub fn push_unique(&mut self, key: &[u32]) -> u32 {
+        let id = self.len() as u32;
+        self.words.extend_from_slice(key);
+        self.start.push(self.words.len() as u32);
+        id
     }
 
     fn grow(&mut self) {
@@ -135,6 +151,18 @@ mod tests {
         assert_eq!(s.key(0), &[1, 2, 3]);
         assert_eq!(s.key(2), &[] as &[u32]);
         assert_eq!(s.key(9), &[] as &[u32]);
+    }
+
+    #[test]
+    fn unique_keys_are_read_but_not_found() {
+        let mut s = KeySet::default();
+        assert_eq!(s.insert(&[1, 2]), (0, true));
+        assert_eq!(s.push_unique(&[3, 4]), 1);
+        assert_eq!(s.insert(&[5]), (2, true));
+        assert_eq!(s.key(1), &[3, 4]);
+        assert_eq!(s.get(&[3, 4]), None);
+        assert_eq!(s.get(&[5]), Some(2));
+        assert_eq!(s.len(), 3);
     }
 
     #[test]

@@ -160,11 +160,16 @@ pub fn ground(
     let t2 = Instant::now();
     stats.reach_s = secs(t2 - t1);
 
-    let mut inst = instantiate::Inst::new(&l, &u, &reached);
-    let mut actions = Vec::with_capacity(reached.n_actions());
-    for (i, (si, args)) in reached.actions().enumerate() {
+    let mut inst = instantiate::Inst::new(&l, &u, &reached).with_deadline(deadline);
+    // Reserved up front (growing a vector of ~600-byte actions copies it),
+    // but not beyond a million: candidates may be dropped, and a capped
+    // address space would fail on the reservation alone.
+    let mut actions = Vec::with_capacity(reached.n_actions().min(1 << 20));
+    let mut args = Vec::new();
+    for i in 0..reached.n_actions() {
         inst.tick(i, &deadline)?;
-        if let Some(a) = inst.action(si, args)? {
+        let si = reached.action(i, &mut args);
+        if let Some(a) = inst.action(si, &args)? {
             actions.push(a);
             if let Some(cap) = opts.max_ground_actions {
                 if actions.len() > cap {

@@ -27,6 +27,9 @@ struct Rule {
     free: Vec<Slot>,
     /// For each trigger position, the order to join the other body atoms.
     plans: Vec<Plan>,
+    /// Whether two body atoms share a predicate (one atom may then fill
+    /// two positions, and the same combination be found twice).
+    repeats: bool,
 }
 
 /// How one trigger position of a rule joins the rest of its body.
@@ -51,8 +54,11 @@ pub struct Reached {
     /// Reached atoms of real predicates (static ones included).
     pub atoms: usize,
     keys: KeySet,
-    /// Ids of action instantiations, sorted by (schema, args).
-    actions: Vec<u32>,
+    /// Action instantiations, sorted by (schema, args).
+    actions: Sorted,
+    /// Per schema: the atoms of its conditions the fixpoint did not join
+    /// (beyond [`MAX_JOIN`]); instantiation checks them.
+    pub unjoined: Vec<Vec<LAtom>>,
     /// Ids of derived-clause instantiations, sorted by (clause, values).
     clauses: Vec<u32>,
     /// First pseudo-predicate of actions (= number of real predicates).
@@ -61,22 +67,108 @@ pub struct Reached {
     nc0: u32,
 }
 
+/// Sorted action instantiations: packed into one word each when the
+/// schema index and arguments fit (sorting and reading them back then
+/// touches no hash-table memory), ids into the key store otherwise.
+#[derive(Debug)]
+enum Sorted {
+    /// `schema << (64 - sbits) | arg0 << (64 - sbits - obits) | ...`, sorted.
+    Packed {
+        keys: Vec<u64>,
+        sbits: u32,
+        obits: u32,
+        arity: Vec<u8>,
+    },
+    Ids(Vec<u32>),
+}
+
+impl Default for Sorted {
+    fn default() -> Self {
+        Sorted::Ids(Vec::new())
+    }
+}
+
+/// Bits to write values below `n`.
+fn bits_for(n: usize) -> u32 {
+    usize::BITS - n.saturating_sub(1).leading_zeros()
+}
+
+impl Sorted {
+    /// Sorts the action keys `[np + schema, args...]` with ids `ids`.
+    fn build(keys: &KeySet, mut ids: Vec<u32>, np: u32, arity: Vec<u8>, n_obj: usize) -> Sorted {
+        let sbits = bits_for(arity.len()).max(1);
+        let obits = bits_for(n_obj).max(1);
+        let max_arity = arity.iter().copied().max().unwrap_or(0) as u32;
+        if sbits + max_arity * obits <= 64 {
+            let mut packed: Vec<u64> = ids
+                .iter()
+                .map(|&a| {
+                    let k = keys.key(a);
+                    let si = u64::from(k.first().map_or(0, |p| p.saturating_sub(np)));
+                    let mut shift = 64 - sbits;
+                    let mut x = si << shift;
+                    for &o in k.get(1..).unwrap_or(&[]) {
+                        shift -= obits;
+                        x |= u64::from(o) << shift;
+                    }
+                    x
+                })
+                .collect();
+            drop(ids);
+            packed.sort_unstable();
+            return Sorted::Packed {
+                keys: packed,
+                sbits,
+                obits,
+                arity,
+            };
+        }
+        ids.sort_unstable_by(|&a, &b| keys.key(a).cmp(keys.key(b)));
+        Sorted::Ids(ids)
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            Sorted::Packed { keys, .. } => keys.len(),
+            Sorted::Ids(v) => v.len(),
+        }
+    }
+}
+
 impl Reached {
     /// Number of action instantiations.
     pub fn n_actions(&self) -> usize {
         self.actions.len()
     }
 
-    /// Action instantiations `(schema, args)`, sorted.
-    pub fn actions(&self) -> impl Iterator<Item = (usize, &[ObjId])> + '_ {
-        self.actions.iter().map(|&a| {
-            let k = self.keys.key(a);
-            let p = k.first().copied().unwrap_or(0);
-            (
-                (p.saturating_sub(self.np)) as usize,
-                k.get(1..).unwrap_or(&[]),
-            )
-        })
+    /// The `i`-th action instantiation in sorted order (by schema, then
+    /// arguments): its schema, with its arguments written to `args`.
+    pub fn action(&self, i: usize, args: &mut Vec<ObjId>) -> usize {
+        args.clear();
+        match &self.actions {
+            Sorted::Packed {
+                keys,
+                sbits,
+                obits,
+                arity,
+            } => {
+                let x = keys.get(i).copied().unwrap_or(0);
+                let si = (x >> (64 - sbits)) as usize;
+                let n = arity.get(si).copied().unwrap_or(0);
+                let mask = (1u64 << obits) - 1;
+                let mut shift = 64 - sbits;
+                for _ in 0..n {
+                    shift -= obits;
+                    args.push(((x >> shift) & mask) as ObjId);
+                }
+                si
+            }
+            Sorted::Ids(ids) => {
+                let k = ids.get(i).map_or(&[][..], |&a| self.keys.key(a));
+                args.extend_from_slice(k.get(1..).unwrap_or(&[]));
+                k.first().map_or(0, |p| p.saturating_sub(self.np)) as usize
+            }
+        }
     }
 
     /// Derived-clause instantiations `(clause, values of its vars)`, sorted.
@@ -107,6 +199,9 @@ struct Store {
     lookup: Vec<Vec<bool>>,
     /// Per predicate: whether some join scans all its atoms.
     scan: Vec<bool>,
+    /// Per predicate: whether every atom of it is derived exactly once, so
+    /// it is stored without a hash-table entry (actions: see [`unique_heads`]).
+    unique: Vec<bool>,
 }
 
 impl Store {
@@ -123,7 +218,17 @@ impl Store {
     }
 
     fn insert(&mut self, key: &[u32]) -> bool {
-        self.keys.insert(key).1
+        let unique = key
+            .first()
+            .and_then(|&p| self.unique.get(p as usize))
+            .copied()
+            .unwrap_or(false);
+        if unique {
+            self.keys.push_unique(key);
+            true
+        } else {
+            self.keys.insert(key).1
+        }
     }
 
     fn make_visible(&mut self, a: u32) {
@@ -224,6 +329,7 @@ fn make_rule(
         eqs,
         free,
         plans,
+        repeats,
     }
 }
 
@@ -298,6 +404,35 @@ fn join_order(body: &[LAtom], first: usize, n_slots: usize) -> Vec<usize> {
     order
 }
 
+/// Predicates among `preds` that each key is derived for at most once:
+/// those only one rule derives, when that rule's head binds every variable
+/// of its body and its body repeats no predicate. Semi-naive evaluation
+/// finds each combination of body atoms once (when its last atom is
+/// processed), and the body atoms follow from the head, so the head is
+/// found once. Ground actions are such keys; they are never looked up.
+fn unique_heads(rules: &[Rule], preds: std::ops::Range<u32>, n_preds: usize) -> Vec<bool> {
+    let mut count = vec![0usize; n_preds];
+    let mut ok = vec![true; n_preds];
+    for r in rules {
+        let mut in_head = vec![false; r.doms.len()];
+        add_vars(&r.heads, &mut in_head);
+        let mut in_body = vec![false; r.doms.len()];
+        add_vars(&r.body, &mut in_body);
+        let covered = in_body.iter().zip(&in_head).all(|(&b, &h)| !b || h);
+        for h in &r.heads {
+            if let (Some(c), Some(o)) =
+                (count.get_mut(h.pred as usize), ok.get_mut(h.pred as usize))
+            {
+                *c += 1;
+                *o &= covered && !r.repeats && r.heads.len() == 1;
+            }
+        }
+    }
+    (0..n_preds as u32)
+        .map(|p| preds.contains(&p) && count[p as usize] == 1 && ok[p as usize])
+        .collect()
+}
+
 /// Builds the rules and runs the fixpoint.
 pub fn reach(
     l: &Lifted,
@@ -315,6 +450,7 @@ pub fn reach(
     };
     let mut rules = Vec::new();
     let mut nm = 0u32;
+    let mut unjoined = Vec::with_capacity(l.schemas.len());
     for (si, s) in l.schemas.iter().enumerate() {
         let np_s = s.params.len();
         let vars: Vec<(Slot, DomId)> = s
@@ -380,6 +516,7 @@ pub fn reach(
             // an action whose start needs little is not enumerated first).
             let mut act_body = body.clone();
             act_body.extend(fluent_later);
+            unjoined.push(act_body.get(MAX_JOIN..).unwrap_or(&[]).to_vec());
             rules.push(make_rule(
                 np_s,
                 &vars,
@@ -393,6 +530,7 @@ pub fn reach(
                 rules.push(r);
             }
         } else {
+            unjoined.push(body.get(MAX_JOIN..).unwrap_or(&[]).to_vec());
             let r = make_rule(np_s, &vars, body, vec![start.clone()], eqs, &mut nm);
             rules.push(r);
         }
@@ -434,6 +572,7 @@ pub fn reach(
         u,
         store: Store {
             by_pred: vec![Vec::new(); n_preds],
+            unique: unique_heads(&rules, np..np + ns, n_preds),
             ..Store::default()
         },
         cap,
@@ -531,15 +670,27 @@ pub fn reach(
         if p < np {
             res.atoms += 1;
         } else if p < np + ns {
-            res.actions.push(a);
+            if let Sorted::Ids(v) = &mut res.actions {
+                v.push(a);
+            }
         } else if p < np + ns + nc {
             res.clauses.push(a);
         }
     }
-    res.actions
-        .sort_unstable_by(|&a, &b| keys.key(a).cmp(keys.key(b)));
+    deadline.check("reachability fixpoint")?;
+    let ids = match std::mem::take(&mut res.actions) {
+        Sorted::Ids(ids) => ids,
+        Sorted::Packed { .. } => Vec::new(),
+    };
+    let arity = l
+        .schemas
+        .iter()
+        .map(|s| s.params.len().min(255) as u8)
+        .collect();
+    res.actions = Sorted::build(&keys, ids, np, arity, u.count());
     res.clauses
         .sort_unstable_by(|&a, &b| keys.key(a).cmp(keys.key(b)));
+    res.unjoined = unjoined;
     res.keys = keys;
     Ok(res)
 }
