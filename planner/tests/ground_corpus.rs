@@ -80,7 +80,13 @@ fn check(dom: &Path, prob: &Path) -> Result<Option<String>, String> {
     let pt = std::fs::read_to_string(prob).map_err(|e| e.to_string())?;
     let d = pddl::parse::parse_domain(&dt, pddl::FileId(0)).map_err(|e| format!("parse: {e}"))?;
     let p = pddl::parse::parse_problem(&pt, pddl::FileId(1)).map_err(|e| format!("parse: {e}"))?;
-    match ground(&d, &p, &GroundOptions::default()) {
+    // A generous deadline: an instance that stops grounding in reasonable
+    // time fails the test instead of hanging CI.
+    let opts = GroundOptions {
+        deadline: Some(std::time::Instant::now() + std::time::Duration::from_secs(120)),
+        ..GroundOptions::default()
+    };
+    match ground(&d, &p, &opts) {
         Ok(g) => {
             let t = &g.task;
             // Structural invariants of every task.

@@ -412,7 +412,6 @@ pub fn finish(
         }
     }
     task.axiom_strata.retain(|s| !s.is_empty());
-    let mut goal = goal;
     map.cond(&mut goal);
     task.goal = goal;
     for mut c in std::mem::take(&mut p.constraints) {
