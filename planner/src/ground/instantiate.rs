@@ -14,21 +14,87 @@ use pddl::ast::CompOp;
 use pddl::Span;
 use rustc_hash::FxHashMap;
 
-/// Interns ground keys `[head, args...]` to dense provisional ids.
+/// Largest direct-indexed table (entries) for one predicate or function.
+const MAX_DENSE: usize = 1 << 22;
+
+/// Interns ground keys `[head, args...]` to dense provisional ids. Heads of
+/// small arity get a direct-indexed table (`args` as digits base the
+/// number of objects), the others a hash set.
 #[derive(Default, Debug)]
 pub struct Interner {
     map: KeySet,
+    /// The interned id of each key of `map`, by `map` id.
+    map_ids: Vec<u32>,
+    /// Per head: the direct table (id + 1, 0 for none), when small enough.
+    dense: Vec<Vec<u32>>,
+    n_obj: usize,
     /// The key of every id (what `finish` sorts and names by).
     pub keys: Vec<Box<[u32]>>,
 }
 
 impl Interner {
+    /// An interner with direct tables for heads whose `arity` gives at most
+    /// [`MAX_DENSE`] keys over `n_obj` objects.
+    pub fn with_arities(arities: impl Iterator<Item = usize>, n_obj: usize) -> Interner {
+        let dense = arities
+            .map(|a| {
+                let n = u32::try_from(a)
+                    .ok()
+                    .and_then(|a| n_obj.checked_pow(a))
+                    .filter(|&n| n <= MAX_DENSE);
+                n.map_or_else(Vec::new, |n| vec![0; n])
+            })
+            .collect();
+        Interner {
+            dense,
+            n_obj,
+            ..Interner::default()
+        }
+    }
+
+    /// The direct-table slot of `key`, if its head has a table.
+    fn slot(&self, key: &[u32]) -> Option<(usize, usize)> {
+        let (&head, args) = key.split_first()?;
+        let table = self.dense.get(head as usize)?;
+        if table.is_empty() {
+            return None;
+        }
+        let mut i = 0usize;
+        for &a in args {
+            if a as usize >= self.n_obj {
+                return None;
+            }
+            i = i * self.n_obj + a as usize;
+        }
+        (i < table.len()).then_some((head as usize, i))
+    }
+
+    /// The id of `key`, if interned.
+    pub fn get(&self, key: &[u32]) -> Option<u32> {
+        if let Some((h, i)) = self.slot(key) {
+            return self.dense[h][i].checked_sub(1);
+        }
+        let kid = self.map.get(key)?;
+        self.map_ids.get(kid as usize).copied()
+    }
+
     pub fn intern(&mut self, key: &[u32]) -> u32 {
-        let (id, new) = self.map.insert(key);
+        let next = self.keys.len() as u32;
+        if let Some((h, i)) = self.slot(key) {
+            let e = self.dense[h][i];
+            if e != 0 {
+                return e - 1;
+            }
+            self.dense[h][i] = next + 1;
+            self.keys.push(key.into());
+            return next;
+        }
+        let (kid, new) = self.map.insert(key);
         if new {
+            self.map_ids.push(next);
             self.keys.push(key.into());
         }
-        id
+        self.map_ids.get(kid as usize).copied().unwrap_or(next)
     }
 
     pub fn len(&self) -> usize {
@@ -50,7 +116,7 @@ pub struct Inst<'a> {
     /// Initial atoms of static predicates.
     statics: KeySet,
     /// Keys of the defined static function values, and the values by id.
-    static_keys: KeySet,
+    static_keys: Interner,
     static_values: Vec<f64>,
     /// Every object's name as a symbol, by id (the arguments of ground actions).
     obj_syms: Vec<pddl::Symbol>,
@@ -150,7 +216,12 @@ impl<'a> Inst<'a> {
                 statics.insert(&k);
             }
         }
-        let mut static_keys = KeySet::default();
+        let mut static_keys = Interner::with_arities(
+            l.funcs
+                .iter()
+                .map(|f| if f.is_static { f.arity } else { usize::MAX }),
+            u.count(),
+        );
         let mut static_values = Vec::new();
         let mut var_init = FxHashMap::default();
         for (f, args, v) in &l.init_values {
@@ -159,10 +230,10 @@ impl<'a> Inst<'a> {
             k.extend_from_slice(args);
             if l.funcs.get(*f as usize).is_some_and(|i| i.is_static) {
                 // A later value for the same fluent replaces the earlier one.
-                let (id, new) = static_keys.insert(&k);
-                if new {
+                let id = static_keys.intern(&k) as usize;
+                if id == static_values.len() {
                     static_values.push(*v);
-                } else if let Some(x) = static_values.get_mut(id as usize) {
+                } else if let Some(x) = static_values.get_mut(id) {
                     *x = *v;
                 }
             } else {
@@ -180,8 +251,20 @@ impl<'a> Inst<'a> {
                 .collect(),
             binding: Vec::new(),
             deadline: Deadline(None),
-            facts: Interner::default(),
-            vars: Interner::default(),
+            facts: Interner::with_arities(
+                // Static predicates and functions are folded, never interned.
+                l.preds.iter().map(|p| match p.kind {
+                    PredKind::Static => usize::MAX,
+                    _ => p.arity,
+                }),
+                u.count(),
+            ),
+            vars: Interner::with_arities(
+                l.funcs
+                    .iter()
+                    .map(|f| if f.is_static { usize::MAX } else { f.arity }),
+                u.count(),
+            ),
             var_init,
             key: Vec::new(),
             reached,
@@ -767,5 +850,31 @@ impl<'a> Inst<'a> {
             deadline.check("instantiation")?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Interner;
+
+    #[test]
+    fn interner_ids_follow_first_use_across_direct_and_hashed_heads() {
+        // Head 0 (arity 2) has a direct table over 3 objects; head 1 (arity
+        // 30) is hashed.
+        let mut i = Interner::with_arities([2, 30].into_iter(), 3);
+        let wide: Vec<u32> = std::iter::once(1).chain([2; 30]).collect();
+        assert_eq!(i.intern(&[0, 1, 2]), 0);
+        assert_eq!(i.intern(&wide), 1);
+        assert_eq!(i.intern(&[0, 2, 1]), 2);
+        // An argument outside the objects falls back to the hash set.
+        assert_eq!(i.intern(&[0, 7, 0]), 3);
+        assert_eq!(i.intern(&[0, 1, 2]), 0);
+        assert_eq!(i.intern(&wide), 1);
+        assert_eq!(i.intern(&[0, 7, 0]), 3);
+        assert_eq!(i.get(&[0, 2, 1]), Some(2));
+        assert_eq!(i.get(&[0, 2, 2]), None);
+        assert_eq!(i.get(&[5]), None);
+        assert_eq!(i.len(), 4);
+        assert_eq!(&*i.keys[3], &[0, 7, 0]);
     }
 }
