@@ -4,6 +4,7 @@
 //! objects in declaration order), so ids never depend on hashing or on the
 //! order of instantiation.
 
+use super::constraints::settle_decided;
 use super::instantiate::{fand, for_, to_condition, Inst};
 use super::lifted::PredKind;
 use super::refine::Refined;
@@ -321,12 +322,22 @@ pub fn finish(
         goal = Condition::default();
     }
     // Constraints: literals on facts no happening can make true are decided
-    // (sound in every state, since `r` over-approximates what can hold).
-    for c in &mut p.constraints {
-        for f in constraint_formulas(c) {
+    // (sound in every state, since `r` over-approximates what can hold);
+    // then settled: dropped when every plan satisfies it, `Unsolvable`
+    // naming it when none can.
+    let mut constraints = Vec::with_capacity(p.constraints.len());
+    for before in std::mem::take(&mut p.constraints) {
+        let mut after = before.clone();
+        for f in constraint_formulas(&mut after) {
             *f = simplify_formula(std::mem::replace(f, Formula::True), r);
         }
+        let fact = |f: FactId| provisional_name(&inst.facts.keys, f.index(), true, inst);
+        let var = |v: VarId| provisional_name(&inst.vars.keys, v.index(), false, inst);
+        if let Some(c) = settle_decided(&before, after, &fact, &var)? {
+            constraints.push(c);
+        }
     }
+    p.constraints = constraints;
 
     // Renumber facts: reached ones, sorted by key.
     let mut fact_ids: Vec<u32> = (0..inst.facts.len() as u32)
@@ -468,6 +479,20 @@ pub fn finish(
     Ok(task)
 }
 
+/// `(head a b)` of a provisional fact (`fact`) or variable id.
+fn provisional_name(keys: &[Box<[u32]>], id: usize, fact: bool, inst: &Inst<'_>) -> String {
+    let Some(key) = keys.get(id) else {
+        return "?".into();
+    };
+    let head = key.first().copied().unwrap_or(0) as usize;
+    let head = if fact {
+        inst.l.preds.get(head).map(|p| p.name.orig.as_str())
+    } else {
+        inst.l.funcs.get(head).map(|f| f.name.orig.as_str())
+    };
+    render(head.unwrap_or("?"), key.get(1..).unwrap_or(&[]), inst.u)
+}
+
 /// `(head a b)`.
 pub fn render(head: &str, args: &[u32], u: &super::types::Universe) -> String {
     let mut s = String::with_capacity(2 + head.len() + args.len() * 8);
@@ -479,4 +504,48 @@ pub fn render(head: &str, args: &[u32], u: &super::types::Universe) -> String {
     }
     s.push(')');
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::ground::{ground, GroundError, GroundOptions};
+    use crate::task::Constraint;
+
+    /// `broken` is fluent and lifted-reachable (the lifted fixpoint ignores
+    /// `haunt`'s disjunction), but no ground action sequence reaches it.
+    const DOMAIN: &str = "(define (domain lamp)
+        (:requirements :strips :disjunctive-preconditions :constraints)
+        (:predicates (on) (off) (broken) (wired) (ghost))
+        (:action switch :parameters () :precondition (and (off) (wired))
+                 :effect (and (on) (not (off))))
+        (:action haunt :parameters () :precondition (or (broken) (and (broken) (on)))
+                 :effect (ghost))
+        (:action smash :parameters () :precondition (ghost) :effect (broken)))";
+
+    fn with(cons: &str) -> Result<Vec<Constraint>, GroundError> {
+        let p = format!(
+            "(define (problem p) (:domain lamp) (:init (off) (wired)) (:goal (on))
+              (:constraints {cons}))"
+        );
+        let d = pddl::parse::parse_domain(DOMAIN, pddl::FileId(0)).expect("domain parses");
+        let p = pddl::parse::parse_problem(&p, pddl::FileId(1)).expect("problem parses");
+        ground(&d, &p, &GroundOptions::default()).map(|g| g.task.constraints)
+    }
+
+    #[test]
+    fn constraints_decided_by_reachability_are_settled() {
+        // `broken` is unreachable: `always (not (broken))` holds in every
+        // plan and is dropped; `sometime (broken)` holds in none and is named.
+        assert_eq!(with("(always (not (broken)))"), Ok(Vec::new()));
+        match with("(sometime (broken))") {
+            Err(GroundError::Unsolvable { goal }) => {
+                assert!(goal.contains("(sometime (broken))"), "{goal}")
+            }
+            other => panic!("expected unsolvable, got {other:?}"),
+        }
+        // A constraint reachability cannot decide stays, remapped.
+        let kept = with("(sometime (on))").expect("grounds");
+        assert_eq!(kept.len(), 1);
+        assert!(matches!(kept[0], Constraint::Sometime(_)));
+    }
 }
