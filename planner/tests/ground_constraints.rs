@@ -46,13 +46,6 @@ fn constraints(t: &Task) -> Vec<String> {
         .collect()
 }
 
-/// What finish's simplification decided from reachability: a constraint it
-/// made trivially true may be kept as such or dropped.
-fn without_settled_true(mut v: Vec<String>) -> Vec<String> {
-    v.retain(|c| c != "(always true)");
-    v
-}
-
 #[test]
 fn every_operator_grounds_exactly() {
     let problem = std::fs::read_to_string(dir().join("problem.pddl")).expect("problem file");
@@ -82,12 +75,13 @@ fn every_operator_grounds_exactly() {
         // Equality resolved: r1's instance dropped.
         "(at end (not (at b2 r2)))",
         "(at end (not (at b2 r3)))",
-        // (always (not (marked b1))): no action adds (marked b1), so finish decides it true.
+        // (always (not (marked b1))): no action adds (marked b1), so finish
+        // decides it true and drops it.
         // (weight b2) is a constant: 3m <= m + 20 is linear.
         "(always (<= -20 + 2*(moves) 0))",
         "(always (<= -100 + (* (moves) (moves)) 0))",
     ];
-    assert_eq!(without_settled_true(constraints(t)), want, "{}", t.dump());
+    assert_eq!(constraints(t), want, "{}", t.dump());
     assert_eq!(g.stats.constraints, t.constraints.len());
     // (marked b1) is not a fact: the constraint on it did not keep it alive.
     assert!(t.fact_id("marked", &["b1"]).is_none());
@@ -180,11 +174,13 @@ fn statically_impossible_constraints_are_unsolvable_by_name() {
 fn constraints_on_unreachable_facts_are_decided() {
     // No action adds (marked b1): a reachability question, decided by finish.
     let g = boxes("(always (not (marked b1)))").unwrap();
-    assert!(without_settled_true(constraints(&g.task)).is_empty());
+    assert!(g.task.constraints.is_empty(), "{:?}", constraints(&g.task));
     match boxes("(sometime (marked b1))") {
-        Ok(g) => assert_eq!(constraints(&g.task), vec!["(sometime false)"]),
-        Err(GroundError::Unsolvable { goal }) => assert!(goal.contains("(sometime"), "{goal}"),
-        Err(e) => panic!("{e}"),
+        Err(GroundError::Unsolvable { goal }) => assert_eq!(
+            goal,
+            "constraint (sometime (marked b1)) (it holds in no state, even when deletes are ignored)"
+        ),
+        other => panic!("{:?}", other.map(|g| constraints(&g.task))),
     }
     // (marked b2) is reachable: kept as a fact.
     let g = boxes("(sometime (marked b2))").unwrap();

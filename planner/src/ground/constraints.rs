@@ -201,10 +201,6 @@ pub fn settle(c: Constraint) -> Result<Option<Constraint>, &'static str> {
 /// decided (`before` became `after`): `after` [`settle`]d, or
 /// [`GroundError::Unsolvable`] naming `before` (rendered with `fact` and
 /// `var`, the names of provisional ids) when no plan can satisfy it.
-// Not called yet: finish.rs (another owner) is to call it where it decides
-// the constraints' literals; until then a constraint decided false there
-// stays in the task as e.g. `(sometime false)`.
-#[allow(dead_code)]
 pub fn settle_decided(
     before: &Constraint,
     after: Constraint,
