@@ -302,7 +302,10 @@ fn print_verbose(t: &Timings, r: &AnytimeResult, total: f64) {
     }
 }
 
-/// Writes `text` to `path` through a temporary file in the same directory.
+/// Writes `text` to `path` through a temporary file in the same directory,
+/// renamed into place: a reader (or an interrupted run) sees the old or the
+/// new file, never half of one. No fsync: it guards only against power loss,
+/// and on a busy disk one can stall the search for seconds per improvement.
 fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     let dir = path
         .parent()
@@ -316,7 +319,6 @@ fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(text.as_bytes())?;
-        f.sync_all()?;
     }
     std::fs::rename(&tmp, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&tmp);
