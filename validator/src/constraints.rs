@@ -276,8 +276,10 @@ impl<'a> Monitor<'a> {
                     *seen_b |= vb;
                 }
                 Mon::AlwaysWithin { d, deadline, ok } => {
+                    // A response first seen after the deadline is too late,
+                    // even in the first state past it (VAL and PDDL3 agree).
                     if let Some(dl) = *deadline {
-                        if t > dl && !vb {
+                        if t > dl {
                             *ok = false;
                         }
                     }
