@@ -931,3 +931,59 @@ impl Fixpoint<'_> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both layouts of the sorted actions give the same order and arguments.
+    #[test]
+    fn packed_and_id_orders_agree() {
+        let np = 3;
+        let mut keys = KeySet::default();
+        let mut ids = Vec::new();
+        for k in [
+            vec![1, 5],
+            vec![np + 1, 2, 0],
+            vec![np, 9],
+            vec![np + 1, 0, 7],
+            vec![np + 1, 0, 3],
+            vec![np, 1],
+        ] {
+            let (id, _) = keys.insert(&k);
+            if k[0] >= np {
+                ids.push(id);
+            }
+        }
+        let arity = vec![1u8, 2];
+        let read = |sorted: Sorted| {
+            let r = Reached {
+                keys: keys.clone(),
+                actions: sorted,
+                np,
+                ..Reached::default()
+            };
+            let mut args = Vec::new();
+            (0..r.n_actions())
+                .map(|i| {
+                    let si = r.action(i, &mut args);
+                    (si, args.clone())
+                })
+                .collect::<Vec<_>>()
+        };
+        let packed = Sorted::build(&keys, ids.clone(), np, arity.clone(), 10);
+        assert!(matches!(packed, Sorted::Packed { .. }));
+        // Too many objects to pack two arguments: ids sorted by key.
+        let by_id = Sorted::build(&keys, ids, np, arity, 1 << 40);
+        assert!(matches!(by_id, Sorted::Ids(_)));
+        let want = vec![
+            (0, vec![1]),
+            (0, vec![9]),
+            (1, vec![0, 3]),
+            (1, vec![0, 7]),
+            (1, vec![2, 0]),
+        ];
+        assert_eq!(read(packed), want);
+        assert_eq!(read(by_id), want);
+    }
+}
