@@ -378,3 +378,50 @@ pub fn refine(
         ends,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::ground::{ground, GroundOptions};
+
+    /// A durative action with conditional effects at both ends: the start
+    /// effect under `(never)` cannot fire, so `(x)`, `haunt` and `(never)`
+    /// are unreachable; the others survive with their snap parts (`(a)` is
+    /// fluent: the end deletes it).
+    #[test]
+    fn conditional_effects_of_both_snap_parts_are_refined() {
+        let d = "(define (domain d)
+            (:requirements :durative-actions :conditional-effects)
+            (:predicates (a) (b) (c) (x) (never) (done))
+            (:durative-action act :parameters () :duration (= ?duration 1)
+              :condition (at start (a))
+              :effect (and (at start (when (a) (b))) (at start (when (never) (x)))
+                           (at end (when (b) (c))) (at end (done)) (at end (not (a)))))
+            (:action haunt :parameters () :precondition (x) :effect (never)))";
+        let p = "(define (problem p) (:domain d) (:init (a)) (:goal (and (c) (done))))";
+        let d = pddl::parse::parse_domain(d, pddl::FileId(0)).expect("domain parses");
+        let p = pddl::parse::parse_problem(p, pddl::FileId(1)).expect("problem parses");
+        let t = ground(&d, &p, &GroundOptions::default())
+            .expect("grounds")
+            .task;
+        let names: Vec<&str> = t.facts.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, ["(a)", "(b)", "(c)", "(done)"]);
+        assert_eq!(t.actions.len(), 1, "haunt needs the unreachable (x)");
+        let a = &t.actions[0];
+        let (fa, fb, fc, fdone) = (
+            t.fact_id("a", &[]),
+            t.fact_id("b", &[]),
+            t.fact_id("c", &[]),
+            t.fact_id("done", &[]),
+        );
+        let (Some(fa), Some(fb), Some(fc), Some(fdone)) = (fa, fb, fc, fdone) else {
+            panic!("facts missing: {names:?}");
+        };
+        assert_eq!(a.start_eff.conditional.len(), 1);
+        assert_eq!(a.start_eff.conditional[0].cond.pos, [fa]);
+        assert_eq!(a.start_eff.conditional[0].add, [fb]);
+        assert_eq!(a.end_eff.conditional.len(), 1);
+        assert_eq!(a.end_eff.conditional[0].cond.pos, [fb]);
+        assert_eq!(a.end_eff.conditional[0].add, [fc]);
+        assert_eq!(a.end_eff.add, [fdone]);
+    }
+}
