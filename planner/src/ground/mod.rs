@@ -34,7 +34,9 @@ mod lifted;
 mod linear;
 mod normalise;
 mod reach;
+mod reached;
 mod refine;
+mod rules;
 mod types;
 
 pub use error::GroundError;
