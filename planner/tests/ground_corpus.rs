@@ -6,11 +6,10 @@
 //! `cargo run --release -p planner --example ground_corpus`
 //! (see benchmarks/results/grounder.md).
 //!
-//! Only PDDL3 preferences and constraints may be refused, by name; an
-//! instance may be found unsolvable only where OPTIC also found no plan
-//! (shared/oracle); a non-linear expression is refused only in the folders
-//! listed in `NON_LINEAR` (the task holds linear expressions only). Anything
-//! else, a parse failure included, fails the test.
+//! Only PDDL3 preferences may be refused, by name (constraints and
+//! non-linear expressions ground); an instance may be found unsolvable only
+//! where OPTIC also found no plan (shared/oracle). Anything else, a parse
+//! failure or the 120 s deadline included, fails the test.
 
 use planner::ground::{ground, GroundError, GroundOptions};
 use rayon::prelude::*;
@@ -19,15 +18,6 @@ use std::path::{Path, PathBuf};
 fn corpus() -> PathBuf {
     pddl::corpus::benchmarks_dir()
 }
-
-/// Folders whose domains need non-linear numeric expressions.
-const NON_LINEAR: [&str; 5] = [
-    "icaps19-1d-powered-descent",
-    "smtplan-generator-nonlinear",
-    "dino-non-linear-generator",
-    "icaps19-nonlin-gen",
-    "icaps19-nonlin-gen-sb",
-];
 
 /// `folder/problem` of every run OPTIC ended without a plan.
 fn optic_no_plan() -> Vec<String> {
@@ -115,15 +105,8 @@ fn check(dom: &Path, prob: &Path) -> Result<Option<String>, String> {
             assert!(t.init.windows(2).all(|w| w[0] < w[1]));
             Ok(None)
         }
-        Err(GroundError::Unsupported { feature, .. }) if feature.contains("PDDL3") => {
+        Err(GroundError::Unsupported { feature, .. }) if feature.contains("PDDL3 preferences") => {
             Ok(Some(feature))
-        }
-        Err(e @ GroundError::NonLinear { .. })
-            if NON_LINEAR
-                .iter()
-                .any(|f| prob.to_string_lossy().contains(f)) =>
-        {
-            Ok(Some(e.to_string()))
         }
         Err(GroundError::Unsolvable { goal }) => {
             let key: Vec<String> = prob
@@ -170,7 +153,7 @@ fn corpus_subset_grounds() {
         }
     }
     println!(
-        "grounded {ok}, refused (PDDL3, non-linear, unsolvable as for OPTIC) {pddl3}, failed {}",
+        "grounded {ok}, refused (PDDL3 preferences, unsolvable as for OPTIC) {pddl3}, failed {}",
         failures.len()
     );
     assert!(ok > 70, "only {ok} instances grounded");
