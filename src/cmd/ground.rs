@@ -81,6 +81,9 @@ pub fn run(args: GroundArgs) -> anyhow::Result<ExitCode> {
             if args.dump {
                 print!("{}", g.task.dump());
             }
+            // The process ends here: freeing a task of millions of actions
+            // one by one would cost a tenth of the run for nothing.
+            std::mem::forget(g);
             Ok(Code::Success.into())
         }
         Err(e) => {
