@@ -122,6 +122,28 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
         );
     }
 
+    // PDDL3 hard constraints become ordinary facts, conditions, conditional
+    // effects and timed literals of the task (`planner::constraints`).
+    let compiled;
+    let task: &planner::task::Task = if grounded.task.constraints.is_empty() {
+        &grounded.task
+    } else {
+        match planner::constraints::compile(&grounded.task) {
+            Ok(t) => {
+                compiled = t;
+                &compiled
+            }
+            Err(e @ planner::constraints::CompileError::Unsupported(_)) => {
+                eprintln!("error: {e}");
+                return Ok(Code::Unsupported.into());
+            }
+            Err(e @ planner::constraints::CompileError::Unsatisfiable(_)) => {
+                eprintln!("unsolvable: {e}");
+                return Ok(Code::Unsolvable.into());
+            }
+        }
+    };
+
     let search_opts = SearchOptions {
         limits: Limits {
             deadline: Some(deadline),
@@ -149,9 +171,9 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             }
         }
     };
-    let criterion = planner::search::criterion::Criterion::new(&grounded.task).kind();
+    let criterion = planner::search::criterion::Criterion::new(task).kind();
     let mut count = 0usize;
-    let result = match solve_anytime(&grounded.task, &search_opts, args.first, &mut |f| {
+    let result = match solve_anytime(task, &search_opts, args.first, &mut |f| {
         count += 1;
         on_plan(f, count, criterion)
     }) {
