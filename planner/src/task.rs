@@ -403,7 +403,11 @@ impl Task {
                 || cond(&a.end_cond)
                 || effs(&a.start_eff)
                 || effs(&a.end_eff)
-                || a.duration.min.iter().chain(&a.duration.max).any(|e| !e.is_linear())
+                || a.duration
+                    .min
+                    .iter()
+                    .chain(&a.duration.max)
+                    .any(|e| !e.is_linear())
                 || a.continuous.iter().any(|c| !c.rate.is_linear())
         }) || cond(&self.goal)
             || self.timeline.iter().any(|t| effs(&t.effects))

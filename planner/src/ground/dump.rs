@@ -23,9 +23,7 @@ impl Task {
     /// `2 + 3*?duration + 1.5*(fuel u)`.
     pub fn lin_to_string(&self, e: &LinExpr) -> String {
         let mut parts = Vec::new();
-        if e.constant != 0.0
-            || (e.terms.is_empty() && e.duration == 0.0 && e.nonlinear.is_none())
-        {
+        if e.constant != 0.0 || (e.terms.is_empty() && e.duration == 0.0 && e.nonlinear.is_none()) {
             parts.push(num(e.constant));
         }
         if e.duration != 0.0 {
