@@ -109,3 +109,21 @@ fn unsupported_exits_4_naming_the_feature_with_location() {
     assert!(err.contains("mixed-time conditional effect"), "{err}");
     assert!(err.contains("mixed-time.pddl:"), "{err}");
 }
+
+#[test]
+fn memory_limit_refuses_before_building_the_actions() {
+    let out = tplan(&[
+        "ground",
+        "--memory-limit",
+        "0",
+        &path("uav-like/domain.pddl"),
+        &path("uav-like/problem.pddl"),
+    ]);
+    assert_eq!(out.status.code(), Some(11), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("reachable ground actions would need about"),
+        "{err}"
+    );
+    assert!(err.contains("G0008"), "{err}");
+}

@@ -34,6 +34,10 @@ pub struct GroundArgs {
     /// Refuse tasks with more ground actions (and reached atoms) than this.
     #[arg(long, value_name = "N")]
     pub max_actions: Option<usize>,
+    /// Refuse, before building them, ground actions that would need more
+    /// memory than this (MB; default: the memory available, `MemAvailable`).
+    #[arg(long, value_name = "MB")]
+    pub memory_limit: Option<u64>,
 }
 
 pub fn run(args: GroundArgs) -> anyhow::Result<ExitCode> {
@@ -61,6 +65,10 @@ pub fn run(args: GroundArgs) -> anyhow::Result<ExitCode> {
     let opts = GroundOptions {
         deadline,
         max_ground_actions: args.max_actions,
+        max_bytes: args
+            .memory_limit
+            .map(|mb| (mb as usize).saturating_mul(1 << 20))
+            .or_else(planner::ground::available_memory),
     };
     match ground(&loaded.domain, problem, &opts) {
         Ok(g) => {
@@ -98,7 +106,9 @@ fn exit_code(e: &GroundError) -> Code {
     match e {
         GroundError::Unsupported { .. } | GroundError::NonLinear { .. } => Code::Unsupported,
         GroundError::Unsolvable { .. } => Code::Unsolvable,
-        GroundError::TimeLimit { .. } | GroundError::TooLarge { .. } => Code::NoPlanWithinLimits,
+        GroundError::TimeLimit { .. }
+        | GroundError::TooLarge { .. }
+        | GroundError::MemoryLimit { .. } => Code::NoPlanWithinLimits,
         _ => Code::InputError,
     }
 }
@@ -113,7 +123,7 @@ fn render_error(e: &GroundError, sources: &SourceMap) -> String {
         GroundError::Undefined { .. } => "G0005",
         GroundError::Invalid { .. } => "G0006",
         GroundError::TimeLimit { .. } => "G0007",
-        GroundError::TooLarge { .. } => "G0008",
+        GroundError::TooLarge { .. } | GroundError::MemoryLimit { .. } => "G0008",
     };
     let mut d = Diagnostic::error(code, e.to_string());
     if let Some(span) = e.span() {

@@ -107,6 +107,8 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
     let t1 = Instant::now();
     let opts = GroundOptions {
         deadline: Some(deadline),
+        // A task whose ground actions cannot fit is refused before they are built.
+        max_bytes: planner::ground::available_memory(),
         ..GroundOptions::default()
     };
     let grounded = match ground(&loaded.domain, problem, &opts) {
@@ -266,7 +268,9 @@ fn ground_failure(e: &GroundError, sources: &pddl::SourceMap) -> ExitCode {
             eprintln!("unsolvable: {e}");
             Code::Unsolvable.into()
         }
-        GroundError::TimeLimit { .. } | GroundError::TooLarge { .. } => {
+        GroundError::TimeLimit { .. }
+        | GroundError::TooLarge { .. }
+        | GroundError::MemoryLimit { .. } => {
             eprintln!("no plan within the limits: {e}");
             Code::NoPlanWithinLimits.into()
         }

@@ -39,6 +39,14 @@ pub enum GroundError {
     /// More ground elements than [`super::GroundOptions::max_ground_actions`] allows.
     #[error("task too large: more than {limit} ground {what}")]
     TooLarge { what: &'static str, limit: usize },
+    /// The reachable ground actions would take more memory than
+    /// [`super::GroundOptions::max_bytes`] allows (checked before they are built).
+    #[error("task too large: {actions} reachable ground actions would need about {need_mib} MiB, more than the {limit_mib} MiB allowed")]
+    MemoryLimit {
+        actions: usize,
+        need_mib: usize,
+        limit_mib: usize,
+    },
 }
 
 impl GroundError {

@@ -55,6 +55,25 @@ pub struct GroundOptions {
     /// finds more than this many atoms and actions, or instantiation more than
     /// this many ground actions.
     pub max_ground_actions: Option<usize>,
+    /// Stop with [`GroundError::MemoryLimit`], before instantiation, when the
+    /// reachable actions would take more than this many bytes (estimated at
+    /// [`BYTES_PER_ACTION`] each), instead of failing an allocation later.
+    pub max_bytes: Option<usize>,
+}
+
+/// Resident bytes per ground action while grounding, measured on the
+/// largest corpus tasks (driverlog and depots hand-coded, 2026-12-12: ~1.24
+/// KiB, the action with its small vectors plus the phases' working data),
+/// rounded up.
+pub const BYTES_PER_ACTION: usize = 1300;
+
+/// The memory the system can give without swapping (`MemAvailable` of
+/// `/proc/meminfo`), when known: the default for [`GroundOptions::max_bytes`].
+pub fn available_memory() -> Option<usize> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: usize = line.split_whitespace().nth(1)?.parse().ok()?;
+    kib.checked_mul(1024)
 }
 
 /// A deadline checked in the loops of every phase.
@@ -159,6 +178,16 @@ pub fn ground(
     let reached = reach::reach(&l, &u, &deadline, opts.max_ground_actions)?;
     stats.lifted_atoms = reached.atoms;
     stats.candidate_actions = reached.n_actions();
+    if let Some(cap) = opts.max_bytes {
+        let need = reached.n_actions().saturating_mul(BYTES_PER_ACTION);
+        if need > cap {
+            return Err(GroundError::MemoryLimit {
+                actions: reached.n_actions(),
+                need_mib: need >> 20,
+                limit_mib: cap >> 20,
+            });
+        }
+    }
     let t2 = Instant::now();
     stats.reach_s = secs(t2 - t1);
 
