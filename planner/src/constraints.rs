@@ -92,42 +92,8 @@ pub fn negate(f: &Formula) -> Formula {
                 CompOp::Eq => Formula::Or(vec![flip(CompOp::Lt), flip(CompOp::Gt)]),
             }
         }
-        Formula::And(v) => or(v.iter().map(negate).collect()),
-        Formula::Or(v) => and(v.iter().map(negate).collect()),
-    }
-}
-
-fn and(parts: Vec<Formula>) -> Formula {
-    let mut out = Vec::new();
-    for p in parts {
-        match p {
-            Formula::True => {}
-            Formula::False => return Formula::False,
-            Formula::And(v) => out.extend(v),
-            p => out.push(p),
-        }
-    }
-    match out.len() {
-        0 => Formula::True,
-        1 => out.pop().unwrap_or(Formula::True),
-        _ => Formula::And(out),
-    }
-}
-
-fn or(parts: Vec<Formula>) -> Formula {
-    let mut out = Vec::new();
-    for p in parts {
-        match p {
-            Formula::False => {}
-            Formula::True => return Formula::True,
-            Formula::Or(v) => out.extend(v),
-            p => out.push(p),
-        }
-    }
-    match out.len() {
-        0 => Formula::False,
-        1 => out.pop().unwrap_or(Formula::False),
-        _ => Formula::Or(out),
+        Formula::And(v) => Formula::or(v.iter().map(negate).collect()),
+        Formula::Or(v) => Formula::and(v.iter().map(negate).collect()),
     }
 }
 
@@ -184,7 +150,7 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
         Constraint::Sometime(f) => {
             let seen = facts.new_fact("seen", k);
             m.updates.push((f.clone(), vec![seen], vec![]));
-            m.fin = Some(or(vec![Formula::Fact(seen), f.clone()]));
+            m.fin = Some(Formula::or(vec![Formula::Fact(seen), f.clone()]));
         }
         Constraint::Within(t, f) => {
             let seen = facts.new_fact("seen", k);
@@ -193,13 +159,13 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
             // A state made at t still counts: `open` closes one tick later.
             m.timed.push((t + TICK, vec![], vec![open]));
             m.updates.push((
-                and(vec![f.clone(), Formula::Fact(open)]),
+                Formula::and(vec![f.clone(), Formula::Fact(open)]),
                 vec![seen],
                 vec![],
             ));
-            m.fin = Some(or(vec![
+            m.fin = Some(Formula::or(vec![
                 Formula::Fact(seen),
-                and(vec![f.clone(), Formula::Fact(open)]),
+                Formula::and(vec![f.clone(), Formula::Fact(open)]),
             ]));
         }
         Constraint::AtMostOnce(f) => {
@@ -207,30 +173,33 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
             let ended = facts.new_fact("ended", k);
             m.updates.push((f.clone(), vec![was], vec![]));
             m.updates.push((
-                and(vec![negate(f), Formula::Fact(was)]),
+                Formula::and(vec![negate(f), Formula::Fact(was)]),
                 vec![ended],
                 vec![],
             ));
-            let ok = or(vec![negate(f), Formula::NotFact(ended)]);
+            let ok = Formula::or(vec![negate(f), Formula::NotFact(ended)]);
             m.check = Some(ok.clone());
             m.fin = Some(ok);
         }
         Constraint::SometimeAfter(a, b) => {
             let pending = facts.new_fact("pending", k);
-            m.updates
-                .push((and(vec![a.clone(), negate(b)]), vec![pending], vec![]));
+            m.updates.push((
+                Formula::and(vec![a.clone(), negate(b)]),
+                vec![pending],
+                vec![],
+            ));
             m.updates.push((b.clone(), vec![], vec![pending]));
             // The last state: ψ there answers every pending φ, and without
             // it nothing may be pending, nor φ hold.
-            m.fin = Some(or(vec![
+            m.fin = Some(Formula::or(vec![
                 b.clone(),
-                and(vec![Formula::NotFact(pending), negate(a)]),
+                Formula::and(vec![Formula::NotFact(pending), negate(a)]),
             ]));
         }
         Constraint::SometimeBefore(a, b) => {
             let had = facts.new_fact("had", k);
             m.updates.push((b.clone(), vec![had], vec![]));
-            let ok = or(vec![negate(a), Formula::Fact(had)]);
+            let ok = Formula::or(vec![negate(a), Formula::Fact(had)]);
             m.check = Some(ok.clone());
             m.fin = Some(ok);
         }
@@ -245,7 +214,7 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
                 m.timed.push((*t0, vec![inside], vec![]));
             }
             m.timed.push((*t1, vec![], vec![inside]));
-            let ok = or(vec![Formula::NotFact(inside), f.clone()]);
+            let ok = Formula::or(vec![Formula::NotFact(inside), f.clone()]);
             m.check = Some(ok.clone());
             m.fin = Some(ok);
         }
@@ -253,7 +222,7 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
             let inside = facts.new_fact("in", k);
             // "Strictly after t": the window opens one tick after t.
             m.timed.push((t + TICK, vec![inside], vec![]));
-            let ok = or(vec![Formula::NotFact(inside), f.clone()]);
+            let ok = Formula::or(vec![Formula::NotFact(inside), f.clone()]);
             m.check = Some(ok.clone());
             m.fin = Some(ok);
         }
@@ -293,7 +262,7 @@ pub fn compile(task: &Task) -> Result<Task, CompileError> {
             num: Vec::new(),
         })
         .collect();
-    let check = and(monitors.iter().filter_map(|m| m.check.clone()).collect());
+    let check = Formula::and(monitors.iter().filter_map(|m| m.check.clone()).collect());
     // Timed events cannot have conditions: one that sees the check false
     // records it in `violated`, which every later step and the goal forbid.
     let needs_violated = check != Formula::True && !out.timeline.is_empty();
@@ -353,7 +322,7 @@ pub fn compile(task: &Task) -> Result<Task, CompileError> {
         ev.effects.del.sort_unstable();
         ev.effects.del.dedup();
     }
-    let fin = and(monitors.iter().filter_map(|m| m.fin.clone()).collect());
+    let fin = Formula::and(monitors.iter().filter_map(|m| m.fin.clone()).collect());
     require(&mut out.goal, fin);
     if let Some(v) = violated {
         out.goal.neg.push(v);

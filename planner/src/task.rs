@@ -159,6 +159,46 @@ pub enum Formula {
     Or(Vec<Formula>),
 }
 
+impl Formula {
+    /// The conjunction of `parts`, flattened, with `True` parts dropped and
+    /// `False` absorbing.
+    pub fn and(parts: Vec<Formula>) -> Formula {
+        let mut out = Vec::with_capacity(parts.len());
+        for p in parts {
+            match p {
+                Formula::True => {}
+                Formula::False => return Formula::False,
+                Formula::And(v) => out.extend(v),
+                p => out.push(p),
+            }
+        }
+        match out.len() {
+            0 => Formula::True,
+            1 => out.pop().unwrap_or(Formula::True),
+            _ => Formula::And(out),
+        }
+    }
+
+    /// The disjunction of `parts`, flattened, with `False` parts dropped and
+    /// `True` absorbing.
+    pub fn or(parts: Vec<Formula>) -> Formula {
+        let mut out = Vec::with_capacity(parts.len());
+        for p in parts {
+            match p {
+                Formula::False => {}
+                Formula::True => return Formula::True,
+                Formula::Or(v) => out.extend(v),
+                p => out.push(p),
+            }
+        }
+        match out.len() {
+            0 => Formula::False,
+            1 => out.pop().unwrap_or(Formula::False),
+            _ => Formula::Or(out),
+        }
+    }
+}
+
 /// A conjunction: every positive fact, no negative fact, every numeric
 /// condition, and every complex formula must hold.
 #[derive(Clone, Debug, PartialEq, Default)]

@@ -5,7 +5,7 @@
 //! order of instantiation.
 
 use super::constraints::settle_decided;
-use super::instantiate::{fand, for_, to_condition, Inst};
+use super::instantiate::{to_condition, Inst};
 use super::lifted::PredKind;
 use super::refine::Refined;
 use crate::task::*;
@@ -26,8 +26,8 @@ fn simplify_formula(f: Formula, r: &[bool]) -> Formula {
     match f {
         Formula::Fact(x) if !live(x) => Formula::False,
         Formula::NotFact(x) if !live(x) => Formula::True,
-        Formula::And(v) => fand(v.into_iter().map(|g| simplify_formula(g, r)).collect()),
-        Formula::Or(v) => for_(v.into_iter().map(|g| simplify_formula(g, r)).collect()),
+        Formula::And(v) => Formula::and(v.into_iter().map(|g| simplify_formula(g, r)).collect()),
+        Formula::Or(v) => Formula::or(v.into_iter().map(|g| simplify_formula(g, r)).collect()),
         f => f,
     }
 }
@@ -49,7 +49,7 @@ fn simplify(c: &mut Condition, r: &[bool]) -> bool {
     parts.extend(c0.neg.into_iter().map(Formula::NotFact));
     parts.extend(c0.num.into_iter().map(Formula::Num));
     parts.extend(c0.complex);
-    match to_condition(simplify_formula(fand(parts), r)) {
+    match to_condition(simplify_formula(Formula::and(parts), r)) {
         Some(x) => {
             *c = x;
             true

@@ -138,40 +138,6 @@ pub struct Inst<'a> {
     pub dead_ends: usize,
 }
 
-pub(crate) fn fand(parts: Vec<Formula>) -> Formula {
-    let mut out = Vec::with_capacity(parts.len());
-    for p in parts {
-        match p {
-            Formula::True => {}
-            Formula::False => return Formula::False,
-            Formula::And(v) => out.extend(v),
-            p => out.push(p),
-        }
-    }
-    match out.len() {
-        0 => Formula::True,
-        1 => out.pop().unwrap_or(Formula::True),
-        _ => Formula::And(out),
-    }
-}
-
-pub(crate) fn for_(parts: Vec<Formula>) -> Formula {
-    let mut out = Vec::with_capacity(parts.len());
-    for p in parts {
-        match p {
-            Formula::False => {}
-            Formula::True => return Formula::True,
-            Formula::Or(v) => out.extend(v),
-            p => out.push(p),
-        }
-    }
-    match out.len() {
-        0 => Formula::False,
-        1 => out.pop().unwrap_or(Formula::False),
-        _ => Formula::Or(out),
-    }
-}
-
 /// Splits a formula's top-level conjunction into a [`Condition`]; `None` when false.
 pub fn to_condition(f: Formula) -> Option<Condition> {
     let mut c = Condition::default();
@@ -418,7 +384,7 @@ impl<'a> Inst<'a> {
                     }
                     out.push(f);
                 }
-                fand(out)
+                Formula::and(out)
             }
             LCond::Or(parts) => {
                 let mut out = Vec::with_capacity(parts.len());
@@ -429,7 +395,7 @@ impl<'a> Inst<'a> {
                     }
                     out.push(f);
                 }
-                for_(out)
+                Formula::or(out)
             }
             LCond::Forall(vars, body) | LCond::Exists(vars, body) => {
                 let forall = matches!(c, LCond::Forall(..));
@@ -446,9 +412,9 @@ impl<'a> Inst<'a> {
                     Ok(!stop)
                 })?;
                 if forall {
-                    fand(out)
+                    Formula::and(out)
                 } else {
-                    for_(out)
+                    Formula::or(out)
                 }
             }
         })
