@@ -70,34 +70,16 @@ impl Row {
 }
 
 fn pairs(root: &Path, filters: &[String]) -> Vec<(PathBuf, PathBuf)> {
-    let mut dirs: Vec<PathBuf> = Vec::new();
-    for g in std::fs::read_dir(root).into_iter().flatten().flatten() {
-        for d in std::fs::read_dir(g.path()).into_iter().flatten().flatten() {
-            if d.path().join("pairs.tsv").exists() {
-                dirs.push(d.path());
-            }
-        }
-    }
-    dirs.sort();
     let mut out = Vec::new();
-    for d in dirs {
-        let text = std::fs::read_to_string(d.join("pairs.tsv")).unwrap_or_default();
-        for line in text.lines().skip(1) {
-            let mut it = line.split('\t');
-            let (Some(p), Some(dom)) = (it.next(), it.next()) else {
-                continue;
-            };
-            let (p, dom) = (p.trim(), dom.trim());
-            if p.is_empty() || dom.is_empty() {
-                continue;
-            }
-            let path = d.join(p).to_string_lossy().into_owned();
+    for d in pddl::corpus::folders(root, &[]) {
+        for pair in pddl::corpus::pairs(&d).unwrap_or_default() {
+            let path = pair.problem.to_string_lossy().into_owned();
             let keep = filters.iter().all(|f| match f.strip_prefix('!') {
                 Some(ex) => !path.contains(ex),
                 None => path.contains(f.as_str()),
             });
             if keep {
-                out.push((d.join(dom), d.join(p)));
+                out.push((pair.domain, pair.problem));
             }
         }
     }

@@ -211,21 +211,10 @@ fn group(name: &str) -> Option<Vec<(PathBuf, PathBuf)>> {
         eprintln!("corpus absent at {}: skipped", root.display());
         return None;
     }
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&root)
-        .expect("corpus group")
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.join("pairs.tsv").exists())
-        .collect();
-    dirs.sort();
     let mut out = Vec::new();
-    for d in dirs {
-        let text = std::fs::read_to_string(d.join("pairs.tsv")).expect("pairs.tsv");
-        for l in text.lines().skip(1) {
-            let mut it = l.split('\t');
-            if let (Some(p), Some(dm)) = (it.next(), it.next()) {
-                out.push((d.join(p), d.join(dm)));
-            }
+    for d in pddl::corpus::folders(&pddl::corpus::benchmarks_dir(), &[name]) {
+        for pair in pddl::corpus::pairs(&d).expect("pairs.tsv") {
+            out.push((pair.problem, pair.domain));
         }
     }
     assert!(!out.is_empty(), "{name}: no instances");

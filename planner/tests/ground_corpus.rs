@@ -36,29 +36,12 @@ fn optic_no_plan() -> Vec<String> {
 }
 
 fn subset(root: &Path) -> Vec<(PathBuf, PathBuf)> {
-    let mut dirs = Vec::new();
-    for g in std::fs::read_dir(root).into_iter().flatten().flatten() {
-        for d in std::fs::read_dir(g.path()).into_iter().flatten().flatten() {
-            if d.path().join("pairs.tsv").exists() {
-                dirs.push(d.path());
-            }
-        }
-    }
-    dirs.sort();
     let mut out = Vec::new();
-    for d in dirs {
-        let text = std::fs::read_to_string(d.join("pairs.tsv")).expect("pairs.tsv");
-        let rows: Vec<(String, String)> = text
-            .lines()
-            .skip(1)
-            .filter_map(|l| {
-                let mut it = l.split('\t');
-                Some((it.next()?.trim().to_string(), it.next()?.trim().to_string()))
-            })
-            .collect();
+    for d in pddl::corpus::folders(root, &[]) {
+        let rows = pddl::corpus::pairs(&d).expect("pairs.tsv");
         assert!(!rows.is_empty(), "{}: empty pairs.tsv", d.display());
-        if let Some((p, dom)) = rows.first() {
-            out.push((d.join(dom), d.join(p)));
+        if let Some(first) = rows.into_iter().next() {
+            out.push((first.domain, first.problem));
         }
     }
     out
