@@ -44,9 +44,11 @@ use crate::task::*;
 use indexmap::IndexMap;
 use pddl::Symbol;
 
-/// The planner's time resolution (one tick of its STN): a monitor's timed
+/// The separation ε of ordered happenings in the schedule (one tick): a monitor's timed
 /// literal one tick after a deadline still sees a state made at the deadline.
-const TICK: f64 = 0.001;
+fn tick() -> f64 {
+    crate::schedule::to_units(crate::schedule::EPSILON)
+}
 
 /// A constraint the compilation cannot express.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -157,7 +159,7 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
             let open = facts.new_fact("open", k);
             m.init.push(open);
             // A state made at t still counts: `open` closes one tick later.
-            m.timed.push((t + TICK, vec![], vec![open]));
+            m.timed.push((t + tick(), vec![], vec![open]));
             m.updates.push((
                 Formula::and(vec![f.clone(), Formula::Fact(open)]),
                 vec![seen],
@@ -221,7 +223,7 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
         Constraint::HoldAfter(t, f) => {
             let inside = facts.new_fact("in", k);
             // "Strictly after t": the window opens one tick after t.
-            m.timed.push((t + TICK, vec![inside], vec![]));
+            m.timed.push((t + tick(), vec![inside], vec![]));
             let ok = Formula::or(vec![Formula::NotFact(inside), f.clone()]);
             m.check = Some(ok.clone());
             m.fin = Some(ok);
