@@ -25,6 +25,19 @@ pub enum Code {
     Internal = 70,
 }
 
+impl From<planner::pipeline::ExitKind> for Code {
+    fn from(kind: planner::pipeline::ExitKind) -> Code {
+        use planner::pipeline::ExitKind;
+        match kind {
+            ExitKind::Success => Code::Success,
+            ExitKind::InputError => Code::InputError,
+            ExitKind::Unsupported => Code::Unsupported,
+            ExitKind::Unsolvable => Code::Unsolvable,
+            ExitKind::NoPlanWithinLimits => Code::NoPlanWithinLimits,
+        }
+    }
+}
+
 impl From<Code> for ExitCode {
     fn from(code: Code) -> ExitCode {
         ExitCode::from(code as u8)

@@ -39,13 +39,34 @@ pub struct LoadError {
 pub fn load(domain: &Path, problem: Option<&Path>, plans: &[PathBuf]) -> Result<Loaded, LoadError> {
     let mut sources = SourceMap::new();
     let mut diags = Diagnostics::default();
+    let dom = read(&mut sources, domain, &mut diags);
+    let prob = problem.map(|p| read(&mut sources, p, &mut diags));
+    parse_and_check(sources, diags, dom, prob, plans)
+}
 
-    let dom = read(&mut sources, domain, &mut diags)
-        .and_then(|(id, text)| keep(parse_domain(&text, id), &mut diags));
-    let prob = problem.and_then(|p| {
-        read(&mut sources, p, &mut diags)
-            .and_then(|(id, text)| keep(parse_problem(&text, id), &mut diags))
-    });
+/// [`load`] for a domain and a problem held in memory (a generated mission,
+/// a caller's strings): `(name, text)` each, the names used in diagnostics.
+pub fn load_texts(domain: (&str, &str), problem: (&str, &str)) -> Result<Loaded, LoadError> {
+    let mut sources = SourceMap::new();
+    let dom = Some((sources.add(domain.0, domain.1), domain.1.to_string()));
+    let prob = Some((sources.add(problem.0, problem.1), problem.1.to_string()));
+    parse_and_check(sources, Diagnostics::default(), dom, Some(prob), &[])
+}
+
+/// Parses what was read (`None`: reading failed, already reported) and
+/// checks it; `problem` is `None` when no problem was asked for.
+fn parse_and_check(
+    mut sources: SourceMap,
+    mut diags: Diagnostics,
+    domain: Option<(FileId, String)>,
+    problem: Option<Option<(FileId, String)>>,
+    plans: &[PathBuf],
+) -> Result<Loaded, LoadError> {
+    let dom = domain.and_then(|(id, text)| keep(parse_domain(&text, id), &mut diags));
+    let asked_problem = problem.is_some();
+    let prob = problem
+        .flatten()
+        .and_then(|(id, text)| keep(parse_problem(&text, id), &mut diags));
     let mut plan_files = Vec::with_capacity(plans.len());
     for p in plans {
         if let Some((id, text)) = read(&mut sources, p, &mut diags) {
@@ -54,7 +75,7 @@ pub fn load(domain: &Path, problem: Option<&Path>, plans: &[PathBuf]) -> Result<
             }
         }
     }
-    if problem.is_none() && !plans.is_empty() {
+    if !asked_problem && !plans.is_empty() {
         diags.push(
             Diagnostic::error(
                 codes::PLAN_WITHOUT_PROBLEM,
@@ -77,7 +98,7 @@ pub fn load(domain: &Path, problem: Option<&Path>, plans: &[PathBuf]) -> Result<
     }
 
     let complete =
-        dom.is_some() && (problem.is_none() || prob.is_some()) && plan_files.len() == plans.len();
+        dom.is_some() && (!asked_problem || prob.is_some()) && plan_files.len() == plans.len();
     match dom {
         Some(domain) if complete && !diags.has_errors() => Ok(Loaded {
             sources,

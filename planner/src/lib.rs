@@ -2,9 +2,11 @@
 //! [`task::Task`], and the OPTIC-like forward-chaining temporal planner over it
 //! ([`search`], [`heuristic`], [`schedule`]).
 
+pub mod cancel;
 pub mod constraints;
 pub mod ground;
 pub mod heuristic;
+pub mod pipeline;
 pub mod schedule;
 pub mod search;
 pub mod task;

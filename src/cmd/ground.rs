@@ -69,6 +69,7 @@ pub fn run(args: GroundArgs) -> anyhow::Result<ExitCode> {
             .memory_limit
             .map(|mb| (mb as usize).saturating_mul(1 << 20))
             .or_else(planner::ground::available_memory),
+        cancel: None,
     };
     match ground(&loaded.domain, problem, &opts) {
         Ok(g) => {
@@ -101,16 +102,11 @@ pub fn run(args: GroundArgs) -> anyhow::Result<ExitCode> {
     }
 }
 
-/// The exit code of a grounding failure.
+/// The exit code of a grounding failure: the pipeline's mapping, so that
+/// `tplan ground` and `tplan plan` agree.
 fn exit_code(e: &GroundError) -> Code {
-    match e {
-        GroundError::Unsupported { .. } | GroundError::NonLinear { .. } => Code::Unsupported,
-        GroundError::Unsolvable { .. } => Code::Unsolvable,
-        GroundError::TimeLimit { .. }
-        | GroundError::TooLarge { .. }
-        | GroundError::MemoryLimit { .. } => Code::NoPlanWithinLimits,
-        _ => Code::InputError,
-    }
+    let status = planner::pipeline::ground_status(e);
+    Code::from(planner::pipeline::Outcome::status_exit_kind(&status))
 }
 
 /// A grounding error as a rendered diagnostic (with a snippet when it has a span).
@@ -122,7 +118,7 @@ fn render_error(e: &GroundError, sources: &SourceMap) -> String {
         GroundError::Unstratifiable { .. } => "G0004",
         GroundError::Undefined { .. } => "G0005",
         GroundError::Invalid { .. } => "G0006",
-        GroundError::TimeLimit { .. } => "G0007",
+        GroundError::TimeLimit { .. } | GroundError::Interrupted { .. } => "G0007",
         GroundError::TooLarge { .. } | GroundError::MemoryLimit { .. } => "G0008",
     };
     let mut d = Diagnostic::error(code, e.to_string());

@@ -10,15 +10,12 @@
 
 use crate::exit::Code;
 use clap::Args;
-use planner::ground::{ground, GroundError, GroundOptions};
-use planner::search::{
-    plan_json, print_numbered, solve_anytime, AnytimeResult, CriterionKind, Found, LimitHit,
-    Limits, Outcome, SearchOptions, Stop,
-};
+use planner::pipeline::{self, Input, Options, Outcome, PlanEvent, Status};
+use planner::search::{plan_json, print_numbered, LimitHit, SearchOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Default wall-clock limit (seconds) covering parsing, grounding and search.
 const DEFAULT_TIME_LIMIT: f64 = 300.0;
@@ -66,16 +63,7 @@ pub struct PlanArgs {
     pub til_deadlines: bool,
 }
 
-/// Phase timings in seconds.
-#[derive(Default)]
-struct Timings {
-    parse: f64,
-    ground: f64,
-    search: f64,
-}
-
 pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
-    let t0 = Instant::now();
     let (Some(domain_path), Some(problem_path)) = (args.domain.as_deref(), args.problem.as_deref())
     else {
         anyhow::bail!("a domain and a problem file are required");
@@ -83,81 +71,23 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
     if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
         anyhow::bail!("--time-limit must be a positive number of seconds");
     }
-    let deadline = t0 + Duration::from_secs_f64(args.time_limit.min(1e9));
-    let mut timings = Timings::default();
-
-    let loaded = match pddl::load::load(domain_path, Some(problem_path), &[]) {
-        Ok(l) => l,
-        Err(e) => {
-            eprint!("{}", pddl::render::render(&e.diagnostics, &e.sources));
-            return Ok(Code::InputError.into());
-        }
-    };
-    if args.verbose && !loaded.warnings.is_empty() {
-        eprint!(
-            "{}",
-            pddl::render::render(&loaded.warnings, &loaded.sources)
-        );
-    }
-    let Some(problem) = loaded.problem.as_ref() else {
-        anyhow::bail!("the problem file did not load");
-    };
-    timings.parse = t0.elapsed().as_secs_f64();
-
-    let t1 = Instant::now();
-    let opts = GroundOptions {
-        deadline: Some(deadline),
-        // A task whose ground actions cannot fit is refused before they are built.
-        max_bytes: planner::ground::available_memory(),
-        ..GroundOptions::default()
-    };
-    let grounded = match ground(&loaded.domain, problem, &opts) {
-        Ok(g) => g,
-        Err(e) => return Ok(ground_failure(&e, &loaded.sources)),
-    };
-    timings.ground = t1.elapsed().as_secs_f64();
-    if args.verbose {
-        let s = &grounded.stats;
-        eprintln!(
-            "; ground: {} facts, {} numeric variables, {} actions ({} durative), {} timeline events, {} axioms",
-            s.facts, s.numeric_vars, s.actions, s.durative_actions, s.timeline_events, s.axioms
-        );
-    }
-
-    // PDDL3 hard constraints become ordinary facts, conditions, conditional
-    // effects and timed literals of the task (`planner::constraints`).
-    let compiled;
-    let task: &planner::task::Task = if grounded.task.constraints.is_empty() {
-        &grounded.task
-    } else {
-        match planner::constraints::compile(&grounded.task) {
-            Ok(t) => {
-                compiled = t;
-                &compiled
-            }
-            Err(e @ planner::constraints::CompileError::Unsupported(_)) => {
-                eprintln!("error: {e}");
-                return Ok(Code::Unsupported.into());
-            }
-            Err(e @ planner::constraints::CompileError::Unsatisfiable(_)) => {
-                eprintln!("unsolvable: {e}");
-                return Ok(Code::Unsolvable.into());
-            }
-        }
-    };
-
-    let search_opts = SearchOptions {
-        limits: Limits {
-            deadline: Some(deadline),
-            memory_bytes: Some((args.memory_limit as usize).saturating_mul(1 << 20)),
+    let opts = Options {
+        time_limit: Some(Duration::from_secs_f64(args.time_limit.min(1e9))),
+        memory_bytes: Some((args.memory_limit as usize).saturating_mul(1 << 20)),
+        first_only: args.first,
+        search: SearchOptions {
+            weight: args.weight,
+            ehc: !args.no_ehc,
+            til_deadlines: args.til_deadlines,
+            ..SearchOptions::default()
         },
-        weight: args.weight,
-        ehc: !args.no_ehc,
-        til_deadlines: args.til_deadlines,
+        ..Options::default()
     };
+
     let mut write_error: Option<anyhow::Error> = None;
-    let mut on_plan = |found: &Found, number: usize, criterion: CriterionKind| {
-        let text = print_numbered(&found.plan, number, found.elapsed, criterion);
+    let mut on_plan = |event: &PlanEvent| {
+        let found = event.found;
+        let text = print_numbered(&found.plan, event.number, found.elapsed, event.criterion);
         if !args.json {
             let mut out = std::io::stdout().lock();
             let _ = out
@@ -173,128 +103,91 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             }
         }
     };
-    let criterion = planner::search::criterion::Criterion::new(task).kind();
-    let mut count = 0usize;
-    let result = match solve_anytime(task, &search_opts, args.first, &mut |f| {
-        count += 1;
-        on_plan(f, count, criterion)
-    }) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return Ok(Code::Unsupported.into());
-        }
+    let input = Input::Files {
+        domain: domain_path,
+        problem: problem_path,
     };
+    let outcome = pipeline::run(input, &opts, &mut on_plan);
     if let Some(e) = write_error {
         return Err(e);
     }
-    timings.search = result.elapsed.as_secs_f64();
+
+    let loaded = !matches!(outcome.status, Status::InputError);
+    if !outcome.diagnostics.is_empty() && (!loaded || args.verbose) {
+        eprint!(
+            "{}",
+            pddl::render::render(&outcome.diagnostics, &outcome.sources)
+        );
+    }
     if args.verbose {
-        print_verbose(&timings, &result, t0.elapsed().as_secs_f64());
+        if let Some(s) = &outcome.ground {
+            eprintln!(
+                "; ground: {} facts, {} numeric variables, {} actions ({} durative), {} timeline events, {} axioms",
+                s.facts, s.numeric_vars, s.actions, s.durative_actions, s.timeline_events, s.axioms
+            );
+        }
+        print_verbose(&outcome);
     }
-
-    let (status, code) = match &result.first {
-        Outcome::Solved(_) => ("solved", Code::Success),
-        Outcome::Unsolvable(_) => ("unsolvable", Code::Unsolvable),
-        Outcome::Exhausted => ("exhausted", Code::NoPlanWithinLimits),
-        Outcome::Limit(LimitHit::Time) => ("time-limit", Code::NoPlanWithinLimits),
-        Outcome::Limit(LimitHit::Memory) => ("memory-limit", Code::NoPlanWithinLimits),
-    };
     if args.json {
-        let value = serde_json::json!({
-            "status": status,
-            "criterion": result.criterion,
-            "stop": result.stop,
-            "plan": result.best().map(|f| plan_json(&f.plan)),
-            "plans": result.plans.iter().enumerate().map(|(i, f)| serde_json::json!({
-                "number": i + 1,
-                "time_s": f.elapsed.as_secs_f64(),
-                "plan": plan_json(&f.plan),
-            })).collect::<Vec<_>>(),
-            "rounds": result.rounds,
-            "stats": result.stats,
-            "timings": {
-                "parse_s": timings.parse,
-                "ground_s": timings.ground,
-                "search_s": timings.search,
-                "total_s": t0.elapsed().as_secs_f64(),
-            },
-        });
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        println!("{}", serde_json::to_string_pretty(&outcome_json(&outcome))?);
     }
-    match &result.first {
-        Outcome::Solved(_) => eprintln!("{}", stop_line(&result, &args)),
-        Outcome::Unsolvable(reason) => eprintln!("unsolvable: {reason}"),
-        Outcome::Exhausted => eprintln!(
-            "no plan: the search space was exhausted, but duplicate pruning ignores temporal constraints, so this is not a proof of unsolvability"
-        ),
-        Outcome::Limit(LimitHit::Time) => eprintln!("no plan within the time limit ({} s)", args.time_limit),
-        Outcome::Limit(LimitHit::Memory) => eprintln!("no plan within the memory limit ({} MB)", args.memory_limit),
+    if loaded {
+        eprintln!("{}", pipeline::summary(&outcome, &opts));
     }
-    Ok(code.into())
+    Ok(Code::from(outcome.exit_kind()).into())
 }
 
-/// One line on stderr: how many plans, and why the search stopped.
-fn stop_line(r: &AnytimeResult, args: &PlanArgs) -> String {
-    let n = r.plans.len();
-    let what = match r.criterion {
-        CriterionKind::Metric => "metric",
-        CriterionKind::Makespan => "makespan (no :metric)",
+/// The `--json` document: status, every plan, statistics and timings.
+fn outcome_json(out: &Outcome) -> serde_json::Value {
+    let status = match &out.status {
+        Status::Solved { .. } => "solved",
+        Status::Unsolvable { .. } => "unsolvable",
+        Status::Exhausted => "exhausted",
+        Status::Limit {
+            limit: LimitHit::Time,
+            ..
+        } => "time-limit",
+        Status::Limit {
+            limit: LimitHit::Memory,
+            ..
+        } => "memory-limit",
+        Status::Limit {
+            limit: LimitHit::Interrupted,
+            ..
+        } => "interrupted",
+        Status::InputError | Status::Invalid { .. } => "input-error",
+        Status::Unsupported { .. } => "unsupported",
     };
-    let why = match r.stop {
-        Some(Stop::First) | None => "--first".to_string(),
-        Some(Stop::Optimal) => format!(
-            "no better plan exists: the bounded search space was exhausted, so plan {n} is optimal for the {what} among the plans this search builds"
-        ),
-        Some(Stop::Exhausted) => "the bounded search space was exhausted; duplicate pruning ignores temporal constraints, so a better plan may still exist".to_string(),
-        Some(Stop::Limit(LimitHit::Time)) => format!("time limit ({} s)", args.time_limit),
-        Some(Stop::Limit(LimitHit::Memory)) => format!("memory limit ({} MB)", args.memory_limit),
-        Some(Stop::Unmeasurable) => "the plan's metric is undefined, so no plan can be compared with it".to_string(),
+    let stop = match &out.status {
+        Status::Solved { stop } => *stop,
+        _ => None,
     };
-    format!(
-        "; {n} plan{} (improving the {what}); stopped: {why}",
-        if n == 1 { "" } else { "s" }
-    )
+    serde_json::json!({
+        "status": status,
+        "outcome": out.status,
+        "criterion": out.criterion,
+        "stop": stop,
+        "plan": out.best().map(|f| plan_json(&f.plan)),
+        "plans": out.plans.iter().enumerate().map(|(i, f)| serde_json::json!({
+            "number": i + 1,
+            "time_s": f.elapsed.as_secs_f64(),
+            "plan": plan_json(&f.plan),
+        })).collect::<Vec<_>>(),
+        "rounds": out.rounds,
+        "stats": out.stats,
+        "timings": out.timings,
+    })
 }
 
-fn ground_failure(e: &GroundError, sources: &pddl::SourceMap) -> ExitCode {
-    let at = e
-        .span()
-        .and_then(|s| pddl::render::location(s, sources))
-        .map(|l| format!("{l}: "))
-        .unwrap_or_default();
-    match e {
-        GroundError::Unsolvable { .. } => {
-            eprintln!("unsolvable: {e}");
-            Code::Unsolvable.into()
-        }
-        GroundError::TimeLimit { .. }
-        | GroundError::TooLarge { .. }
-        | GroundError::MemoryLimit { .. } => {
-            eprintln!("no plan within the limits: {e}");
-            Code::NoPlanWithinLimits.into()
-        }
-        GroundError::Unsupported { .. }
-        | GroundError::NonLinear { .. }
-        | GroundError::Unstratifiable { .. } => {
-            eprintln!("{at}error: {e}");
-            Code::Unsupported.into()
-        }
-        GroundError::Undefined { .. } | GroundError::Invalid { .. } => {
-            eprintln!("{at}error: {e}");
-            Code::InputError.into()
-        }
-    }
-}
-
-fn print_verbose(t: &Timings, r: &AnytimeResult, total: f64) {
-    let s = &r.stats;
+fn print_verbose(out: &Outcome) {
+    let t = &out.timings;
+    let s = &out.stats;
     eprintln!(
-        "; parse {:.3} s, ground {:.3} s, search {:.3} s, total {:.3} s",
-        t.parse, t.ground, t.search, total
+        "; parse {:.3} s, ground {:.3} s, compile {:.3} s, search {:.3} s, total {:.3} s",
+        t.parse_s, t.ground_s, t.compile_s, t.search_s, t.total_s
     );
     let per = if s.evaluated > 0 {
-        t.search * 1e6 / s.evaluated as f64
+        t.search_s * 1e6 / s.evaluated as f64
     } else {
         0.0
     };
@@ -311,11 +204,11 @@ fn print_verbose(t: &Timings, r: &AnytimeResult, total: f64) {
     );
     eprintln!(
         "; anytime: {} plans, {} improvement rounds, {} states pruned by the incumbent's bound",
-        r.plans.len(),
-        r.rounds,
+        out.plans.len(),
+        out.rounds,
         s.pruned_by_bound
     );
-    for (i, f) in r.plans.iter().enumerate() {
+    for (i, f) in out.plans.iter().enumerate() {
         eprintln!(
             "; plan {} at {:.3} s: cost {}",
             i + 1,

@@ -36,6 +36,9 @@ pub enum GroundError {
     /// The deadline of [`super::GroundOptions`] passed.
     #[error("time limit reached while grounding ({phase})")]
     TimeLimit { phase: &'static str },
+    /// The cancel token of [`super::GroundOptions`] was raised.
+    #[error("interrupted while grounding ({phase})")]
+    Interrupted { phase: &'static str },
     /// More ground elements than [`super::GroundOptions::max_ground_actions`] allows.
     #[error("task too large: more than {limit} ground {what}")]
     TooLarge { what: &'static str, limit: usize },

@@ -216,7 +216,7 @@ impl<'a> Inst<'a> {
                 .map(|o| pddl::Symbol::intern(u.name(o)))
                 .collect(),
             binding: Vec::new(),
-            deadline: Deadline(None),
+            deadline: Deadline::default(),
             facts: Interner::with_arities(
                 // Static predicates and functions are folded, never interned.
                 l.preds.iter().map(|p| match p.kind {

@@ -59,6 +59,9 @@ pub struct GroundOptions {
     /// reachable actions would take more than this many bytes (estimated at
     /// [`BYTES_PER_ACTION`] each), instead of failing an allocation later.
     pub max_bytes: Option<usize>,
+    /// Stop with [`GroundError::Interrupted`] once this token is cancelled
+    /// (checked wherever the deadline is).
+    pub cancel: Option<crate::cancel::CancelToken>,
 }
 
 /// Resident bytes per ground action while grounding, measured on the
@@ -76,14 +79,25 @@ pub fn available_memory() -> Option<usize> {
     kib.checked_mul(1024)
 }
 
-/// A deadline checked in the loops of every phase.
-#[derive(Clone, Copy, Debug)]
-pub struct Deadline(Option<Instant>);
+/// A deadline (and a cancel token) checked in the loops of every phase.
+#[derive(Clone, Debug, Default)]
+pub struct Deadline {
+    at: Option<Instant>,
+    cancel: Option<crate::cancel::CancelToken>,
+}
 
 impl Deadline {
-    /// `Err(TimeLimit)` when the deadline has passed.
+    pub fn new(at: Option<Instant>, cancel: Option<crate::cancel::CancelToken>) -> Deadline {
+        Deadline { at, cancel }
+    }
+
+    /// `Err(Interrupted)` when the token was cancelled, `Err(TimeLimit)`
+    /// when the deadline has passed.
     pub fn check(&self, phase: &'static str) -> Result<(), GroundError> {
-        match self.0 {
+        if self.cancel.as_ref().is_some_and(|c| c.is_cancelled()) {
+            return Err(GroundError::Interrupted { phase });
+        }
+        match self.at {
             Some(d) if Instant::now() >= d => Err(GroundError::TimeLimit { phase }),
             _ => Ok(()),
         }
@@ -149,7 +163,7 @@ pub fn ground(
     opts: &GroundOptions,
 ) -> Result<Grounded, GroundError> {
     let t0 = Instant::now();
-    let deadline = Deadline(opts.deadline);
+    let deadline = Deadline::new(opts.deadline, opts.cancel.clone());
     let mut stats = GroundStats::default();
     let mut u = types::Universe::new(domain, problem)?;
     let l = normalise::normalise(domain, problem, &mut u)?;
@@ -191,7 +205,7 @@ pub fn ground(
     let t2 = Instant::now();
     stats.reach_s = secs(t2 - t1);
 
-    let mut inst = instantiate::Inst::new(&l, &u, &reached).with_deadline(deadline);
+    let mut inst = instantiate::Inst::new(&l, &u, &reached).with_deadline(deadline.clone());
     // Reserved up front (growing a vector of ~600-byte actions copies it),
     // but not beyond a million: candidates may be dropped, and a capped
     // address space would fail on the reservation alone.

@@ -101,7 +101,7 @@ pub(crate) fn run(
     let criterion = Criterion::new(task);
     let mut stats = SearchStats::default();
     let first = {
-        let mut engine = Engine::new(succ, trpg, opts.limits);
+        let mut engine = Engine::new(succ, trpg, opts.limits.clone());
         let outcome = super::first_plan(&mut engine, opts);
         stats.absorb(&engine.stats);
         outcome
@@ -159,7 +159,7 @@ pub(crate) fn run(
             WEIGHT_STEPS[weight_step]
         };
         trpg.set_bound(bound);
-        let mut engine = Engine::new(succ, trpg, opts.limits);
+        let mut engine = Engine::new(succ, trpg, opts.limits.clone());
         engine.bound = Some(Bound::new(criterion.clone(), best));
         let found = improve(&mut engine, &mut use_ehc, weight);
         stats.absorb(&engine.stats);

@@ -43,7 +43,7 @@ use std::time::{Duration, Instant};
 use successor::Successors;
 
 /// How to search.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct SearchOptions {
     pub limits: Limits,
     /// Weight of the best-first fallback.
