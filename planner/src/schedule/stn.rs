@@ -202,36 +202,62 @@ impl Stn {
         self.add_interval(0, node, t, t)
     }
 
+    /// Calls `f` on every constraint, without collecting them.
+    fn for_each_edge(&self, mut f: impl FnMut(&Edge)) {
+        self.pending.iter().for_each(&mut f);
+        let mut chunk = self.sealed.as_deref();
+        while let Some(c) = chunk {
+            c.edges.iter().for_each(&mut f);
+            chunk = c.parent.as_deref();
+        }
+    }
+
+    /// The constraints as a compressed adjacency (offsets per source node,
+    /// then `(to, weight)` in one array): two allocations, whatever the size.
+    fn adjacency(&self) -> (Vec<u32>, Vec<(u32, Ticks)>) {
+        let n = self.earliest.len();
+        let mut offsets = vec![0u32; n + 1];
+        self.for_each_edge(|e| offsets[e.from as usize + 1] += 1);
+        for i in 0..n {
+            offsets[i + 1] += offsets[i];
+        }
+        let mut fill = offsets.clone();
+        let mut targets = vec![(0u32, 0 as Ticks); offsets[n] as usize];
+        self.for_each_edge(|e| {
+            let slot = &mut fill[e.from as usize];
+            targets[*slot as usize] = (e.to, e.weight);
+            *slot += 1;
+        });
+        (offsets, targets)
+    }
+
     /// Relaxes out of `start` after it was raised; fails when `guard` (the
     /// source of the new constraint) or the origin would be raised.
     fn propagate(&mut self, start: u32, guard: u32) -> Result<(), Inconsistent> {
         let n = self.earliest.len();
-        let mut out: Vec<Vec<(u32, Ticks)>> = vec![Vec::new(); n];
-        for e in self.edges() {
-            if let Some(list) = out.get_mut(e.from as usize) {
-                list.push((e.to, e.weight));
-            }
-        }
+        let (offsets, targets) = self.adjacency();
         let mut queue = VecDeque::from([start]);
         let mut queued = vec![false; n];
         queued[start as usize] = true;
         // Each relaxation raises a node; with a consistent network before the
         // new edge, a node cannot be raised more than n times.
         let mut budget = (n as u64).saturating_mul(self.edge_count as u64 + 1) + 16;
-        while let Some(u) = queue.pop_front() {
-            queued[u as usize] = false;
-            let base = self.earliest[u as usize];
-            for &(v, w) in &out[u as usize] {
-                let candidate = base.saturating_add(w);
-                if candidate > self.earliest[v as usize] {
-                    if v == guard || v == 0 {
+        while let Some(node) = queue.pop_front() {
+            queued[node as usize] = false;
+            let base = self.earliest[node as usize];
+            let out =
+                &targets[offsets[node as usize] as usize..offsets[node as usize + 1] as usize];
+            for &(next, weight) in out {
+                let candidate = base.saturating_add(weight);
+                if candidate > self.earliest[next as usize] {
+                    if next == guard || next == 0 {
                         return Err(Inconsistent);
                     }
                     budget = budget.checked_sub(1).ok_or(Inconsistent)?;
-                    self.earliest[v as usize] = candidate;
-                    if !queued[v as usize] {
-                        queued[v as usize] = true;
-                        queue.push_back(v);
+                    self.earliest[next as usize] = candidate;
+                    if !queued[next as usize] {
+                        queued[next as usize] = true;
+                        queue.push_back(next);
                     }
                 }
             }
@@ -300,6 +326,61 @@ mod tests {
         ok.add(a, b, 10).unwrap();
         ok.add(b, a, -10).unwrap();
         assert_eq!(ok.earliest(b), 10);
+    }
+
+    /// Earliest times by Bellman-Ford from scratch over `edges` on `n`
+    /// nodes; `None` when there is a positive cycle (or the origin is raised).
+    fn reference(n: usize, edges: &[(u32, u32, Ticks)]) -> Option<Vec<Ticks>> {
+        let mut t = vec![0 as Ticks; n];
+        for _ in 0..=n {
+            let mut changed = false;
+            for &(a, b, w) in edges {
+                if t[a as usize] + w > t[b as usize] {
+                    t[b as usize] = t[a as usize] + w;
+                    changed = true;
+                }
+            }
+            if !changed {
+                return (t[0] == 0).then_some(t);
+            }
+        }
+        None
+    }
+
+    proptest::proptest! {
+        /// Adding constraints one by one agrees with a from-scratch solve
+        /// after every step: same earliest times, inconsistency at the same step.
+        #[test]
+        fn incremental_agrees_with_bellman_ford(
+            nodes in 2usize..8,
+            raw in proptest::collection::vec((0u32..8, 0u32..8, -20i64..20), 1..24),
+            seal_every in 1usize..5,
+        ) {
+            let mut stn = Stn::new();
+            for _ in 1..nodes {
+                stn.add_node();
+            }
+            let mut added = Vec::new();
+            for (k, &(a, b, w)) in raw.iter().enumerate() {
+                let (a, b) = (a % nodes as u32, b % nodes as u32);
+                added.push((a, b, w));
+                let expected = reference(nodes, &added);
+                let got = stn.add(a, b, w);
+                match expected {
+                    None => {
+                        proptest::prop_assert!(got.is_err(), "step {}: {:?} should be inconsistent", k, added);
+                        break;
+                    }
+                    Some(times) => {
+                        proptest::prop_assert!(got.is_ok(), "step {}: {:?} is consistent", k, added);
+                        proptest::prop_assert_eq!(stn.earliest_all(), &times[..]);
+                    }
+                }
+                if k % seal_every == 0 {
+                    stn.seal();
+                }
+            }
+        }
     }
 
     #[test]
