@@ -8,7 +8,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use generators::geom::Projection;
 use generators::map::{scotland, PlaneMap};
 use generators::sat::grid::{RoadGraph, Sector};
-use generators::sat::mcs::{checkpoints, Simulation};
+use generators::sat::mcs::{checkpoints, MarginalCount, Simulation};
 use generators::sat::mission::{generate, MissionConfig, Vehicle};
 use generators::sat::paths::PathTree;
 use std::hint::black_box;
@@ -47,7 +47,7 @@ fn bench(c: &mut Criterion) {
     let mut grp = c.benchmark_group("scotland");
     grp.sample_size(20);
     grp.bench_function("mcs_10000_particles_17_checkpoints", |b| {
-        b.iter(|| black_box(sim.run(1, 10_000, &times)))
+        b.iter(|| black_box(sim.run(1, 10_000, &times, MarginalCount::All)))
     });
     grp.bench_function("road_graph_build", |b| {
         b.iter(|| black_box(RoadGraph::build(&pm, &sector, cfg.delta)))

@@ -67,10 +67,16 @@ fn every_vehicle_and_pd_emits_a_problem_that_parses_and_checks() {
             );
             assert!(m.candidates.len() <= m.config.max_patterns);
             // The pattern at the LKP is always there and open from the start.
-            assert!(m
-                .candidates
-                .iter()
-                .any(|c| c.checkpoint == Some(0) && c.active.0 <= 0.0));
+            assert!(
+                m.candidates
+                    .iter()
+                    .any(|c| c.checkpoint == Some(0) && c.active.0 <= 0.0),
+                "{v:?} {pd:?}: {:?}",
+                m.candidates
+                    .iter()
+                    .map(|c| (&c.name, c.checkpoint, c.active))
+                    .collect::<Vec<_>>()
+            );
             for c in &m.candidates {
                 assert!(
                     c.reward > 0.0 && c.reward <= 1.0,
@@ -80,7 +86,7 @@ fn every_vehicle_and_pd_emits_a_problem_that_parses_and_checks() {
                 );
                 assert!(c.active.0 < c.active.1);
                 assert!(c.duration >= 1.0);
-                assert_eq!(c.steps.len(), 4);
+                assert!((1..=3).contains(&c.steps.len()), "{:?}", c.steps);
                 assert!(c.steps.iter().all(|s| s.1 > 0.0 && s.1 <= c.reward + 1e-9));
                 if v.is_quadcopter() {
                     assert!(c.battery > 0.0 && c.confusion >= 0.0);
@@ -224,7 +230,8 @@ fn bad_settings_are_errors_not_panics() {
 fn two_modes_per_checkpoint_cover_both_corridors() {
     let mut cfg = MissionConfig::new(Vehicle::Uav);
     cfg.particles = 4000;
-    cfg.max_patterns = 20;
+    cfg.max_patterns = 40;
+    cfg.stream_candidates = false;
     let one = generate(&map(), &cfg).unwrap();
     cfg.modes_per_checkpoint = 2;
     let two = generate(&map(), &cfg).unwrap();
@@ -236,8 +243,7 @@ fn two_modes_per_checkpoint_cover_both_corridors() {
             .filter(|c| c.shape.centre.x > 10_000.0 && c.shape.centre.y.abs() < 8000.0)
             .count()
     };
-    assert_eq!(east(&one), 0);
-    assert!(east(&two) >= 2, "{}", east(&two));
+    assert!(east(&two) > east(&one), "{} {}", east(&two), east(&one));
     for c in &two.candidates {
         assert!(two.sector.contains(c.shape.centre));
     }

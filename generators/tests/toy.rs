@@ -6,7 +6,7 @@
 use generators::geom::{Point, Projection};
 use generators::map::{PlaneMap, PlaneRoad, RoadClass, Terrain};
 use generators::sat::grid::{RoadGraph, Sector};
-use generators::sat::mcs::Simulation;
+use generators::sat::mcs::{MarginalCount, Simulation};
 use generators::sat::paths::PathTree;
 
 const DELTA: f64 = 10.0;
@@ -104,9 +104,9 @@ fn marginals_match_exact_within_monte_carlo_error() {
     let (_g, _tree, sim) = toy();
     let times = [0.0, 15.0, 30.0, 45.0];
     let m = 100_000;
-    let marg = sim.run(7, m, &times);
+    let marg = sim.run(7, m, &times, MarginalCount::All);
     // Exact: P(node k of path w at t) = P(S_k <= t) - P(S_{k+1} <= t), S the jump-time sums;
-    // arrived particles (k = last) are not counted.
+    // arrived particles stay at their destination (k = last: P(S_last <= t)), q = count / M.
     let (h, bins) = (0.01, 8000);
     let mut exact: std::collections::BTreeMap<(usize, u32), f64> = Default::default();
     for d in &sim.destinations {
@@ -124,8 +124,9 @@ fn marginals_match_exact_within_monte_carlo_error() {
                     .take(((t / h).floor() as usize + 1).min(bins))
                     .sum()
             };
-            for k in 0..d.path.len() - 1 {
-                let p = upto(&cdfs[k]) - upto(&cdfs[k + 1]);
+            for k in 0..d.path.len() {
+                let later = cdfs.get(k + 1).map_or(0.0, upto);
+                let p = upto(&cdfs[k]) - later;
                 *exact.entry((ti, d.path[k])).or_insert(0.0) += d.prior * p;
             }
         }
@@ -141,7 +142,17 @@ fn marginals_match_exact_within_monte_carlo_error() {
         );
         checked += 1;
     }
-    assert!(checked >= 12);
+    assert!(checked >= 15);
+    // The paper's q = count / M: every particle counts, arrived or not.
+    for k in 0..times.len() {
+        assert!(
+            (marg.total(k) - 1.0).abs() < 1e-12,
+            "checkpoint {k}: {}",
+            marg.total(k)
+        );
+    }
+    let en_route = sim.run(7, m, &times, MarginalCount::EnRoute);
+    assert!(en_route.total(3) < 0.9, "{}", en_route.total(3));
     // At t=0 everything is at v0.
     assert!((marg.probability(0, sim.destinations[0].path[0]) - 1.0).abs() < 1e-12);
     // At t=15 every particle is at a; at t=30 they spread over several cells.
@@ -157,12 +168,12 @@ fn same_seed_same_particles_any_thread_count() {
         .num_threads(1)
         .build()
         .unwrap()
-        .install(|| sim.run(3, 5000, &times));
+        .install(|| sim.run(3, 5000, &times, MarginalCount::All));
     let two = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
         .unwrap()
-        .install(|| sim.run(3, 5000, &times));
+        .install(|| sim.run(3, 5000, &times, MarginalCount::All));
     assert_eq!(one, two);
-    assert_ne!(one, sim.run(4, 5000, &times));
+    assert_ne!(one, sim.run(4, 5000, &times, MarginalCount::All));
 }

@@ -6,6 +6,7 @@
 //! The file format is in [`format`] and documented in docs/map-format.md.
 
 pub mod format;
+pub mod indoor;
 mod plane;
 
 pub use format::{parse_map, write_map};

@@ -22,9 +22,13 @@ pub struct PatternParams {
     /// Circle radius (spiral, sector; half-side of the expanding square), small and large.
     pub small_radius: f64,
     pub large_radius: f64,
-    /// Rectangle side along the road, small and large (the other side is 3/4 of it).
+    /// Rectangle side along the road, small and large.
     pub small_side: f64,
     pub large_side: f64,
+    /// The other side as a share of the first (0.75 outdoors; Table 7's
+    /// indoor CLS is 1 × 4 m, 0.25).
+    pub small_aspect: f64,
+    pub large_aspect: f64,
     /// Spiral and expanding-square turns; sector triangles.
     pub turns: u32,
     /// Lawnmower legs.
@@ -125,9 +129,9 @@ impl Placer<'_> {
             self.heading,
         );
         let size = self.size(centre);
-        let (radius, side) = match size {
-            Size::Small => (p.small_radius, p.small_side),
-            Size::Large => (p.large_radius, p.large_side),
+        let (radius, side, aspect) = match size {
+            Size::Small => (p.small_radius, p.small_side, p.small_aspect),
+            Size::Large => (p.large_radius, p.large_side, p.large_aspect),
         };
         let dense = map.terrain_at(centre).is_built_up()
             || road_density(g, centre, radius) >= p.dense_threshold;
@@ -138,7 +142,7 @@ impl Placer<'_> {
                 PatternKind::ParallelTrack,
                 centre,
                 side,
-                side * 0.75,
+                side * aspect,
                 axis(),
                 p.legs,
                 lkp,
@@ -153,7 +157,7 @@ impl Placer<'_> {
                 PatternKind::CreepingLine,
                 centre,
                 side,
-                side * 0.75,
+                side * aspect,
                 axis(),
                 p.legs,
                 lkp,
@@ -162,7 +166,7 @@ impl Placer<'_> {
                 PatternKind::ParallelTrack,
                 centre,
                 side,
-                side * 0.75,
+                side * aspect,
                 axis(),
                 p.legs,
                 lkp,

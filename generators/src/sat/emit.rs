@@ -1,8 +1,11 @@
-//! PDDL emission: the domain files (shipped in domains/) and the problem
-//! file of a mission, laid out as in Tables 3-5 of the paper.
+//! PDDL emission: the domains (shipped in domains/, parsed once into ASTs)
+//! and a mission's problem as a `pddl` AST, printed by `pddl::print`.
 
 use super::mission::{Mission, Vehicle};
+use pddl::ast::{BinOp, CompOp, Domain, GdKind, Metric, NumExprKind, Optimization, Problem, Typed};
+use pddl::{FileId, Span};
 use std::fmt::Write as _;
+use std::sync::OnceLock;
 
 /// The UAV domain (domains/uav/domain.pddl).
 pub const UAV_DOMAIN: &str = include_str!("../../../domains/uav/domain.pddl");
@@ -45,10 +48,258 @@ pub fn num(x: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// The problem file for a mission. `command` is echoed in the header.
-pub fn problem_text(m: &Mission, command: &str) -> String {
+/// The shipped domain of a vehicle as an AST, parsed once.
+pub fn domain(v: Vehicle) -> &'static Domain {
+    static DOMAINS: [OnceLock<Domain>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+    let i = match v {
+        Vehicle::Uav => 0,
+        Vehicle::QuadOperate => 1,
+        Vehicle::QuadRecharge => 2,
+    };
+    DOMAINS[i].get_or_init(|| {
+        // The texts are the files in domains/, checked by the tests.
+        pddl::parse::parse_domain(domain_text(v), FileId(0))
+            .unwrap_or_else(|d| panic!("the shipped {v:?} domain does not parse: {d:?}"))
+    })
+}
+
+/// AST builders with dummy spans.
+mod build {
+    use pddl::ast::*;
+    use pddl::Span;
+
+    pub fn name(s: &str) -> Name {
+        Name::new(s, Span::DUMMY)
+    }
+
+    fn terms(args: &[&str]) -> Vec<Term> {
+        args.iter().map(|a| Term::Const(name(a))).collect()
+    }
+
+    pub fn atom(pred: &str, args: &[&str]) -> Atom {
+        Atom {
+            pred: name(pred),
+            args: terms(args),
+            span: Span::DUMMY,
+        }
+    }
+
+    pub fn fluent(func: &str, args: &[&str]) -> FluentTerm {
+        FluentTerm {
+            func: name(func),
+            args: terms(args),
+            span: Span::DUMMY,
+        }
+    }
+
+    pub fn init(kind: InitKind) -> InitElem {
+        InitElem {
+            kind,
+            span: Span::DUMMY,
+        }
+    }
+
+    pub fn fact(pred: &str, args: &[&str]) -> InitElem {
+        init(InitKind::Atom(atom(pred, args)))
+    }
+
+    pub fn value(func: &str, args: &[&str], v: f64) -> InitElem {
+        init(InitKind::NumAssign(fluent(func, args), v))
+    }
+
+    pub fn at(t: f64, e: InitElem) -> InitElem {
+        init(InitKind::At(t, Box::new(e)))
+    }
+
+    pub fn not(e: InitElem) -> InitElem {
+        match e.kind {
+            InitKind::Atom(a) => init(InitKind::NotAtom(a)),
+            other => init(other),
+        }
+    }
+
+    pub fn num(kind: NumExprKind) -> NumExpr {
+        NumExpr {
+            kind,
+            span: Span::DUMMY,
+        }
+    }
+
+    pub fn gd(kind: GdKind) -> Gd {
+        Gd {
+            kind,
+            span: Span::DUMMY,
+        }
+    }
+
+    pub fn typed(n: &str, ty: &str) -> Typed {
+        Typed {
+            name: name(n),
+            ty: Some(TypeRef::Single(name(ty))),
+        }
+    }
+}
+
+/// A number as the problem states it: at most four decimals.
+fn round4(x: f64) -> f64 {
+    if !x.is_finite() {
+        return 0.0;
+    }
+    let r = (x * 10_000.0).round() / 10_000.0;
+    if r == 0.0 {
+        0.0
+    } else {
+        r
+    }
+}
+
+/// The mission's problem as a PDDL AST, laid out as in Tables 3-5 of the
+/// paper: the objects, the vehicle's state, each candidate's duration,
+/// entry and exit, battery and confusion, reward steps (TIFs) and active
+/// window (TILs), the flight times, the goal and the metric.
+pub fn problem(m: &Mission) -> Problem {
+    use build::*;
     let cfg = &m.config;
     let v = cfg.vehicle;
+    let mut objects: Vec<Typed> = m
+        .waypoints
+        .iter()
+        .map(|w| typed(&w.name, "waypoint"))
+        .collect();
+    let mut types: Vec<&str> = m.candidates.iter().map(|c| m.pddl_type(c)).collect();
+    types.sort_unstable();
+    types.dedup();
+    for t in types {
+        for c in m.candidates.iter().filter(|c| m.pddl_type(c) == t) {
+            objects.push(typed(&c.name, t));
+        }
+    }
+    let mut init = vec![fact("at", &["origin"]), value("reward", &[], 0.0)];
+    if let Some(q) = &m.quad {
+        let p = &cfg.profile;
+        init.push(fact("onGround", &[]));
+        init.push(fact("idle", &[]));
+        if v == Vehicle::QuadOperate {
+            init.push(fact("canOperate", &[]));
+            init.push(value("flightTime", &[], round4(p.endurance)));
+        } else {
+            init.push(value("batteryCapacity", &[], round4(q.capacity)));
+            init.push(value("rechargeTime", &[], round4(p.recharge)));
+        }
+        init.push(value("batteryLevel", &[], round4(q.capacity)));
+        init.push(value("confusion", &[], 0.0));
+        init.push(value("maxConfusion", &[], round4(q.max_confusion)));
+        for (time, battery, t, b) in [
+            (
+                "takeOffTime",
+                "takeOffBattery",
+                p.takeoff,
+                q.takeoff_battery,
+            ),
+            ("landTime", "landBattery", p.land, q.land_battery),
+            ("hoverTime", "hoverBattery", p.hover, q.hover_battery),
+            (
+                "relocaliseTime",
+                "relocaliseBattery",
+                p.relocalise,
+                q.relocalise_battery,
+            ),
+        ] {
+            init.push(value(time, &[], round4(t)));
+            init.push(value(battery, &[], round4(b)));
+        }
+        for w in m.waypoints.iter().filter(|w| w.localisation) {
+            init.push(fact("localisationPoint", &[&w.name]));
+        }
+    }
+    for c in &m.candidates {
+        let n = c.name.as_str();
+        init.push(value("timeFor", &[n], round4(c.duration)));
+        init.push(fact("beginAt", &[&m.waypoints[c.entry].name, n]));
+        init.push(fact("endAt", &[&m.waypoints[c.exit].name, n]));
+        if m.quad.is_some() {
+            init.push(value("batteryRequired", &[n], round4(c.battery)));
+            init.push(value("confusionPattern", &[n], round4(c.confusion)));
+        }
+        let mut last = None;
+        for (i, &(t, val)) in c.steps.iter().enumerate() {
+            let val = round4(val);
+            if i == 0 {
+                init.push(value("rewardOf", &[n], val));
+            } else if last.is_none_or(|l: f64| (l - val).abs() > 1e-9) && t > 0.0 {
+                init.push(at(round4(t), value("rewardOf", &[n], val)));
+            }
+            last = Some(val);
+        }
+        if c.active.0 <= 0.0 {
+            init.push(fact("active", &[n]));
+        } else {
+            init.push(at(round4(c.active.0), fact("active", &[n])));
+        }
+        init.push(at(round4(c.active.1), not(fact("active", &[n]))));
+    }
+    let rate = m.quad.as_ref().map(|q| q.rate);
+    for &(a, b, t) in &m.fly {
+        let (wa, wb) = (m.waypoints[a].name.as_str(), m.waypoints[b].name.as_str());
+        match rate {
+            None => init.push(value("distance", &[wa, wb], round4(t))),
+            Some(r) => {
+                init.push(value("flyTime", &[wa, wb], round4(t)));
+                init.push(value(
+                    "flyBattery",
+                    &[wa, wb],
+                    round4((t * r * 100.0).round() / 100.0),
+                ));
+            }
+        }
+    }
+    let reward = || num(NumExprKind::Fluent(fluent("reward", &[])));
+    let mut goals = vec![gd(GdKind::Compare(
+        CompOp::Gt,
+        reward(),
+        num(NumExprKind::Number(0.0)),
+    ))];
+    let metric_expr = if m.quad.is_some() {
+        goals.push(gd(GdKind::Atom(atom("onGround", &[]))));
+        goals.push(gd(GdKind::Atom(atom("idle", &[]))));
+        num(NumExprKind::Op(
+            BinOp::Sub,
+            vec![
+                reward(),
+                num(NumExprKind::Op(
+                    BinOp::Mul,
+                    vec![
+                        num(NumExprKind::Number(round4(cfg.profile.confusion_weight))),
+                        num(NumExprKind::Fluent(fluent("confusion", &[]))),
+                    ],
+                )),
+            ],
+        ))
+    } else {
+        reward()
+    };
+    Problem {
+        name: name(&format!("{}-seed{}", domain_name(v), cfg.seed)),
+        domain: name(domain_name(v)),
+        requirements: Vec::new(),
+        objects,
+        init,
+        goal: Some(gd(GdKind::And(goals))),
+        constraints: None,
+        metrics: vec![Metric {
+            direction: Optimization::Maximize,
+            expr: metric_expr,
+            span: Span::DUMMY,
+        }],
+        length: None,
+        span: Span::DUMMY,
+    }
+}
+
+/// The comment lines heading a problem file: the command, the search area,
+/// the destinations and one line per candidate.
+pub fn header(m: &Mission, command: &str) -> String {
+    let cfg = &m.config;
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -63,6 +314,14 @@ pub fn problem_text(m: &Mission, command: &str) -> String {
         m.sector.radius / 1000.0,
         num(cfg.half_angle_deg)
     );
+    if cfg.since_loss > 0.0 || cfg.loss_time != 0.0 {
+        let _ = writeln!(
+            o,
+            "; target lost at {} s; time 0 of this problem is {} s after the loss",
+            num(cfg.loss_time),
+            num(cfg.since_loss)
+        );
+    }
     let _ = writeln!(
         o,
         "; grid {} x {} cells of {} m, road graph {} nodes / {} edges; {}",
@@ -89,12 +348,19 @@ pub fn problem_text(m: &Mission, command: &str) -> String {
         .collect();
     let _ = writeln!(o, "; destinations: {}", dests.join(", "));
     for c in &m.candidates {
+        let rule = match (c.checkpoint, c.stream) {
+            (Some(k), Some(d)) => format!(
+                " @checkpoint {k} stream {}",
+                m.simulation.destinations[d].name
+            ),
+            (Some(k), None) => format!(" @checkpoint {k}"),
+            _ => String::new(),
+        };
         let _ = writeln!(
             o,
-            "; {} {:?}{} centre ({:.0}, {:.0}) m, {} m path, p_d {:.3}, p_a {:.3}, target there {:.0}-{:.0} s",
+            "; {} {:?}{rule} centre ({:.0}, {:.0}) m, {} m path, p_d {:.3}, p_a {:.3}, target there {:.0}-{:.0} s",
             c.name,
             c.shape.kind,
-            c.checkpoint.map(|k| format!(" @checkpoint {k}")).unwrap_or_default(),
             c.shape.centre.x,
             c.shape.centre.y,
             c.shape.length().round(),
@@ -104,141 +370,14 @@ pub fn problem_text(m: &Mission, command: &str) -> String {
             c.presence.1
         );
     }
-    let _ = writeln!(o, "(define (problem {}-seed{})", domain_name(v), cfg.seed);
-    let _ = writeln!(o, "  (:domain {})", domain_name(v));
-    o.push_str("  (:objects\n   ");
-    for w in &m.waypoints {
-        let _ = write!(o, " {}", w.name);
-    }
-    o.push_str(" - waypoint\n");
-    let mut types: Vec<&str> = m.candidates.iter().map(|c| m.pddl_type(c)).collect();
-    types.sort_unstable();
-    types.dedup();
-    for t in types {
-        o.push_str("   ");
-        for c in m.candidates.iter().filter(|c| m.pddl_type(c) == t) {
-            let _ = write!(o, " {}", c.name);
-        }
-        let _ = writeln!(o, " - {t}");
-    }
-    o.push_str("  )\n  (:init\n    (at origin)\n    (= (reward) 0)\n");
-    if let Some(q) = &m.quad {
-        o.push_str("    (onGround)\n    (idle)\n");
-        if v == Vehicle::QuadOperate {
-            let _ = writeln!(
-                o,
-                "    (canOperate)\n    (= (flightTime) {})",
-                num(cfg.profile.endurance)
-            );
-        } else {
-            let _ = writeln!(
-                o,
-                "    (= (batteryCapacity) {})\n    (= (rechargeTime) {})",
-                num(q.capacity),
-                num(cfg.profile.recharge)
-            );
-        }
-        let p = &cfg.profile;
-        let _ = writeln!(
-            o,
-            "    (= (batteryLevel) {})\n    (= (confusion) 0)\n    (= (maxConfusion) {})",
-            num(q.capacity),
-            num(q.max_confusion)
-        );
-        let _ = writeln!(
-            o,
-            "    (= (takeOffTime) {}) (= (takeOffBattery) {})",
-            num(p.takeoff),
-            num(q.takeoff_battery)
-        );
-        let _ = writeln!(
-            o,
-            "    (= (landTime) {}) (= (landBattery) {})",
-            num(p.land),
-            num(q.land_battery)
-        );
-        let _ = writeln!(
-            o,
-            "    (= (hoverTime) {}) (= (hoverBattery) {})",
-            num(p.hover),
-            num(q.hover_battery)
-        );
-        let _ = writeln!(
-            o,
-            "    (= (relocaliseTime) {}) (= (relocaliseBattery) {})",
-            num(p.relocalise),
-            num(q.relocalise_battery)
-        );
-        for w in m.waypoints.iter().filter(|w| w.localisation) {
-            let _ = writeln!(o, "    (localisationPoint {})", w.name);
-        }
-    }
-    for c in &m.candidates {
-        let _ = writeln!(o, "    ;; {}", c.name);
-        let _ = writeln!(o, "    (= (timeFor {}) {})", c.name, num(c.duration));
-        let _ = writeln!(o, "    (beginAt {} {})", m.waypoints[c.entry].name, c.name);
-        let _ = writeln!(o, "    (endAt {} {})", m.waypoints[c.exit].name, c.name);
-        if m.quad.is_some() {
-            let _ = writeln!(o, "    (= (batteryRequired {}) {})", c.name, num(c.battery));
-            let _ = writeln!(
-                o,
-                "    (= (confusionPattern {}) {})",
-                c.name,
-                num(c.confusion)
-            );
-        }
-        let mut last = None;
-        for (i, &(t, val)) in c.steps.iter().enumerate() {
-            if i == 0 {
-                let _ = writeln!(o, "    (= (rewardOf {}) {})", c.name, num(val));
-            } else if last.is_none_or(|l: f64| (l - val).abs() > 1e-9) && t > 0.0 {
-                let _ = writeln!(
-                    o,
-                    "    (at {} (= (rewardOf {}) {}))",
-                    num(t),
-                    c.name,
-                    num(val)
-                );
-            }
-            last = Some(val);
-        }
-        if c.active.0 <= 0.0 {
-            let _ = writeln!(o, "    (active {})", c.name);
-        } else {
-            let _ = writeln!(o, "    (at {} (active {}))", num(c.active.0), c.name);
-        }
-        let _ = writeln!(o, "    (at {} (not (active {})))", num(c.active.1), c.name);
-    }
-    o.push_str("    ;; flight times between waypoints\n");
-    let rate = m.quad.as_ref().map(|q| q.rate);
-    for &(a, b, t) in &m.fly {
-        let (wa, wb) = (&m.waypoints[a].name, &m.waypoints[b].name);
-        match rate {
-            None => {
-                let _ = writeln!(o, "    (= (distance {wa} {wb}) {})", num(t));
-            }
-            Some(r) => {
-                let _ = writeln!(
-                    o,
-                    "    (= (flyTime {wa} {wb}) {}) (= (flyBattery {wa} {wb}) {})",
-                    num(t),
-                    num((t * r * 100.0).round() / 100.0)
-                );
-            }
-        }
-    }
-    o.push_str("  )\n");
-    if m.quad.is_some() {
-        o.push_str("  (:goal (and (> (reward) 0) (onGround) (idle)))\n");
-        let _ = writeln!(
-            o,
-            "  (:metric maximize (- (reward) (* {} (confusion))))",
-            num(cfg.profile.confusion_weight)
-        );
-    } else {
-        o.push_str("  (:goal (and (> (reward) 0)))\n  (:metric maximize (reward))\n");
-    }
-    o.push_str(")\n");
+    o
+}
+
+/// The problem file for a mission: the [`header`] comments, then the
+/// [`problem`] AST printed by `pddl::print`. `command` is echoed in the header.
+pub fn problem_text(m: &Mission, command: &str) -> String {
+    let mut o = header(m, command);
+    o.push_str(&pddl::print::problem_to_string(&problem(m)));
     o
 }
 

@@ -173,6 +173,13 @@ impl Grid {
     /// The cells a segment passes through, in order (grid traversal after
     /// Amanatides & Woo); cells outside the grid appear as `None`.
     pub fn traverse(&self, a: Point, b: Point) -> Vec<Option<usize>> {
+        self.traverse_spans(a, b).into_iter().map(|s| s.0).collect()
+    }
+
+    /// [`Grid::traverse`] with, for each cell, the fractions `(t_in, t_out)`
+    /// of the segment `a`-`b` where it enters and leaves the cell (`0` at
+    /// `a`, `1` at `b`): the true length of road inside each cell.
+    pub fn traverse_spans(&self, a: Point, b: Point) -> Vec<(Option<usize>, f64, f64)> {
         let d = self.delta;
         let (gx, gy) = ((a.x - self.origin.x) / d, (a.y - self.origin.y) / d);
         let (hx, hy) = ((b.x - self.origin.x) / d, (b.y - self.origin.y) / d);
@@ -216,8 +223,13 @@ impl Grid {
             (ix >= 0 && iy >= 0 && (ix as usize) < self.nx && (iy as usize) < self.ny)
                 .then(|| iy as usize * self.nx + ix as usize)
         };
-        let mut out = vec![cell(ix, iy)];
+        let mut out = Vec::with_capacity(steps.min(1 << 20) as usize + 1);
+        let mut current = cell(ix, iy);
+        let mut t_in = 0.0;
         for _ in 0..steps.min(10_000_000) {
+            let t_cross = tx.min(ty).clamp(t_in, 1.0);
+            out.push((current, t_in, t_cross));
+            t_in = t_cross;
             if tx < ty {
                 ix += sx;
                 tx += t_dx;
@@ -225,20 +237,38 @@ impl Grid {
                 iy += sy;
                 ty += t_dy;
             }
-            out.push(cell(ix, iy));
+            current = cell(ix, iy);
             if ix == ex && iy == ey {
                 break;
             }
         }
+        out.push((current, t_in, 1.0));
         out
     }
 }
 
-/// An undirected edge of the road graph with the target's speed bounds (m/s).
+/// An undirected edge of the road graph with the target's speed bounds (m/s)
+/// and the length of road it stands for (m): from the middle of the road's
+/// stretch in one cell (or the road's end, when it ends there) to the middle
+/// of its stretch in the next, so a road at an angle to the grid is as long
+/// in the graph as on the map.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EdgeSpeed {
     pub vmin: f64,
     pub vmax: f64,
+    pub length: f64,
+}
+
+impl EdgeSpeed {
+    /// Seconds to cross the edge at the fastest speed.
+    pub fn fastest_time(&self) -> f64 {
+        self.length / self.vmax
+    }
+
+    /// Seconds to cross the edge at the slowest speed.
+    pub fn slowest_time(&self) -> f64 {
+        self.length / self.vmin
+    }
 }
 
 /// The road graph: nodes are the in-sector cells a road crosses, edges join
@@ -279,36 +309,63 @@ impl RoadGraph {
         let mut last_road = vec![u32::MAX; grid.len()];
         let mut edges: HashMap<(u32, u32), EdgeSpeed> = HashMap::new();
         for (ri, road) in map.roads.iter().enumerate() {
-            let mut prev: Option<usize> = None;
+            // Runs of the road through one cell: (cell, arc length in, arc length out).
+            let mut runs: Vec<(Option<usize>, f64, f64)> = Vec::new();
+            let mut arc = 0.0;
             for w in road.points.windows(2) {
-                for c in grid.traverse(w[0], w[1]) {
+                let len = w[0].dist(w[1]);
+                for (c, t0, t1) in grid.traverse_spans(w[0], w[1]) {
                     let c = c.filter(|&c| in_sector[c]);
-                    if let Some(c) = c {
-                        if last_road[c] != ri as u32 {
-                            last_road[c] = ri as u32;
-                            roads_per_cell[c] = roads_per_cell[c].saturating_add(1);
-                        }
-                        if best_class[c].is_none_or(|b| b.rank() < road.class.rank()) {
-                            best_class[c] = Some(road.class);
-                        }
-                        if let Some(p) = prev.filter(|&p| p != c) {
-                            let key = (p.min(c) as u32, p.max(c) as u32);
-                            let sp = EdgeSpeed {
-                                vmin: road.vmin,
-                                vmax: road.vmax,
-                            };
-                            edges
-                                .entry(key)
-                                .and_modify(|e| {
-                                    if sp.vmax > e.vmax || (sp.vmax == e.vmax && sp.vmin > e.vmin) {
-                                        *e = sp;
-                                    }
-                                })
-                                .or_insert(sp);
-                        }
+                    let (s0, s1) = (arc + t0 * len, arc + t1 * len);
+                    match runs.last_mut() {
+                        Some(r) if r.0 == c => r.2 = s1,
+                        _ => runs.push((c, s0, s1)),
                     }
-                    prev = c;
                 }
+                arc += len;
+            }
+            let sp = |length: f64| EdgeSpeed {
+                vmin: road.vmin,
+                vmax: road.vmax,
+                length: length.max(1e-3 * delta),
+            };
+            // Where each run stands on the road: its middle, or the road's
+            // own end for the first and last runs, so that roads meeting at
+            // a place add up to their true length through the junction.
+            let last = runs.len().saturating_sub(1);
+            let anchor = |i: usize, s0: f64, s1: f64| {
+                if i == 0 {
+                    s0
+                } else if i == last {
+                    s1
+                } else {
+                    (s0 + s1) / 2.0
+                }
+            };
+            for (i, &(c, s0, s1)) in runs.iter().enumerate() {
+                let Some(c) = c else { continue };
+                if last_road[c] != ri as u32 {
+                    last_road[c] = ri as u32;
+                    roads_per_cell[c] = roads_per_cell[c].saturating_add(1);
+                }
+                if best_class[c].is_none_or(|b| b.rank() < road.class.rank()) {
+                    best_class[c] = Some(road.class);
+                }
+                let Some(&(Some(p), p0, p1)) = i.checked_sub(1).and_then(|j| runs.get(j)) else {
+                    continue;
+                };
+                let key = (p.min(c) as u32, p.max(c) as u32);
+                let edge = sp(anchor(i, s0, s1) - anchor(i - 1, p0, p1));
+                edges
+                    .entry(key)
+                    .and_modify(|e| {
+                        if edge.fastest_time() < e.fastest_time()
+                            || (edge.fastest_time() == e.fastest_time() && edge.vmin > e.vmin)
+                        {
+                            *e = edge;
+                        }
+                    })
+                    .or_insert(edge);
             }
         }
         let mut cell_node = vec![u32::MAX; grid.len()];
@@ -422,5 +479,25 @@ mod tests {
             assert_eq!(a.0.abs_diff(b.0) + a.1.abs_diff(b.1), 1);
         }
         assert_eq!(cells.len(), 1 + 7 + 4);
+    }
+
+    #[test]
+    fn traversal_spans_cover_the_segment_in_order() {
+        let g = Grid {
+            origin: Point::new(0.0, 0.0),
+            delta: 1.0,
+            nx: 10,
+            ny: 10,
+        };
+        let spans = g.traverse_spans(Point::new(0.5, 0.5), Point::new(7.3, 4.2));
+        assert_eq!(spans.len(), 12);
+        assert_eq!(spans[0].1, 0.0);
+        assert_eq!(spans.last().unwrap().2, 1.0);
+        for w in spans.windows(2) {
+            assert!(w[0].1 <= w[0].2 && (w[0].2 - w[1].1).abs() < 1e-12);
+        }
+        // The first cell holds the road from (0.5, 0.5) to x = 1 or y = 1.
+        let first = spans[0].2 * Point::new(0.5, 0.5).dist(Point::new(7.3, 4.2));
+        assert!((first - 0.5 * (1.0 + (3.7f64 / 6.8).powi(2)).sqrt()).abs() < 1e-9);
     }
 }

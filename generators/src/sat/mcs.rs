@@ -1,6 +1,7 @@
 //! Monte Carlo simulation of the target (Sects. 5.2-5.3 of the paper):
 //! particles pick a destination by the prior, follow its shortest path and
-//! jump to the next cell after δ/v with v uniform in the edge's speed bounds.
+//! jump to the next cell after `l/v`, `l` the edge's road length (δ along a
+//! grid row, up to δ·√2 on a diagonal) and `v` uniform in its speed bounds.
 //!
 //! Deterministic: particle `j` draws from its own ChaCha8 stream `j` of the
 //! seed, so the result does not depend on how rayon splits the work.
@@ -36,8 +37,18 @@ pub struct Simulation {
     pub delta: f64,
     /// Cumulative priors (normalised), for sampling.
     cumulative: Vec<f64>,
-    /// Speeds of each destination path's edges.
-    speeds: Vec<Vec<(f64, f64)>>,
+    /// `(v_min, v_max, length)` of each destination path's edges.
+    speeds: Vec<Vec<(f64, f64, f64)>>,
+}
+
+/// Which particles a checkpoint's marginal counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MarginalCount {
+    /// Every particle, those that have arrived at their destination's cell
+    /// included: `q = count / M`, the paper's definition (Sect. 5.3).
+    All,
+    /// Only the particles still travelling (arrived ones leave the count).
+    EnRoute,
 }
 
 /// Marginal distributions at the checkpoints.
@@ -47,6 +58,22 @@ pub struct Marginals {
     pub times: Vec<f64>,
     /// For each checkpoint: `(node, particle count)` sorted by node.
     pub counts: Vec<Vec<(u32, u32)>>,
+    /// For each checkpoint and destination (the particles heading there, a
+    /// "stream"): `(node, particle count)` sorted by node.
+    pub streams: Vec<Vec<Vec<(u32, u32)>>>,
+}
+
+fn tally(nodes: impl Iterator<Item = u32>) -> Vec<(u32, u32)> {
+    let mut nodes: Vec<u32> = nodes.filter(|&n| n != u32::MAX).collect();
+    nodes.sort_unstable();
+    let mut out: Vec<(u32, u32)> = Vec::new();
+    for n in nodes {
+        match out.last_mut() {
+            Some(e) if e.0 == n => e.1 += 1,
+            _ => out.push((n, 1)),
+        }
+    }
+    out
 }
 
 impl Marginals {
@@ -79,6 +106,22 @@ impl Marginals {
             }
         }
         out
+    }
+
+    /// The most probable node of stream `d` (the particles heading to
+    /// destination `d`) at checkpoint `k`, with its particle count.
+    pub fn stream_mode(&self, k: usize, d: usize) -> Option<(u32, u32)> {
+        let c = self.streams.get(k)?.get(d)?;
+        c.iter()
+            .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+            .copied()
+    }
+
+    /// The sum of the probabilities at checkpoint `k` (1 when every particle counts).
+    pub fn total(&self, k: usize) -> f64 {
+        self.counts.get(k).map_or(0.0, |c| {
+            c.iter().map(|e| e.1 as f64).sum::<f64>() / self.particles.max(1) as f64
+        })
     }
 
     /// The most probable node at checkpoint `k` (ties: smallest node id).
@@ -136,7 +179,10 @@ impl Simulation {
             .map(|d| {
                 d.path
                     .windows(2)
-                    .map(|w| g.edge(w[0], w[1]).map_or((1.0, 1.0), |e| (e.vmin, e.vmax)))
+                    .map(|w| {
+                        g.edge(w[0], w[1])
+                            .map_or((1.0, 1.0, g.grid.delta), |e| (e.vmin, e.vmax, e.length))
+                    })
                     .collect()
             })
             .collect();
@@ -161,13 +207,13 @@ impl Simulation {
         let mut enter = Vec::with_capacity(self.speeds[destination].len() + 1);
         let mut t = 0.0;
         enter.push(t);
-        for &(lo, hi) in &self.speeds[destination] {
+        for &(lo, hi, length) in &self.speeds[destination] {
             let v = if hi > lo {
                 rng.random_range(lo..=hi)
             } else {
                 lo
             };
-            t += self.delta / v;
+            t += length / v;
             enter.push(t);
         }
         Trajectory { destination, enter }
@@ -188,41 +234,44 @@ impl Simulation {
         (k + 1 < path.len()).then(|| path[k])
     }
 
-    /// Runs `m` particles and counts those still travelling at each
-    /// checkpoint time (arrived particles leave the count, so a checkpoint's
-    /// probabilities sum to the share of targets still on the road).
-    pub fn run(&self, seed: u64, m: usize, times: &[f64]) -> Marginals {
+    /// The `(v_min, v_max, length)` of the edges along destination `d`'s path.
+    pub fn edges(&self, d: usize) -> &[(f64, f64, f64)] {
+        self.speeds.get(d).map_or(&[], |v| v.as_slice())
+    }
+
+    /// Runs `m` particles and counts them at each checkpoint time, all of
+    /// them or only those still travelling (`which`).
+    pub fn run(&self, seed: u64, m: usize, times: &[f64], which: MarginalCount) -> Marginals {
         let nt = times.len();
-        let mut per = vec![0u32; m * nt];
-        if nt > 0 {
-            per.par_chunks_mut(nt)
-                .with_min_len(256)
-                .enumerate()
-                .for_each(|(j, row)| {
-                    let tr = self.particle(seed, j as u64);
-                    for (slot, &t) in row.iter_mut().zip(times) {
-                        *slot = self.en_route(&tr, t).unwrap_or(u32::MAX);
-                    }
-                });
-        }
-        let counts = (0..times.len())
-            .map(|k| {
-                let mut nodes: Vec<u32> = per.iter().skip(k).step_by(nt).copied().collect();
-                nodes.sort_unstable();
-                let mut out: Vec<(u32, u32)> = Vec::new();
-                for n in nodes.into_iter().filter(|&n| n != u32::MAX) {
-                    match out.last_mut() {
-                        Some(e) if e.0 == n => e.1 += 1,
-                        _ => out.push((n, 1)),
-                    }
+        // Per particle: its destination, then its node at each checkpoint.
+        let mut per = vec![0u32; m * (nt + 1)];
+        per.par_chunks_mut(nt + 1)
+            .with_min_len(256)
+            .enumerate()
+            .for_each(|(j, row)| {
+                let tr = self.particle(seed, j as u64);
+                row[0] = tr.destination as u32;
+                for (slot, &t) in row[1..].iter_mut().zip(times) {
+                    *slot = match which {
+                        MarginalCount::All => self.position(&tr, t),
+                        MarginalCount::EnRoute => self.en_route(&tr, t).unwrap_or(u32::MAX),
+                    };
                 }
-                out
+            });
+        let rows = || per.chunks(nt + 1);
+        let counts = (0..nt).map(|k| tally(rows().map(|r| r[k + 1]))).collect();
+        let streams = (0..nt)
+            .map(|k| {
+                (0..self.destinations.len())
+                    .map(|d| tally(rows().filter(|r| r[0] == d as u32).map(|r| r[k + 1])))
+                    .collect()
             })
             .collect();
         Marginals {
             particles: m,
             times: times.to_vec(),
             counts,
+            streams,
         }
     }
 }

@@ -15,4 +15,5 @@ pub mod mission;
 pub mod paths;
 pub mod patterns;
 pub mod picture;
+pub mod quad;
 pub mod reward;

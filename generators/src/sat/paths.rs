@@ -1,4 +1,5 @@
-//! Shortest paths on the road graph (Dijkstra, travel time δ/v_max per edge),
+//! Shortest paths on the road graph (Dijkstra, travel time length/v_max per
+//! edge, the length being the road's own inside the two cells),
 //! with the slowest-speed time along the same paths for the windows.
 
 use super::grid::RoadGraph;
@@ -46,7 +47,6 @@ impl PathTree {
             slow[source as usize] = 0.0;
             heap.push(Item(0.0, source));
         }
-        let d = g.grid.delta;
         while let Some(Item(t, u)) = heap.pop() {
             let ui = u as usize;
             if done[ui] {
@@ -55,10 +55,10 @@ impl PathTree {
             done[ui] = true;
             for &(v, sp) in g.neighbours(u) {
                 let vi = v as usize;
-                let nt = t + d / sp.vmax;
+                let nt = t + sp.fastest_time();
                 if !done[vi] && nt < fast[vi] {
                     fast[vi] = nt;
-                    slow[vi] = slow[ui] + d / sp.vmin;
+                    slow[vi] = slow[ui] + sp.slowest_time();
                     parent[vi] = u;
                     heap.push(Item(nt, v));
                 }

@@ -42,7 +42,8 @@ pub fn presence(g: &RoadGraph, tree: &PathTree, covered: &[usize]) -> Option<(f6
 /// Mean and standard deviation of the time the target passes a pattern, from
 /// the motion model: for each destination path through the area, the time
 /// to reach the path's node nearest the centre is a sum of independent
-/// `δ/v`, `v ~ U[v_min, v_max]`; the result is the prior-weighted mixture.
+/// `l/v`, `l` the edge length and `v ~ U[v_min, v_max]`; the result is the
+/// prior-weighted mixture.
 /// `None` when no destination path crosses the area.
 pub fn passage_stats(
     sim: &Simulation,
@@ -54,9 +55,8 @@ pub fn passage_stats(
         .iter()
         .filter_map(|&c| Some(g.cell_node[c]).filter(|&n| n != u32::MAX))
         .collect();
-    let d = sim.delta;
     let (mut w, mut m1, mut m2) = (0.0, 0.0, 0.0);
-    for dest in &sim.destinations {
+    for (di, dest) in sim.destinations.iter().enumerate() {
         let best = dest
             .path
             .iter()
@@ -70,16 +70,10 @@ pub fn passage_stats(
             });
         let Some((k, _)) = best else { continue };
         let (mut mean, mut var) = (0.0, 0.0);
-        for e in dest.path.windows(2).take(k) {
-            let sp = g.edge(e[0], e[1]);
-            let (a, b) = sp.map_or((1.0, 1.0), |s| (s.vmin, s.vmax));
-            let (em, e2) = if b - a > 1e-9 {
-                (d * (b / a).ln() / (b - a), d * d / (a * b))
-            } else {
-                (d / a, d * d / (a * a))
-            };
+        for &(a, b, length) in sim.edges(di).iter().take(k) {
+            let (em, var_e) = crossing_time_moments(length, a, b);
             mean += em;
-            var += (e2 - em * em).max(0.0);
+            var += var_e;
         }
         w += dest.prior;
         m1 += dest.prior * mean;
@@ -90,6 +84,49 @@ pub fn passage_stats(
     }
     let mean = m1 / w;
     Some((mean, (m2 / w - mean * mean).max(0.0).sqrt()))
+}
+
+/// Mean and variance of `l/v` for `v ~ U[a, b]`.
+pub fn crossing_time_moments(l: f64, a: f64, b: f64) -> (f64, f64) {
+    let (em, e2) = if b - a > 1e-9 {
+        (l * (b / a).ln() / (b - a), l * l / (a * b))
+    } else {
+        (l / a, l * l / (a * a))
+    };
+    (em, (e2 - em * em).max(0.0))
+}
+
+/// The window and passage time of the hand-built baseline, which has no
+/// motion model (Sect. 8.1.2): only the straight-line distance from the LKP
+/// and the speed bounds `[v_min, v_max]` of the map's roads. The target can
+/// be in the area from `d_near / v_max` to `d_far / v_min` (`d_near`,
+/// `d_far` the nearest and farthest covered cell centres; `d_near = 0` when
+/// the area holds the LKP); it passes the centre at `d_c / v` with
+/// `v ~ U[v_min, v_max]` (mean and deviation).
+pub fn presence_by_distance(
+    grid: &Grid,
+    shape: &Shape,
+    covered: &[usize],
+    lkp: Point,
+    vmin: f64,
+    vmax: f64,
+) -> Option<((f64, f64), (f64, f64))> {
+    let centre = shape.centre;
+    let (vmin, vmax) = (vmin.max(1e-3), vmax.max(vmin.max(1e-3)));
+    let (mut near, mut far) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &c in covered {
+        let d = grid.centre(c).dist(lkp);
+        near = near.min(d);
+        far = far.max(d);
+    }
+    if !near.is_finite() {
+        return None;
+    }
+    if point_in_polygon(lkp, &shape.area) {
+        near = 0.0;
+    }
+    let (mean, var) = crossing_time_moments(centre.dist(lkp), vmin, vmax);
+    Some(((near / vmax, far / vmin), (mean, var.sqrt())))
 }
 
 /// The cell reward `rw(g) = (1 + rd) / (1 + d)`, `rd` the roads through the
@@ -183,6 +220,31 @@ pub fn reward_steps(
         .collect()
 }
 
+/// The paper's reward profile (Table 3, Figs. 8-9): over the whole active
+/// window the reward is a base of half the peak; it is `peak` for searches
+/// ending while the target is most likely inside, `[mu - sigma, mu + sigma]`
+/// offset by half the duration (a search ending at `e` covers
+/// `[e - dur, e]`, centred on `mu` when `e = mu + dur/2`), clipped to the
+/// window `[open, close]`. Returns `(start time, value)` per step: base,
+/// peak, base (the first or last dropped when the peak reaches the window's
+/// edge).
+pub fn paper_steps(peak: f64, passage: &Passage, dur: f64, close: f64) -> Vec<(f64, f64)> {
+    let Passage { a, mu, sigma, .. } = *passage;
+    let base = peak / 2.0;
+    let sigma = sigma.max(1.0);
+    let from = (mu - sigma + dur / 2.0).clamp(a, close);
+    let to = (mu + sigma + dur / 2.0).clamp(from, close);
+    let mut out = Vec::with_capacity(3);
+    if from > a {
+        out.push((a, base));
+    }
+    out.push((from, peak));
+    if to < close {
+        out.push((to, base));
+    }
+    out
+}
+
 /// For each grid cell, the grid distance (4-neighbour steps) to the nearest
 /// good-localisation cell; `u32::MAX` when there is none.
 pub fn localisation_distance(grid: &Grid, good: &[bool]) -> Vec<u32> {
@@ -251,6 +313,27 @@ mod tests {
         assert!((s[1].1 - 0.8).abs() < 1e-12, "{s:?}");
         assert!(s.iter().all(|x| x.1 > 0.0));
         assert!(s[3].1 < s[1].1);
+    }
+
+    #[test]
+    fn paper_steps_are_base_peak_base() {
+        let pass = Passage {
+            a: 253.0,
+            b: 1050.0,
+            mu: 906.0,
+            sigma: 73.0,
+        };
+        let s = paper_steps(0.723, &pass, 299.0, 1349.0);
+        assert_eq!(s.len(), 3, "{s:?}");
+        assert_eq!(s[0], (253.0, 0.3615));
+        assert!((s[1].0 - (906.0 - 73.0 + 149.5)).abs() < 1e-9);
+        assert_eq!(s[1].1, 0.723);
+        assert!((s[2].0 - s[1].0 - 146.0).abs() < 1e-9);
+        assert_eq!(s[2].1, 0.3615);
+        // A peak at the window's start has no leading base step.
+        let early = Passage { mu: 0.0, ..pass };
+        let s = paper_steps(0.5, &early, 100.0, 1349.0);
+        assert_eq!(s[0], (253.0, 0.5));
     }
 
     #[test]
