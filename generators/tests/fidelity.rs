@@ -204,3 +204,47 @@ fn a_later_plan_start_shifts_the_windows() {
         assert!(c.active.0 >= 0.0 && c.active.1 > 0.0);
     }
 }
+
+#[test]
+fn the_paper_indoor_scenario_has_table_7_numbers() {
+    use generators::sat::patterns::PatternKind;
+    let room = generators::map::indoor::paper_room();
+    let mut cfg = MissionConfig::paper_indoor(Vehicle::QuadRecharge);
+    cfg.particles = 2000;
+    let m = generate(&room, &cfg).expect("indoor mission");
+    let q = m.quad.as_ref().expect("quadcopter numbers");
+    assert_eq!((q.takeoff_battery, q.land_battery), (10.0, 2.0));
+    assert_eq!((cfg.profile.takeoff, cfg.profile.land), (40.0, 5.0));
+    assert_eq!(
+        (cfg.profile.confusion_per_cell, cfg.profile.confusion_weight),
+        (1.0, 0.0)
+    );
+    assert!(m.candidates.len() >= 3, "{}", m.candidates.len());
+    for c in &m.candidates {
+        let table7 = match c.shape.kind {
+            PatternKind::ParallelTrack => Some((50.0, 10.0)),
+            PatternKind::CreepingLine => Some((40.0, 15.0)),
+            PatternKind::ExpandingSquare => Some((45.0, 5.0)),
+            PatternKind::Sector => Some((95.0, 10.0)),
+            _ => None,
+        };
+        if let Some((t, b)) = table7 {
+            assert_eq!((c.duration, c.battery), (t, b), "{}", c.name);
+        }
+        // Indoor patterns of 1-4 m, inside the 20.5 x 8.37 m room.
+        let (lo, hi) = generators::geom::bbox(&c.shape.area).unwrap();
+        assert!(
+            hi.x - lo.x <= 5.7 && hi.y - lo.y <= 5.7,
+            "{}: {lo:?} {hi:?}",
+            c.name
+        );
+    }
+    let text = generators::sat::emit::problem_text(&m, "test");
+    assert!(
+        text.contains("(= (takeOffBattery) 10)") && text.contains("(* 0 (confusion))"),
+        "{text}"
+    );
+    let dom = generators::sat::emit::domain(Vehicle::QuadRecharge);
+    let prob = pddl::parse::parse_problem(&text, pddl::FileId(1)).expect("parses");
+    assert!(!pddl::check::check_problem(dom, &prob).has_errors());
+}

@@ -5,7 +5,9 @@ use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
 use generators::map::{parse_map, scotland, LatLon};
 use generators::sat::emit::{domain_text, problem_text};
-use generators::sat::mission::{generate, MissionConfig, PdSource, Vehicle, Wind};
+use generators::sat::mission::{
+    generate, MarginalCount, MissionConfig, PdSource, RewardShape, Vehicle, Wind,
+};
 use generators::sat::picture::{render_png, render_svg, FlownStep};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -32,6 +34,30 @@ pub enum PdArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ScenarioArg {
+    /// Outdoor search over Scotland (the paper's Sect. 8.1 simulation).
+    Scotland,
+    /// The paper's indoor quadcopter flights (Sect. 8.2, Table 7) in a 20.5 x 8.37 m room.
+    PaperIndoor,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RewardArg {
+    /// Base of half the peak over the window, the peak while the target is most likely inside (Table 3).
+    Paper,
+    /// Four equal-width steps of a lifted Gaussian (tplan's own).
+    Gaussian,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MarginalArg {
+    /// Every particle, arrived ones included: q = count / M (the paper).
+    All,
+    /// Only particles still travelling.
+    EnRoute,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum WindArg {
     Light,
     Strong,
@@ -48,6 +74,9 @@ pub struct GenArgs {
     /// `scotland` (built in) or a map file (docs/map-format.md).
     #[arg(long, default_value = "scotland")]
     pub map: String,
+    /// `paper-indoor`: the paper's indoor quadcopter numbers and room (the map is then the room).
+    #[arg(long, value_enum, default_value_t = ScenarioArg::Scotland)]
+    pub scenario: ScenarioArg,
     /// The target's last known position, `LAT,LON` (default: the M8 east of Glasgow).
     #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
     pub lkp: Option<String>,
@@ -75,12 +104,24 @@ pub struct GenArgs {
     /// Where the probability map comes from.
     #[arg(long, value_enum, default_value_t = PdArg::Mcs)]
     pub pd: PdArg,
-    /// At most this many candidate patterns (default: 10 UAV, 8 quadcopter).
+    /// At most this many candidate patterns (default: 30 UAV, 16 quadcopter, 12 indoor).
     #[arg(long)]
     pub max_patterns: Option<usize>,
     /// Pattern centres per checkpoint (1: the most probable cell, as in the paper).
     #[arg(long, default_value_t = 1)]
     pub modes: usize,
+    /// Leave out the per-destination-stream candidates (the paper's rule only).
+    #[arg(long)]
+    pub no_streams: bool,
+    /// Which particles the marginals count.
+    #[arg(long, value_enum, default_value_t = MarginalArg::All)]
+    pub marginal: MarginalArg,
+    /// The reward's time profile.
+    #[arg(long, value_enum, default_value_t = RewardArg::Paper)]
+    pub reward: RewardArg,
+    /// Seconds from the loss of the target to the problem's time 0.
+    #[arg(long, default_value_t = 0.0)]
+    pub since_loss: f64,
     /// Spiral and expanding-square turns; sector-search triangles (default 2; sectors use at least 3).
     #[arg(long)]
     pub turns: Option<u32>,
@@ -147,7 +188,13 @@ fn read_plan(path: &Path) -> anyhow::Result<Vec<FlownStep>> {
 }
 
 pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
-    let map = if args.map == "scotland" {
+    let indoor = args.scenario == ScenarioArg::PaperIndoor;
+    if indoor && args.vehicle == VehicleArg::Uav {
+        bail!("--scenario paper-indoor is for the quadcopter");
+    }
+    let map = if indoor {
+        generators::map::indoor::paper_room()
+    } else if args.map == "scotland" {
         scotland().context("the built-in Scotland map")?
     } else {
         let text = std::fs::read_to_string(&args.map)
@@ -159,20 +206,28 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         (VehicleArg::Quadcopter, VariantArg::Operate) => Vehicle::QuadOperate,
         (VehicleArg::Quadcopter, VariantArg::Recharge) => Vehicle::QuadRecharge,
     };
-    let mut cfg = MissionConfig::new(vehicle);
+    let mut cfg = if indoor {
+        MissionConfig::paper_indoor(vehicle)
+    } else {
+        MissionConfig::new(vehicle)
+    };
     if let Some(l) = &args.lkp {
         cfg.lkp = parse_lkp(l)?;
     }
     if let Some(b) = args.bearing {
         cfg.bearing_deg = b;
     }
-    cfg.half_angle_deg = args.half_angle;
+    if !indoor || args.half_angle != 60.0 {
+        cfg.half_angle_deg = args.half_angle;
+    }
     cfg.seed = args.seed;
     cfg.particles = args.particles;
     if let Some(c) = args.checkpoints {
         cfg.checkpoints = c;
     }
-    cfg.spacing = args.spacing;
+    if !indoor || args.spacing != 150.0 {
+        cfg.spacing = args.spacing;
+    }
     if let Some(d) = args.delta {
         cfg.delta = d;
     }
@@ -187,6 +242,19 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         bail!("--modes must be between 1 and 10");
     }
     cfg.modes_per_checkpoint = args.modes;
+    cfg.stream_candidates = !args.no_streams;
+    cfg.marginal = match args.marginal {
+        MarginalArg::All => MarginalCount::All,
+        MarginalArg::EnRoute => MarginalCount::EnRoute,
+    };
+    cfg.reward_shape = match args.reward {
+        RewardArg::Paper => RewardShape::Paper,
+        RewardArg::Gaussian => RewardShape::Gaussian,
+    };
+    if !(args.since_loss.is_finite() && args.since_loss >= 0.0) {
+        bail!("--since-loss must be a non-negative number of seconds");
+    }
+    cfg.since_loss = args.since_loss;
     if let Some(t) = args.turns {
         if t == 0 || t > 50 {
             bail!("--turns must be between 1 and 50");
@@ -207,14 +275,16 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     let mission = generate(&map, &cfg)?;
     // The settings that determine the mission, in command-line form.
     let command = format!(
-        "tplan gen {}{}{} --lkp {},{} --bearing {} --half-angle {} --seed {} --particles {} --checkpoints {} --spacing {} --delta {} --pd {} --max-patterns {} --modes {} --turns {} --legs {}{}",
+        "tplan gen {}{}{} --lkp {},{} --bearing {} --half-angle {} --seed {} --particles {} --checkpoints {} --spacing {} --delta {} --pd {} --max-patterns {} --modes {}{} --marginal {} --reward {}{} --turns {} --legs {}{}",
         if vehicle == Vehicle::Uav { "uav" } else { "quadcopter" },
         match vehicle {
             Vehicle::Uav => "",
             Vehicle::QuadOperate => " --variant operate",
             Vehicle::QuadRecharge => " --variant recharge",
         },
-        if args.map == "scotland" {
+        if indoor {
+            " --scenario paper-indoor".to_string()
+        } else if args.map == "scotland" {
             String::new()
         } else {
             format!(" --map {}", args.map)
@@ -231,6 +301,20 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         if cfg.pd == PdSource::Mcs { "mcs" } else { "heuristic" },
         cfg.max_patterns,
         cfg.modes_per_checkpoint,
+        if cfg.stream_candidates { "" } else { " --no-streams" },
+        match cfg.marginal {
+            MarginalCount::All => "all",
+            MarginalCount::EnRoute => "en-route",
+        },
+        match cfg.reward_shape {
+            RewardShape::Paper => "paper",
+            RewardShape::Gaussian => "gaussian",
+        },
+        if cfg.since_loss > 0.0 {
+            format!(" --since-loss {}", cfg.since_loss)
+        } else {
+            String::new()
+        },
         cfg.profile.patterns.turns,
         cfg.profile.patterns.legs,
         if vehicle == Vehicle::Uav { String::new() } else if cfg.profile.wind == Wind::Strong { " --wind strong".into() } else { " --wind light".into() },

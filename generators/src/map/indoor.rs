@@ -15,8 +15,9 @@ pub const ORIGIN: LatLon = LatLon {
     lat: 56.0,
     lon: -4.0,
 };
-/// The target's walking speed bounds, mph (0.2-0.6 m/s).
-pub const WALK_MPH: (f64, f64) = (0.45, 1.35);
+/// The target's speed bounds, mph (0.045-0.16 m/s: a slowly moving tagged target, so
+/// that the room holds it for a quadcopter mission of a few minutes).
+pub const WALK_MPH: (f64, f64) = (0.1, 0.35);
 
 fn at(x: f64, y: f64) -> LatLon {
     let (lat, lon) = Projection::new(ORIGIN.lat, ORIGIN.lon).inverse(Point::new(x, y));

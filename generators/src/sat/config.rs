@@ -312,8 +312,8 @@ impl MissionConfig {
 
     /// The paper's indoor scenario (Sect. 8.2, Table 7) for a quadcopter
     /// variant, on [`crate::map::indoor::paper_room`]: take-off and LKP
-    /// 1.5 m into the room, δ = 0.5 m, 8 checkpoints 30 s apart, the area of
-    /// operations the room (radius 22 m), the target walking the aisles.
+    /// 1.5 m into the room, δ = 0.5 m, 8 checkpoints 60 s apart, the area of
+    /// operations the room (radius 22 m), the target moving along the aisles.
     pub fn paper_indoor(vehicle: Vehicle) -> MissionConfig {
         let vehicle = if vehicle == Vehicle::Uav {
             Vehicle::QuadOperate
@@ -325,7 +325,7 @@ impl MissionConfig {
             bearing_deg: 70.0,
             half_angle_deg: 90.0,
             checkpoints: 8,
-            spacing: 30.0,
+            spacing: 60.0,
             delta: 0.5,
             max_patterns: 12,
             max_radius: Some(22.0),
