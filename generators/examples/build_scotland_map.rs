@@ -180,6 +180,130 @@ fn read_roads(dir: &Path) -> Res<(Vec<Road>, BTreeMap<String, LatLon>)> {
     Ok((roads, nodes))
 }
 
+/// The coastline and loch shores as plane segments, to keep links off the water.
+struct Shore {
+    projection: Projection,
+    segments: Vec<(Point, Point)>,
+}
+
+impl Shore {
+    fn new(coast: &[Vec<LatLon>], lakes: &[Obstacle]) -> Shore {
+        let projection = Projection::new(56.5, -4.0);
+        let mut segments = Vec::new();
+        for line in coast.iter().chain(lakes.iter().map(|l| &l.polygon)) {
+            for w in line.windows(2) {
+                segments.push((
+                    projection.forward(w[0].lat, w[0].lon),
+                    projection.forward(w[1].lat, w[1].lon),
+                ));
+            }
+        }
+        Shore {
+            projection,
+            segments,
+        }
+    }
+
+    fn point(&self, p: &LatLon) -> Point {
+        self.projection.forward(p.lat, p.lon)
+    }
+
+    /// True when the straight link `a`-`b` crosses a shore.
+    fn crosses(&self, a: Point, b: Point) -> bool {
+        self.segments.iter().any(|&(c, d)| {
+            c.x.max(d.x) >= a.x.min(b.x)
+                && c.x.min(d.x) <= a.x.max(b.x)
+                && c.y.max(d.y) >= a.y.min(b.y)
+                && c.y.min(d.y) <= a.y.max(b.y)
+                && segments_intersect(a, b, c, d)
+        })
+    }
+}
+
+/// Minor roads from the postcode grid (every live postcode is on a street):
+/// in each row and each column of the 1 km grid, a run of cells with at
+/// least 5 postcodes (suburban or urban) carries a street through the cells'
+/// middles, so towns get a 1 km street mesh; every cell with 1-4 postcodes
+/// (farms, hamlets) gets a lane to the centre of its neighbour (of the eight)
+/// with the most postcodes, more than its own, unless the lane would cross
+/// a shore. Class b-road (20-30 mph).
+fn local_roads(dir: &Path, shore: &Shore) -> Res<Vec<Road>> {
+    let text = std::fs::read_to_string(dir.join("postcode_density_1km_bng.csv"))?;
+    let mut cells: BTreeMap<(i64, i64), u32> = BTreeMap::new();
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 3 {
+            continue;
+        }
+        let (e, n, c): (i64, i64, u32) = (f[0].parse()?, f[1].parse()?, f[2].parse()?);
+        if c > 0 {
+            cells.insert((e, n), c);
+        }
+    }
+    let km = |e: f64, n: f64| bng_to_wgs84(e * 1000.0, n * 1000.0);
+    let (vmin, vmax) = RoadClass::BRoad.default_speeds_mph();
+    let road = |name: String, points: Vec<LatLon>| Road {
+        name,
+        class: RoadClass::BRoad,
+        vmin_mph: vmin,
+        vmax_mph: vmax,
+        points,
+    };
+    let built = |e: i64, n: i64| cells.get(&(e, n)).is_some_and(|&c| c >= 5);
+    let mut out = Vec::new();
+    // Streets along rows (east-west) and columns (north-south).
+    for horizontal in [true, false] {
+        let mut keys: Vec<(i64, i64)> = cells
+            .keys()
+            .filter(|&&(e, n)| built(e, n))
+            .map(|&(e, n)| if horizontal { (n, e) } else { (e, n) })
+            .collect();
+        keys.sort_unstable();
+        let mut i = 0;
+        while i < keys.len() {
+            let (line, first) = keys[i];
+            let mut last = first;
+            while i + 1 < keys.len() && keys[i + 1] == (line, last + 1) {
+                i += 1;
+                last += 1;
+            }
+            let mid = line as f64 + 0.5;
+            let (a, b) = (first as f64, last as f64 + 1.0);
+            let points = if horizontal {
+                vec![km(a, mid), km(b, mid)]
+            } else {
+                vec![km(mid, a), km(mid, b)]
+            };
+            out.push(road(format!("s{}", out.len() + 1), points));
+            i += 1;
+        }
+    }
+    // Lanes from the rural cells uphill to a busier neighbour.
+    for (&(e, n), &c) in cells.iter().filter(|e| *e.1 < 5) {
+        let mut best: Option<((i64, i64), u32)> = None;
+        for de in -1..=1 {
+            for dn in -1..=1 {
+                let k = (e + de, n + dn);
+                if let Some(&ck) = cells.get(&k) {
+                    if ck > c && best.is_none_or(|b| ck > b.1) {
+                        best = Some((k, ck));
+                    }
+                }
+            }
+        }
+        let Some(((e2, n2), _)) = best else { continue };
+        let (a, b) = (
+            km(e as f64 + 0.5, n as f64 + 0.5),
+            km(e2 as f64 + 0.5, n2 as f64 + 0.5),
+        );
+        if shore.crosses(shore.point(&a), shore.point(&b)) {
+            continue;
+        }
+        out.push(road(format!("l{}", out.len() + 1), vec![a, b]));
+    }
+    Ok(out)
+}
+
 /// B roads: each place not on the trunk network, most populous first, joins
 /// the two nearest already-connected points within 25 km whose straight
 /// link crosses no coastline or loch shore.
@@ -493,6 +617,7 @@ fn main() -> Res<()> {
     let (coast, lakes) = read_coast(&dir)?;
     let (mut roads, nodes) = read_roads(&dir)?;
     roads.extend(b_roads(&places, &nodes, &coast, &lakes));
+    roads.extend(local_roads(&dir, &Shore::new(&coast, &lakes))?);
     let mut regions = hand_regions();
     regions.extend(density_regions(&dir)?);
     let mut obstacles = lakes;

@@ -248,3 +248,23 @@ fn the_paper_indoor_scenario_has_table_7_numbers() {
     let prob = pddl::parse::parse_problem(&text, pddl::FileId(1)).expect("parses");
     assert!(!pddl::check::check_problem(dom, &prob).has_errors());
 }
+
+#[test]
+fn the_road_network_has_town_streets_and_rural_lanes() {
+    // The paper's graphs have about 30,000 nodes; the trunk routes and the
+    // place-to-place B roads alone gave 3,608 road cells on the default UAV
+    // grid. Streets through the built-up postcode cells and lanes from the
+    // rural ones bring it to about 9,000.
+    let m = mission(Vehicle::Uav, PdSource::Heuristic, 1);
+    assert!(
+        m.graph.node_count() >= 8000,
+        "{} road cells",
+        m.graph.node_count()
+    );
+    let lanes = map()
+        .roads
+        .iter()
+        .filter(|r| r.class == RoadClass::BRoad)
+        .count();
+    assert!(lanes >= 10_000, "{lanes} minor roads");
+}

@@ -104,7 +104,7 @@ pub struct GenArgs {
     /// Where the probability map comes from.
     #[arg(long, value_enum, default_value_t = PdArg::Mcs)]
     pub pd: PdArg,
-    /// At most this many candidate patterns (default: 30 UAV, 16 quadcopter, 12 indoor).
+    /// At most this many candidate patterns (default: 20 UAV, 12 quadcopter and indoor).
     #[arg(long)]
     pub max_patterns: Option<usize>,
     /// Pattern centres per checkpoint (1: the most probable cell, as in the paper).

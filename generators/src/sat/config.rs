@@ -291,7 +291,7 @@ impl MissionConfig {
             delta: if quad { 250.0 } else { 500.0 },
             pd: PdSource::Mcs,
             destinations: 15,
-            max_patterns: if quad { 16 } else { 30 },
+            max_patterns: if quad { 12 } else { 20 },
             max_contours: 2,
             modes_per_checkpoint: 1,
             stream_candidates: true,
