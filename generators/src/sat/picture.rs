@@ -74,6 +74,15 @@ fn road_style(c: RoadClass) -> ShapeStyle {
     }
 }
 
+/// A distance for a label: kilometres from 1 km up, metres below.
+fn distance_label(m: f64) -> String {
+    if m >= 1000.0 {
+        format!("{:.0} km", m / 1000.0)
+    } else {
+        format!("{m:.0} m")
+    }
+}
+
 fn checkpoint_colour(k: usize, n: usize) -> HSLColor {
     HSLColor(k as f64 / (n.max(1) as f64 + 1.0) * 0.85, 0.85, 0.45)
 }
@@ -298,15 +307,16 @@ fn draw<DB: DrawingBackend>(
     let area = chart.plotting_area();
     let mpp = (x1 - x0) / f64::from(WIDTH - 270);
     layers(area, m, (x0, y0, x1, y1), mpp, &route, true)?;
-    // Scale bar: 10 km.
+    // Scale bar: the power of ten nearest a fifth of the view's width.
     let (sx, sy) = (x0 + 0.05 * (x1 - x0), y0 + 0.04 * (y1 - y0));
+    let bar = 10f64.powf((0.2 * (x1 - x0)).max(1e-3).log10().round());
     area.draw(&PathElement::new(
-        vec![(sx, sy), (sx + 10_000.0, sy)],
+        vec![(sx, sy), (sx + bar, sy)],
         BLACK.stroke_width(3),
     ))
     .map_err(draw_err)?;
     area.draw(&Text::new(
-        "10 km",
+        distance_label(bar),
         (sx, sy + 0.025 * (y1 - y0)),
         ("sans-serif", 14).into_font(),
     ))
@@ -411,7 +421,7 @@ fn draw<DB: DrawingBackend>(
     let (inset, _) = inset.split_vertically(side + 30);
     let zoom = ChartBuilder::on(&inset)
         .caption(
-            format!("LKP, {:.0} km square", 2.0 * half / 1000.0),
+            format!("LKP, {} square", distance_label(2.0 * half)),
             ("sans-serif", 14),
         )
         .margin(8)
