@@ -471,9 +471,10 @@ fn generated_uav_mission_reward_improves() {
     for w in values.windows(2) {
         assert!(w[1] > w[0], "reward does not increase: {values:?}");
     }
-    // The first plan flies one pattern (0.5617); later ones fly more.
+    // The first plan flies one pattern at its base reward (spiral2: half of
+    // its 0.3592 peak, the paper's base/peak profile); later ones fly more.
     assert!(
-        values[0].is_some_and(|v| (v - 0.5617).abs() < 1e-6),
+        values[0].is_some_and(|v| (v - 0.1796).abs() < 1e-6),
         "{values:?}"
     );
     let file = r.plan.expect("plan file written");
