@@ -307,11 +307,15 @@ pub fn header(m: &Mission, command: &str) -> String {
     );
     let _ = writeln!(
         o,
-        "; LKP {:.5},{:.5} bearing {} deg; sector radius {:.1} km, half-angle {} deg",
+        "; LKP {:.5},{:.5} bearing {} deg; sector radius {}, half-angle {} deg",
         cfg.lkp.lat,
         cfg.lkp.lon,
         num(cfg.bearing_deg),
-        m.sector.radius / 1000.0,
+        if m.sector.radius >= 1000.0 {
+            format!("{:.1} km", m.sector.radius / 1000.0)
+        } else {
+            format!("{:.1} m", m.sector.radius)
+        },
         num(cfg.half_angle_deg)
     );
     if cfg.since_loss > 0.0 || cfg.loss_time != 0.0 {
