@@ -246,6 +246,19 @@ fn quantifiers() {
     );
 }
 
+/// Atoms read only inside quantified implications, disjunctions and
+/// conditional-effect conditions still interfere (VAL's mutex rule): the
+/// plan validates, so no deleter runs at the same time as a reader. Before
+/// the interference check counted them, `(use nut)` started at 0 with
+/// `(assemble box)` and `(inspect box)`.
+#[test]
+fn adl_conditions_interfere_through_every_atom_they_mention() {
+    let (plan, _) = solve("adl-interference");
+    let steps = steps(&plan);
+    let use_nut = steps.iter().find(|x| x.1 == "(use nut)").expect("uses nut");
+    assert!(use_nut.0 > 0.0, "{plan}");
+}
+
 #[test]
 fn reward_goal_is_achieved_not_assumed() {
     let (plan, value) = solve("reward-goal");

@@ -303,6 +303,32 @@ impl GroundAction {
     }
 }
 
+/// Facts and numeric variables that part of an action mentions as written in
+/// the domain, including the ones grounding simplified away (every instance of
+/// a quantifier, every disjunct, the consequent of an implication whose
+/// antecedent is statically false). PDDL 2.1's no-moving-targets rule, as VAL
+/// checks it, treats all of them as read, so the interference check must too.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Mentioned {
+    /// Sorted, deduplicated.
+    pub facts: Vec<FactId>,
+    /// Sorted, deduplicated.
+    pub vars: Vec<VarId>,
+}
+
+/// What one action's conditions mention beyond its ground conditions
+/// (conditional-effect conditions count with the snap action they belong to).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ActionMentions {
+    pub action: ActionId,
+    /// `at start` condition (or precondition) and `at start` effect conditions.
+    pub start: Mentioned,
+    /// `over all` condition.
+    pub inv: Mentioned,
+    /// `at end` condition and `at end` effect conditions.
+    pub end: Mentioned,
+}
+
 /// What happens at one instant of the timeline (all TILs and TIFs of that time).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TimedEvent {
@@ -406,6 +432,9 @@ pub struct Task {
     /// PDDL3 hard trajectory constraints (empty for PDDL 2.2 tasks).
     pub constraints: Vec<Constraint>,
     pub metric: Option<Metric>,
+    /// Per action whose conditions have disjunctions or quantifiers, what they
+    /// mention as written (sorted by action; empty for hand-built tasks).
+    pub mentions: Vec<ActionMentions>,
     /// The ground atom of every fact (`fact_index[k]` is the fact with id `k`).
     pub fact_index: IndexMap<GroundKey, FactId>,
     /// The ground fluent of every numeric variable, in id order.

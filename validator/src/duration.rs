@@ -2,7 +2,7 @@
 //! in the state of their time point (at start unless written `(at end ...)`),
 //! compared with the plan's `[d]` within the tolerance ε.
 
-use crate::eval::{Env, Eval};
+use crate::eval::{Env, Eval, Reads};
 use crate::exec::{eval_stop, Exec, Stop, R};
 use crate::report::{Failure, FailureKind};
 use crate::text::num;
@@ -25,6 +25,7 @@ pub fn check(
     t: f64,
     i: usize,
     at_start: bool,
+    mut reads: Option<&mut Reads>,
 ) -> R<()> {
     let Some(d) = env.duration else { return Ok(()) };
     let n = i + 1;
@@ -46,6 +47,9 @@ pub fn check(
     for &(op, e) in durs {
         let v = {
             let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
+            if let Some(r) = reads.as_deref_mut() {
+                ev = ev.with_reads(r);
+            }
             ev.num(e, env).map_err(|err| {
                 eval_stop(err, Some(t), vec![n], "evaluating the duration constraint")
             })?

@@ -82,6 +82,8 @@ pub struct Eval<'c, 'a> {
     pub reads: Option<&'c mut Reads>,
     pub extra: &'c Extra,
     depth: u32,
+    /// See [`Eval::with_mutex_reads`].
+    mention_reads: bool,
 }
 
 impl<'c, 'a> Eval<'c, 'a> {
@@ -98,11 +100,22 @@ impl<'c, 'a> Eval<'c, 'a> {
             reads: None,
             extra,
             depth: 0,
+            mention_reads: false,
         }
     }
 
     pub fn with_reads(mut self, reads: &'c mut Reads) -> Eval<'c, 'a> {
         self.reads = Some(reads);
+        self
+    }
+
+    /// Records reads for the no-moving-targets check: a condition that holds
+    /// reads everything it mentions, whatever its shape; one that fails reads
+    /// nothing (as VAL marks a conditional effect's condition only when the
+    /// effect fires; a failed precondition ends the plan anyway).
+    pub fn with_mutex_reads(mut self, reads: &'c mut Reads) -> Eval<'c, 'a> {
+        self.reads = Some(reads);
+        self.mention_reads = true;
         self
     }
 
@@ -249,8 +262,165 @@ impl<'c, 'a> Eval<'c, 'a> {
         result
     }
 
-    /// Truth of a goal description.
+    /// Truth of a goal description. Recorded reads are the atoms and fluents
+    /// the evaluation looked at; with [`Eval::with_mutex_reads`], a true
+    /// formula records every atom and fluent it mentions instead (see
+    /// [`Eval::mentions`]) and a false one nothing.
     pub fn gd(&mut self, g: &Gd, env: &Env) -> Result<bool, EvalError> {
+        if !self.mention_reads {
+            return self.gd_checked(g, env);
+        }
+        let Some(reads) = self.reads.take() else {
+            return self.gd_checked(g, env);
+        };
+        let value = self.gd_checked(g, env);
+        self.reads = Some(reads);
+        if let Ok(true) = value {
+            let mut seen = FxHashSet::default();
+            let mut found = Reads::default();
+            self.mentions(g, env, &mut found, &mut seen)?;
+            if let Some(r) = self.reads.as_deref_mut() {
+                r.atoms.extend(found.atoms);
+                r.fluents.extend(found.fluents);
+            }
+        }
+        value
+    }
+
+    /// Every atom and fluent `g` mentions under `env`, whatever its shape:
+    /// both sides of `or` and `imply`, negated parts, every instance of a
+    /// quantifier, and, for a derived atom, the bodies of its rules (each
+    /// derived atom expanded once, `seen`). This is the set VAL's
+    /// no-moving-targets check marks as read (its `markOwnedPreconditions`).
+    pub fn mentions(
+        &mut self,
+        g: &Gd,
+        env: &Env,
+        out: &mut Reads,
+        seen: &mut FxHashSet<AtomId>,
+    ) -> Result<(), EvalError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            self.depth -= 1;
+            return Err(EvalError::Unsupported(format!(
+                "conditions nested deeper than {MAX_DEPTH}"
+            )));
+        }
+        let r = self.mentions_inner(g, env, out, seen);
+        self.depth -= 1;
+        r
+    }
+
+    fn mentions_inner(
+        &mut self,
+        g: &Gd,
+        env: &Env,
+        out: &mut Reads,
+        seen: &mut FxHashSet<AtomId>,
+    ) -> Result<(), EvalError> {
+        match &g.kind {
+            GdKind::And(gs) | GdKind::Or(gs) => {
+                for x in gs {
+                    self.mentions(x, env, out, seen)?;
+                }
+                Ok(())
+            }
+            GdKind::Not(x) | GdKind::Preference(_, x) => self.mentions(x, env, out, seen),
+            GdKind::Imply(a, b) => {
+                self.mentions(a, env, out, seen)?;
+                self.mentions(b, env, out, seen)
+            }
+            GdKind::Exists(vars, body) | GdKind::Forall(vars, body) => {
+                let mut e = env.clone();
+                self.for_each_binding(vars, &mut e, &mut |ev, e| {
+                    ev.mentions(body, e, out, seen)?;
+                    Ok(true)
+                })?;
+                Ok(())
+            }
+            GdKind::Atom(a) => {
+                let id = self.atom_id(a.pred.sym, &a.args, env)?;
+                out.atoms.push(id);
+                self.derived_mentions(id, out, seen)
+            }
+            GdKind::Equality(_, _) => Ok(()),
+            GdKind::Compare(_, a, b) => {
+                self.num_mentions(a, env, out)?;
+                self.num_mentions(b, env, out)
+            }
+        }
+    }
+
+    /// The atoms and fluents the rules of a derived atom mention.
+    fn derived_mentions(
+        &mut self,
+        id: AtomId,
+        out: &mut Reads,
+        seen: &mut FxHashSet<AtomId>,
+    ) -> Result<(), EvalError> {
+        let key = self.w.atoms.key(id.0);
+        let Some(pred) = key
+            .first()
+            .and_then(|&h| self.w.heads.get(h as usize))
+            .copied()
+        else {
+            return Ok(());
+        };
+        if !self.w.is_derived(pred) || !seen.insert(id) {
+            return Ok(());
+        }
+        let args: Vec<ObjId> = key[1..].iter().map(|&o| ObjId(o)).collect();
+        let rules = self.w.derived.get(&pred).cloned().unwrap_or_default();
+        for r in rules {
+            if r.params.len() != args.len()
+                || !r
+                    .params
+                    .iter()
+                    .zip(&args)
+                    .all(|(p, &o)| self.w.has_type(o, &p.ty))
+            {
+                continue;
+            }
+            let env = Env {
+                vars: r
+                    .params
+                    .iter()
+                    .map(|p| p.name.sym)
+                    .zip(args.iter().copied())
+                    .collect(),
+                duration: None,
+                ct: None,
+            };
+            self.mentions(&r.body, &env, out, seen)?;
+        }
+        Ok(())
+    }
+
+    /// The fluents a numeric expression mentions.
+    pub fn num_mentions(
+        &mut self,
+        e: &NumExpr,
+        env: &Env,
+        out: &mut Reads,
+    ) -> Result<(), EvalError> {
+        match &e.kind {
+            NumExprKind::Fluent(f) => {
+                let id = self.fluent_id(f, env)?;
+                out.fluents.push(id);
+                Ok(())
+            }
+            NumExprKind::Op(_, args) => {
+                for x in args {
+                    self.num_mentions(x, env, out)?;
+                }
+                Ok(())
+            }
+            NumExprKind::Neg(x) => self.num_mentions(x, env, out),
+            _ => Ok(()),
+        }
+    }
+
+    fn gd_checked(&mut self, g: &Gd, env: &Env) -> Result<bool, EvalError> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
             self.depth -= 1;

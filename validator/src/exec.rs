@@ -21,7 +21,7 @@ use crate::text::{num, time};
 use crate::world::{AtomId, FluentId, Schema, World};
 use crate::Options;
 use indexmap::IndexMap;
-use pddl::ast::{AssignOp, Gd, InitKind};
+use pddl::ast::{AssignOp, Gd, InitKind, Typed};
 use pddl::Symbol;
 use rustc_hash::FxHashMap;
 
@@ -270,12 +270,22 @@ impl<'a, 'o> Exec<'a, 'o> {
                     t,
                 )?;
             }
+            // `at start` conditions of conditional end effects are read in
+            // the state before the start's happening, like its conditions.
+            let mut start_memo = Vec::new();
+            for e in &events {
+                if e.kind == EventKind::Start {
+                    let env = self.step_env(e.index);
+                    start_memo.push(self.start_conds(e.index, &env, t)?);
+                }
+            }
             self.apply(&events, &bufs[..events.len()], t)?;
+            let mut start_memo = start_memo.into_iter();
             for e in &events {
                 match e.kind {
                     EventKind::Start => {
                         let env = self.step_env(e.index);
-                        let start_conds = self.start_conds(e.index, &env, t)?;
+                        let start_conds = start_memo.next().unwrap_or_default();
                         self.open.insert(
                             e.index,
                             Open {
@@ -492,7 +502,7 @@ impl<'a, 'o> Exec<'a, 'o> {
         let ok = {
             let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
             if let Some(r) = reads {
-                ev = ev.with_reads(r);
+                ev = ev.with_mutex_reads(r);
             }
             ev.gd(g, env)
                 .map_err(|e| eval_stop(e, Some(t), vec![step + 1], "checking a condition"))?
@@ -532,6 +542,11 @@ impl<'a, 'o> Exec<'a, 'o> {
                 } else {
                     (split.end.clone(), split.dur_end.clone())
                 };
+                let end_effect_conds: Vec<(Vec<Typed>, &'a Gd)> = split
+                    .eff_end
+                    .iter()
+                    .flat_map(|p| p.cond_start.iter().map(|g| (p.vars.clone(), *g)))
+                    .collect();
                 let prefs: Vec<_> = split
                     .prefs
                     .iter()
@@ -545,14 +560,41 @@ impl<'a, 'o> Exec<'a, 'o> {
                 for p in prefs {
                     self.count_pref_part(p.name.map(|n| n.sym), &p.part, &env, t, i)?;
                 }
-                crate::duration::check(self, &durs, &env, t, i, e.kind == EventKind::Start)?;
+                crate::duration::check(
+                    self,
+                    &durs,
+                    &env,
+                    t,
+                    i,
+                    e.kind == EventKind::Start,
+                    reads.as_deref_mut(),
+                )?;
+                // VAL marks the `at start` conditions of conditional end
+                // effects as read by the start, whether they hold or not.
+                if e.kind == EventKind::Start {
+                    if let Some(r) = reads.as_deref_mut() {
+                        let mut ev =
+                            Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                        let mut seen = Default::default();
+                        for (vars, g) in end_effect_conds {
+                            let mut e2 = env.clone();
+                            ev.for_each_binding(&vars, &mut e2, &mut |ev, e| {
+                                ev.mentions(g, e, r, &mut seen)?;
+                                Ok(true)
+                            })
+                            .map_err(|err| {
+                                eval_stop(err, Some(t), vec![i + 1], "conditional effect")
+                            })?;
+                        }
+                    }
+                }
                 // Every part is evaluated before a false one is reported, so an
                 // undefined value in a later part is an error (as in VAL).
                 let mut first_false: Option<(&'a Gd, Env)> = None;
                 for p in &parts {
                     let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
                     if let Some(r) = reads.as_deref_mut() {
-                        ev = ev.with_reads(r);
+                        ev = ev.with_mutex_reads(r);
                     }
                     let mut e2 = env.clone();
                     let gd = p.gd;
@@ -637,7 +679,7 @@ impl<'a, 'o> Exec<'a, 'o> {
                 };
                 if let Some(eff) = &a.effect {
                     let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra)
-                        .with_reads(&mut *reads);
+                        .with_mutex_reads(&mut *reads);
                     effects::collect(&mut ev, eff, &mut env, out)
                         .map_err(|e| eval_stop(e, Some(t), vec![i + 1], "computing effects"))?;
                 }
@@ -667,8 +709,12 @@ impl<'a, 'o> Exec<'a, 'o> {
                     .map(|o| o.start_conds.clone())
                     .unwrap_or_default();
                 for (k, p) in parts.iter().enumerate() {
+                    // The condition's reads count only when the whole
+                    // condition holds (VAL marks a conditional effect's
+                    // condition only when the effect fires).
+                    let mut cond_reads = Reads::default();
                     let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra)
-                        .with_reads(&mut *reads);
+                        .with_mutex_reads(&mut cond_reads);
                     let mut ok = if start {
                         let mut ok = true;
                         for g in &p.cond_start {
@@ -694,6 +740,10 @@ impl<'a, 'o> Exec<'a, 'o> {
                     if !ok {
                         continue;
                     }
+                    reads.atoms.extend(cond_reads.atoms);
+                    reads.fluents.extend(cond_reads.fluents);
+                    let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra)
+                        .with_mutex_reads(&mut *reads);
                     let eff = p.eff;
                     let vars = p.vars.clone();
                     ev.for_each_binding(&vars, &mut env, &mut |ev, env| {

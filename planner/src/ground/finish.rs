@@ -13,6 +13,8 @@ use crate::task::*;
 /// Everything instantiated, with provisional ids.
 pub struct Provisional {
     pub actions: Vec<GroundAction>,
+    /// (provisional action index, what its start / over all / end conditions mention).
+    pub mentions: Vec<(usize, [Mentioned; 3])>,
     pub axioms: Vec<(usize, Axiom)>,
     pub init: Vec<FactId>,
     pub timeline: Timeline,
@@ -276,6 +278,9 @@ pub fn finish(
     let mut used = vec![false; inst.vars.len()];
     let mut actions = std::mem::take(&mut p.actions);
     let (mut i, mut late) = (0usize, None);
+    // Provisional indices of the kept actions, when mentions need renumbering.
+    let track = !p.mentions.is_empty();
+    let mut kept: Vec<usize> = Vec::new();
     actions.retain_mut(|a| {
         let k = i;
         i += 1;
@@ -298,6 +303,9 @@ pub fn finish(
         prune_effects(&mut a.start_eff, refined.start_ce(k), r);
         prune_effects(&mut a.end_eff, refined.end_ce(k), r);
         mark_action(a, &mut used);
+        if track {
+            kept.push(k);
+        }
         true
     });
     if let Some(e) = late {
@@ -401,6 +409,22 @@ pub fn finish(
         }
     }
     task.actions = actions;
+    for (old, m) in std::mem::take(&mut p.mentions) {
+        let Ok(new) = kept.binary_search(&old) else {
+            continue;
+        };
+        let [mut start, mut inv, mut end] = m;
+        for part in [&mut start, &mut inv, &mut end] {
+            let var = |v: VarId| Some(map.var(v)).filter(|x| x.0 != NONE);
+            super::instantiate::retain_ids(part, |f| map.fact(f), var);
+        }
+        task.mentions.push(ActionMentions {
+            action: ActionId(new as u32),
+            start,
+            inv,
+            end,
+        });
+    }
     for ev in &mut p.timeline {
         map.effects(&mut ev.effects);
     }

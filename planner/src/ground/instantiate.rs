@@ -102,6 +102,9 @@ impl Interner {
     }
 }
 
+mod mentions;
+pub use mentions::retain_ids;
+
 /// Largest quantifier expansion (objects ^ variables) accepted in one formula.
 const MAX_EXPANSION: usize = 10_000_000;
 
@@ -136,6 +139,11 @@ pub struct Inst<'a> {
     /// Candidates dropped because an atom of their invariant or end
     /// condition is not even lifted-reachable.
     pub dead_ends: usize,
+    /// Per schema: whether grounding may drop atoms its conditions mention.
+    needs_mentions: Vec<bool>,
+    /// What the conditions of the action [`Inst::action`] returned last
+    /// mention (start, over all, end), when its schema needs it.
+    pub last_mentions: Option<[Mentioned; 3]>,
 }
 
 /// Splits a formula's top-level conjunction into a [`Condition`]; `None` when false.
@@ -236,6 +244,8 @@ impl<'a> Inst<'a> {
             reached,
             schema_atoms: reached.unjoined.clone(),
             dead_ends: 0,
+            needs_mentions: l.schemas.iter().map(mentions::schema_needs_mentions).collect(),
+            last_mentions: None,
         }
     }
 
@@ -619,6 +629,18 @@ impl<'a> Inst<'a> {
             if !ok {
                 return Ok(None);
             }
+        }
+        self.last_mentions = None;
+        if self.needs_mentions.get(si).copied().unwrap_or(false) {
+            let mut m: [Mentioned; 3] = Default::default();
+            for (c, out) in [&s.start, &s.inv, &s.end].into_iter().zip(m.iter_mut()) {
+                self.mentions(c, b, out)?;
+            }
+            let [start, _, end] = &mut m;
+            self.effect_mentions(&s.start_eff, b, start)?;
+            self.effect_mentions(&s.end_eff, b, end)?;
+            m.iter_mut().for_each(mentions::normalise);
+            self.last_mentions = Some(m);
         }
         let mut it = conds.into_iter();
         let (start_cond, inv, end_cond) = (

@@ -197,10 +197,14 @@ pub fn ground(
     // address space would fail on the reservation alone.
     let mut actions = Vec::with_capacity(reached.n_actions().min(1 << 20));
     let mut args = Vec::new();
+    let mut mentions = Vec::new();
     for i in 0..reached.n_actions() {
         inst.tick(i, &deadline)?;
         let si = reached.action(i, &mut args);
         if let Some(a) = inst.action(si, &args)? {
+            if let Some(m) = inst.last_mentions.take() {
+                mentions.push((actions.len(), m));
+            }
             actions.push(a);
             if let Some(cap) = opts.max_ground_actions {
                 if actions.len() > cap {
@@ -268,6 +272,7 @@ pub fn ground(
 
     let prov = finish::Provisional {
         actions,
+        mentions,
         axioms,
         init,
         timeline,

@@ -21,6 +21,7 @@ pub mod closed;
 pub mod criterion;
 pub mod ehc;
 pub mod engine;
+pub mod interference;
 pub mod eval;
 pub mod limits;
 pub mod open_list;

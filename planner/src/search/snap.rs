@@ -69,6 +69,7 @@ impl<'t> SnapTable<'t> {
             var_events: vec![Vec::new(); task.vars.len()],
             derived_deps,
         };
+        let mut mentions = super::interference::MentionCursor::new(&task.mentions);
         for a in &task.actions {
             let mut start = SnapTouch::default();
             start.reads.condition(&a.start_cond);
@@ -84,6 +85,9 @@ impl<'t> SnapTable<'t> {
                 end.reads.condition(&a.inv);
                 end.reads.effect_reads(&a.end_eff);
                 end.writes.effect_writes(&a.end_eff);
+            }
+            if let Some(m) = mentions.next_for(table.start.len()) {
+                super::interference::add_mentions(&mut start, &mut end, m);
             }
             table.finish(&mut start);
             table.finish(&mut end);

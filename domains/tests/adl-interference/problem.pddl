@@ -1,0 +1,5 @@
+(define (problem adl-interference-1)
+  (:domain adl-interference)
+  (:objects bolt nut - part box - kit)
+  (:init (needs box bolt) (stocked bolt) (stocked nut) (fresh box))
+  (:goal (and (assembled box) (inspected box) (labelled box) (used nut) (restocked nut))))
