@@ -273,8 +273,11 @@ fn run(ex: &mut Exec<'_, '_>, report: &mut PlanReport, last_plan_time: f64) -> R
             ev.num(&m.expr, &Env::default())
                 .map_err(|e| exec::eval_stop(e, Some(end_time), vec![], "computing the metric"))?
         }
-        // No metric: VAL's default value is the number of plan steps.
-        None => report.steps.len() as f64,
+        // No metric: VAL's default value is the length of the plan it
+        // executes, which holds one step per timed initial literal or fluent
+        // besides the plan's own steps (VAL's Validate adds them to the plan
+        // as actions), wherever they fall in time.
+        None => (report.steps.len() + ex.timed.len()) as f64,
     });
     report.verdict = Verdict::Valid;
     Ok(())
