@@ -45,7 +45,11 @@ fn read_list(path: &Path) -> Vec<Base> {
         .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
         .map(|l| {
             let cols: Vec<&str> = l.split('\t').collect();
-            assert!(cols.len() >= 4, "{}: want 4 or 5 columns: {l}", path.display());
+            assert!(
+                cols.len() >= 4,
+                "{}: want 4 or 5 columns: {l}",
+                path.display()
+            );
             Base {
                 folder: cols[0].to_string(),
                 domain: PathBuf::from(cols[1]),

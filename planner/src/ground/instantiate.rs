@@ -244,7 +244,11 @@ impl<'a> Inst<'a> {
             reached,
             schema_atoms: reached.unjoined.clone(),
             dead_ends: 0,
-            needs_mentions: l.schemas.iter().map(mentions::schema_needs_mentions).collect(),
+            needs_mentions: l
+                .schemas
+                .iter()
+                .map(mentions::schema_needs_mentions)
+                .collect(),
             last_mentions: None,
         }
     }

@@ -122,7 +122,11 @@ pub fn normalise(m: &mut Mentioned) {
 
 /// Keeps the unused-id sentinel out: facts and variables the finished task
 /// dropped are never written, so they cannot interfere.
-pub fn retain_ids(m: &mut Mentioned, fact: impl Fn(FactId) -> Option<FactId>, var: impl Fn(VarId) -> Option<VarId>) {
+pub fn retain_ids(
+    m: &mut Mentioned,
+    fact: impl Fn(FactId) -> Option<FactId>,
+    var: impl Fn(VarId) -> Option<VarId>,
+) {
     m.facts = m.facts.iter().filter_map(|&f| fact(f)).collect();
     m.vars = m.vars.iter().filter_map(|&v| var(v)).collect();
     normalise(m);
