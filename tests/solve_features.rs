@@ -259,6 +259,21 @@ fn adl_conditions_interfere_through_every_atom_they_mention() {
     assert!(use_nut.0 > 0.0, "{plan}");
 }
 
+/// `(:metric minimize (total-cost))` without `(= (total-cost) 0)`: VAL
+/// increases a fluent without a value from 0, so the problem is planned and
+/// the plan is worth its summed tolls (2, by the cheap road).
+#[test]
+fn metric_counter_without_initial_value_starts_at_zero() {
+    let r = plan("metric-uninitialised", &["--time-limit", "20"]);
+    assert_eq!(r.code, 0, "exit {}\n{}", r.code, r.stderr);
+    let values = validate_all(
+        &tests_dir().join("metric-uninitialised"),
+        "metric-uninitialised",
+        &r.stdout,
+    );
+    assert_eq!(values.last().copied().flatten(), Some(2.0), "{}", r.stdout);
+}
+
 #[test]
 fn reward_goal_is_achieved_not_assumed() {
     let (plan, value) = solve("reward-goal");

@@ -82,20 +82,18 @@ pub fn collect(
     Ok(())
 }
 
-/// The new value of a fluent under one update; `Err` names an undefined read.
-pub fn updated(old: Option<f64>, u: &NumUpdate) -> Result<f64, ()> {
+/// The new value of a fluent under one update. A relative update of a
+/// fluent without a value starts from 0, as in VAL (its state is a map whose
+/// missing entries read as 0 when updated); reading such a fluent anywhere
+/// else is still an error.
+pub fn updated(old: Option<f64>, u: &NumUpdate) -> f64 {
+    let o = old.unwrap_or(0.0);
     match u.op {
-        AssignOp::Assign => Ok(u.value),
-        _ => {
-            let o = old.ok_or(())?;
-            Ok(match u.op {
-                AssignOp::Increase => o + u.value,
-                AssignOp::Decrease => o - u.value,
-                AssignOp::ScaleUp => o * u.value,
-                AssignOp::ScaleDown => o / u.value,
-                AssignOp::Assign => u.value,
-            })
-        }
+        AssignOp::Assign => u.value,
+        AssignOp::Increase => o + u.value,
+        AssignOp::Decrease => o - u.value,
+        AssignOp::ScaleUp => o * u.value,
+        AssignOp::ScaleDown => o / u.value,
     }
 }
 

@@ -782,14 +782,7 @@ impl<'a, 'o> Exec<'a, 'o> {
         for (e, b) in events.iter().zip(bufs) {
             for u in &b.nums {
                 let old = self.state.value(u.fluent);
-                let Ok(new) = effects::updated(old, u) else {
-                    return Err(eval_stop(
-                        EvalError::Undefined(self.w.fluent_text(u.fluent)),
-                        Some(t),
-                        step_numbers(std::slice::from_ref(e)),
-                        &format!("{} by {}", u.op.keyword(), self.event_text(e)),
-                    ));
-                };
+                let new = effects::updated(old, u);
                 self.state.set_value(u.fluent, Some(new));
                 self.changed_fluents.push(u.fluent);
                 if verbose || e.kind == EventKind::Timed {

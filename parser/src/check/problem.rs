@@ -8,8 +8,8 @@ use super::walk::Walker;
 use super::Analysis;
 use super::{IndexMap, IndexSet};
 use crate::ast::{
-    AssignOp, Domain, DurEffect, DurEffectKind, Effect, EffectKind, FluentTerm, InitElem, InitKind,
-    NumExpr, NumExprKind, Problem, Requirement, Term,
+    Domain, DurEffect, DurEffectKind, Effect, EffectKind, FluentTerm, InitElem, InitKind, NumExpr,
+    NumExprKind, Problem, Requirement, Term,
 };
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::span::Span;
@@ -100,7 +100,7 @@ pub fn analyze(domain: &Domain, problem: &Problem) -> Analysis {
                     codes::METRIC_UNDEFINED_FLUENT,
                     format!("the metric reads `{}`, which never gets a value", show_ground(&key)),
                 )
-                .at(f.span, "not initialised in `:init`, and no action assigns it")
+                .at(f.span, "not initialised in `:init`, and no action updates it")
                 .note("a fluent without a value is undefined; the metric of every plan would be undefined")
                 .help(format!("add `(= {} 0)` to `:init`", show_ground(&key))),
             );
@@ -346,7 +346,9 @@ fn effect_assigns(e: &Effect, out: &mut IndexSet<Symbol>) {
     match &e.kind {
         EffectKind::And(v) => v.iter().for_each(|x| effect_assigns(x, out)),
         EffectKind::Forall(_, x) | EffectKind::When(_, x) => effect_assigns(x, out),
-        EffectKind::Assign(AssignOp::Assign, f, _) | EffectKind::AssignObject(f, _) => {
+        // Any update gives a value: VAL applies `increase` to a fluent
+        // without one as if it were 0.
+        EffectKind::Assign(_, f, _) | EffectKind::AssignObject(f, _) => {
             out.insert(f.func.sym);
         }
         _ => {}

@@ -199,7 +199,7 @@ fn mark_expr(e: &Expr, used: &mut [bool]) {
 }
 
 /// The formulas of a constraint, mutably.
-fn constraint_formulas(c: &mut Constraint) -> Vec<&mut Formula> {
+pub(super) fn constraint_formulas(c: &mut Constraint) -> Vec<&mut Formula> {
     match c {
         Constraint::AtEnd(f)
         | Constraint::Always(f)
@@ -500,6 +500,7 @@ pub fn finish(
             VarId(new as u32),
         );
     }
+    super::metric_init::metric_counters_start_at_zero(&mut task);
     Ok(task)
 }
 

@@ -32,6 +32,7 @@ mod instantiate;
 mod keyset;
 mod lifted;
 mod linear;
+mod metric_init;
 mod normalise;
 mod reach;
 mod reached;

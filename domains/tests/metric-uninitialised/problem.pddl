@@ -1,0 +1,7 @@
+(define (problem metric-uninitialised-1)
+  (:domain metric-uninitialised)
+  (:objects home mid far - place)
+  (:init (at home) (road home mid) (road mid far) (road home far)
+         (= (toll home mid) 1) (= (toll mid far) 1) (= (toll home far) 5))
+  (:goal (at far))
+  (:metric minimize (total-cost)))
