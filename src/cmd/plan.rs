@@ -231,6 +231,16 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
         Outcome::Limit(LimitHit::Time) => eprintln!("no plan within the time limit ({} s)", args.time_limit),
         Outcome::Limit(LimitHit::Memory) => eprintln!("no plan within the memory limit ({} MB)", args.memory_limit),
     }
+    if matches!(result.first, Outcome::Unsolvable(_) | Outcome::Exhausted) {
+        // Name the zero-duration actions that can never run (W0211).
+        for d in loaded
+            .warnings
+            .iter()
+            .filter(|d| d.code == pddl::check::codes::ZERO_DURATION)
+        {
+            eprintln!("  cause: {} (`tplan check` shows where)", d.message);
+        }
+    }
     Ok(code.into())
 }
 

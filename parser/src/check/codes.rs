@@ -46,6 +46,7 @@ pub const NON_POSITIVE_DURATION_CONSTRAINT: &str = "W0207";
 pub const DUPLICATE_OBJECT: &str = "W0208";
 pub const INIT_UNDECLARED_PREDICATE: &str = "W0209";
 pub const GOAL_UNDECLARED_PREDICATE: &str = "W0210";
+pub const ZERO_DURATION: &str = "W0211";
 
 pub const PLAN_UNKNOWN_ACTION: &str = "E0301";
 pub const PLAN_WRONG_ARITY: &str = "E0302";
@@ -192,6 +193,10 @@ pub const CODES: &[(&str, &str)] = &[
     (
         NON_POSITIVE_DURATION_CONSTRAINT,
         "a duration constraint fixes a negative duration",
+    ),
+    (
+        ZERO_DURATION,
+        "a durative action's duration is fixed to 0: its start and end would coincide, so no plan can use it",
     ),
     (
         DUPLICATE_OBJECT,

@@ -62,6 +62,7 @@ fn body(w: &mut Walker<'_>, domain: &Domain) {
         });
     }
     for a in &domain.durative_actions {
+        super::zero::check(a, w.diags);
         w.used.mark(Requirement::DurativeActions, a.name.span);
         let saved = w.ctx;
         w.ctx.durative = true;

@@ -20,6 +20,7 @@ mod suggest;
 pub mod summary;
 pub mod types;
 mod walk;
+mod zero;
 
 use crate::ast::{Domain, Plan, Problem, Requirement};
 use crate::diagnostic::Diagnostics;

@@ -251,3 +251,30 @@ fn deepest_accepted_nesting_checks_without_overflow() {
         Err(e) => panic!("the parser refused {depth} levels: {e}"),
     }
 }
+
+#[test]
+fn zero_duration_actions_whose_ends_interfere_are_reported() {
+    let text = |eff: &str| {
+        format!(
+            "(define (domain z) (:requirements :durative-actions)
+  (:predicates (free) (done))
+  (:durative-action sink :parameters ()
+    :duration (= ?duration 0)
+    :condition (at end (free))
+    :effect {eff}))"
+        )
+    };
+    // The end reads what the start deletes.
+    let d = domain(&text("(and (at start (not (free))) (at end (done)))"));
+    assert_eq!(codes_of(&check_domain(&d)), vec![codes::ZERO_DURATION]);
+    // The start deletes what the end adds.
+    let d = domain(&text("(and (at start (not (done))) (at end (done)))"));
+    let diags = check_domain(&d);
+    assert_eq!(codes_of(&diags), vec![codes::ZERO_DURATION], "{diags}");
+    assert!(diags
+        .to_string()
+        .contains("its start deletes (done) and its end adds it"));
+    // Independent ends work (VAL accepts such actions): no warning.
+    let d = domain(&text("(and (at start (done)) (at end (done)))"));
+    assert!(check_domain(&d).is_empty());
+}
