@@ -23,6 +23,8 @@ use codespan_reporting::files::{Error as FilesError, Files};
 use codespan_reporting::term::{self, termcolor, Chars, Config, Styles, StylesWriter};
 use std::ops::Range;
 
+mod window;
+
 /// Rendering options.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Options {
@@ -50,8 +52,27 @@ pub fn render_with(diags: &Diagnostics, sources: &SourceMap, options: Options) -
 
 /// [`render_one`] with options.
 pub fn render_one_with(d: &Diagnostic, sources: &SourceMap, options: Options) -> String {
-    let files = MapFiles(sources);
-    let diag = convert(d, sources);
+    match window::cut(d, sources) {
+        Some((shown, moved, cuts)) => emit(&moved, &shown, sources, &cuts, options),
+        None => emit(d, sources, sources, &[], options),
+    }
+}
+
+/// Renders `d` over `shown` (the sources, with long lines cut by `cuts`);
+/// columns in the header are those of `original`.
+fn emit(
+    d: &Diagnostic,
+    shown: &SourceMap,
+    original: &SourceMap,
+    cuts: &[window::Cut],
+    options: Options,
+) -> String {
+    let files = MapFiles {
+        shown,
+        original,
+        cuts,
+    };
+    let diag = convert(d, shown);
     let config = Config {
         chars: Chars::ascii(),
         ..Config::default()
@@ -160,8 +181,13 @@ fn clamp(span: Span, sources: &SourceMap) -> Option<Range<usize>> {
     Some(start..end)
 }
 
-/// The [`SourceMap`] seen through codespan's `Files` trait.
-struct MapFiles<'m>(&'m SourceMap);
+/// The [`SourceMap`] seen through codespan's `Files` trait: snippets from
+/// `shown`, columns of cut lines from `original`.
+struct MapFiles<'m> {
+    shown: &'m SourceMap,
+    original: &'m SourceMap,
+    cuts: &'m [window::Cut],
+}
 
 impl<'a, 'm: 'a> Files<'a> for MapFiles<'m> {
     type FileId = FileId;
@@ -169,21 +195,21 @@ impl<'a, 'm: 'a> Files<'a> for MapFiles<'m> {
     type Source = &'a str;
 
     fn name(&'a self, id: FileId) -> Result<&'a str, FilesError> {
-        self.0
+        self.shown
             .get(id)
             .map(|f| f.name.as_str())
             .ok_or(FilesError::FileMissing)
     }
 
     fn source(&'a self, id: FileId) -> Result<&'a str, FilesError> {
-        self.0
+        self.shown
             .get(id)
             .map(|f| f.text.as_str())
             .ok_or(FilesError::FileMissing)
     }
 
     fn line_index(&'a self, id: FileId, byte_index: usize) -> Result<usize, FilesError> {
-        let f = self.0.get(id).ok_or(FilesError::FileMissing)?;
+        let f = self.shown.get(id).ok_or(FilesError::FileMissing)?;
         Ok(match f.line_starts().binary_search(&byte_index) {
             Ok(i) => i,
             Err(i) => i.saturating_sub(1),
@@ -191,7 +217,7 @@ impl<'a, 'm: 'a> Files<'a> for MapFiles<'m> {
     }
 
     fn line_range(&'a self, id: FileId, line_index: usize) -> Result<Range<usize>, FilesError> {
-        let f = self.0.get(id).ok_or(FilesError::FileMissing)?;
+        let f = self.shown.get(id).ok_or(FilesError::FileMissing)?;
         let starts = f.line_starts();
         let start = *starts.get(line_index).ok_or(FilesError::LineTooLarge {
             given: line_index,
@@ -199,6 +225,33 @@ impl<'a, 'm: 'a> Files<'a> for MapFiles<'m> {
         })?;
         let end = starts.get(line_index + 1).copied().unwrap_or(f.text.len());
         Ok(start..end)
+    }
+
+    fn column_number(
+        &'a self,
+        id: FileId,
+        line_index: usize,
+        byte_index: usize,
+    ) -> Result<usize, FilesError> {
+        let cut = self
+            .cuts
+            .iter()
+            .find(|c| c.file == id && c.line == line_index);
+        let (text, line_start, byte) = match cut {
+            Some(c) => {
+                let f = self.original.get(id).ok_or(FilesError::FileMissing)?;
+                let start = f.line_starts().get(line_index).copied().unwrap_or(0);
+                let orig = c.orig_lo + byte_index.saturating_sub(c.shown_start + c.prefix);
+                (f.text.as_str(), start, orig.min(f.text.len()))
+            }
+            None => {
+                let f = self.shown.get(id).ok_or(FilesError::FileMissing)?;
+                let start = f.line_starts().get(line_index).copied().unwrap_or(0);
+                (f.text.as_str(), start, byte_index.min(f.text.len()))
+            }
+        };
+        let head = text.get(line_start..byte).unwrap_or("");
+        Ok(head.chars().count() + 1)
     }
 }
 
