@@ -19,7 +19,7 @@ use crate::span::Span;
 fn zero_duration(c: &DurationConstraint) -> Option<Span> {
     match &c.kind {
         DurationKind::Simple(CompOp::Eq, e) => match e.kind {
-            NumExprKind::Number(v) if v == 0.0 => Some(c.span),
+            NumExprKind::Number(v) if v.abs() == 0.0 => Some(c.span),
             _ => None,
         },
         DurationKind::And(v) => v.iter().find_map(zero_duration),
