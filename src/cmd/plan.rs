@@ -134,6 +134,16 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
     if loaded {
         eprintln!("{}", pipeline::summary(&outcome, &opts));
     }
+    if matches!(outcome.status, Status::Unsolvable { .. } | Status::Exhausted) {
+        // Name the zero-duration actions that can never run (W0211).
+        for d in outcome
+            .diagnostics
+            .iter()
+            .filter(|d| d.code == pddl::check::codes::ZERO_DURATION)
+        {
+            eprintln!("  cause: {} (`tplan check` shows where)", d.message);
+        }
+    }
     Ok(Code::from(outcome.exit_kind()).into())
 }
 

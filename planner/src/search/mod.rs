@@ -22,6 +22,7 @@ pub mod criterion;
 pub mod ehc;
 pub mod engine;
 pub mod eval;
+pub mod interference;
 pub mod limits;
 pub mod open_list;
 pub mod plan;
