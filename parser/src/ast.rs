@@ -106,13 +106,18 @@ pub enum Requirement {
     Preferences,
     Constraints,
     ActionCosts,
+    /// `:timed-initial-effects` (Unified Planning's flag for timed initial
+    /// fluents): implies `:timed-initial-literals`.
+    TimedInitialEffects,
+    /// `:time` (PDDL+, Fox & Long 2006: processes and events).
+    Time,
     /// Any flag this front end does not know, kept by name (the checker warns).
     Other(Symbol),
 }
 
 impl Requirement {
     /// Every requirement this crate knows, in declaration order.
-    pub const KNOWN: [Requirement; 21] = [
+    pub const KNOWN: [Requirement; 23] = [
         Requirement::Strips,
         Requirement::Typing,
         Requirement::NegativePreconditions,
@@ -134,6 +139,8 @@ impl Requirement {
         Requirement::Preferences,
         Requirement::Constraints,
         Requirement::ActionCosts,
+        Requirement::TimedInitialEffects,
+        Requirement::Time,
     ];
 
     /// The flag as written in PDDL, with its leading colon.
@@ -160,6 +167,8 @@ impl Requirement {
             Requirement::Preferences => ":preferences",
             Requirement::Constraints => ":constraints",
             Requirement::ActionCosts => ":action-costs",
+            Requirement::TimedInitialEffects => ":timed-initial-effects",
+            Requirement::Time => ":time",
             Requirement::Other(s) => s.as_str(),
         }
     }
@@ -193,6 +202,8 @@ impl Requirement {
             QuantifiedPreconditions => &[ExistentialPreconditions, UniversalPreconditions],
             Fluents => &[NumericFluents, ObjectFluents],
             TimedInitialLiterals => &[DurativeActions],
+            TimedInitialEffects => &[TimedInitialLiterals, DurativeActions],
+            Time => &[ContinuousEffects, NumericFluents],
             _ => &[],
         }
     }
@@ -523,7 +534,36 @@ pub struct Domain {
     pub actions: Vec<Action>,
     pub durative_actions: Vec<DurativeAction>,
     pub derived: Vec<DerivedPredicate>,
+    /// PDDL+ `(:process ...)` sections (Fox & Long 2006): while the
+    /// precondition holds, the continuous effects (`(increase f (* #t e))`)
+    /// act. Stored as an [`Action`]: same parts, different meaning.
+    pub processes: Vec<Action>,
+    /// PDDL+ `(:event ...)` sections: the effect happens as soon as the
+    /// precondition holds. Stored as an [`Action`].
+    pub events: Vec<Action>,
+    /// Forms the parser accepted although the grammar does not have them
+    /// (what common writers emit); the checker notes each one.
+    pub dialects: Vec<Dialect>,
     pub span: Span,
+}
+
+/// A departure from the PDDL grammar that the parser accepts because common
+/// writers (Unified Planning's `PDDLWriter`, ...) emit it. The tree holds the
+/// standard reading; this records where and what, so the checker can say so.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Dialect {
+    pub kind: DialectKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DialectKind {
+    /// `(:constraints c1 c2 ...)`: several constraints in one section, read
+    /// as `(and c1 c2 ...)`.
+    ConstraintList,
+    /// `(at t (assign (f) v))` in `:init` (UP's `:timed-initial-effects`),
+    /// read as the timed initial fluent `(at t (= (f) v))`.
+    TimedAssign,
 }
 
 /// An element of `:init`.
@@ -575,6 +615,9 @@ pub struct Problem {
     pub metrics: Vec<Metric>,
     /// `(:length (:serial n) (:parallel n))` (PDDL 1.2; kept, ignored).
     pub length: Option<(Option<u64>, Option<u64>, Span)>,
+    /// Forms the parser accepted although the grammar does not have them;
+    /// see [`Dialect`].
+    pub dialects: Vec<Dialect>,
     pub span: Span,
 }
 

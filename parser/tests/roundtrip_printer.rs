@@ -102,6 +102,7 @@ fn generated_problem_round_trips() {
             span: Span::DUMMY,
         }],
         length: None,
+        dialects: vec![],
         span: Span::DUMMY,
     };
     let text = problem_to_string(&p);
@@ -138,6 +139,9 @@ fn untyped_function_before_typed_one_is_written_numeric() {
         actions: vec![],
         durative_actions: vec![],
         derived: vec![],
+        processes: vec![],
+        events: vec![],
+        dialects: vec![],
         span: Span::DUMMY,
     };
     let text = domain_to_string(&d);

@@ -2,7 +2,8 @@
 //! meaning. `docs/diagnostics.md` lists them all (a test keeps the two in step).
 //!
 //! Ranges: `E00xx` reading files, `E01xx` syntax (the parser), `E02xx` /
-//! `W02xx` domain and problem semantics, `E03xx` / `W03xx` plan files.
+//! `W02xx` domain and problem semantics, `N02xx` notes on the accepted
+//! departures from the grammar (dialects), `E03xx` / `W03xx` plan files.
 
 /// A file cannot be read.
 pub const READ_FAILED: &str = "E0001";
@@ -35,6 +36,7 @@ pub const OBJECT_FLUENT_MISUSE: &str = "E0221";
 pub const TYPE_CYCLE: &str = "E0222";
 pub const VARIABLE_NOT_ALLOWED: &str = "E0223";
 pub const DERIVED_NOT_PREDICATE: &str = "E0224";
+pub const PROCESS_EFFECT_NOT_CONTINUOUS: &str = "E0230";
 
 pub const MISSING_REQUIREMENT: &str = "W0201";
 pub const UNKNOWN_REQUIREMENT: &str = "W0202";
@@ -46,6 +48,9 @@ pub const NON_POSITIVE_DURATION_CONSTRAINT: &str = "W0207";
 pub const DUPLICATE_OBJECT: &str = "W0208";
 pub const INIT_UNDECLARED_PREDICATE: &str = "W0209";
 pub const GOAL_UNDECLARED_PREDICATE: &str = "W0210";
+
+pub const CONSTRAINT_LIST: &str = "N0230";
+pub const TIMED_ASSIGN: &str = "N0231";
 
 pub const PLAN_UNKNOWN_ACTION: &str = "E0301";
 pub const PLAN_WRONG_ARITY: &str = "E0302";
@@ -166,6 +171,10 @@ pub const CODES: &[(&str, &str)] = &[
         "a `:derived` rule defines a name that is not a declared predicate",
     ),
     (
+        PROCESS_EFFECT_NOT_CONTINUOUS,
+        "a PDDL+ process has an effect that is not continuous change `(increase (f) (* #t e))`",
+    ),
+    (
         MISSING_REQUIREMENT,
         "a feature is used without its `:requirements` flag (VAL warns too)",
     ),
@@ -204,6 +213,14 @@ pub const CODES: &[(&str, &str)] = &[
     (
         INIT_UNDECLARED_PREDICATE,
         "an `:init` fact names an undeclared predicate; no action can read it, so it is ignored",
+    ),
+    (
+        CONSTRAINT_LIST,
+        "several constraints in one `:constraints` section, read as their conjunction (note)",
+    ),
+    (
+        TIMED_ASSIGN,
+        "a timed initial effect `(at t (assign (f) v))`, read as `(at t (= (f) v))` (note)",
     ),
     (
         PLAN_UNKNOWN_ACTION,

@@ -6,7 +6,7 @@ use super::env::Env;
 use super::reqs::{self, Used};
 use super::walk::Walker;
 use super::Analysis;
-use crate::ast::{Domain, FunctionType, Requirement, Typed};
+use crate::ast::{Domain, FunctionType, Name, Requirement, Typed};
 use crate::diagnostic::{Diagnostic, Diagnostics};
 
 /// Checks `domain`; returns its diagnostics, the requirements it uses and its tables.
@@ -15,6 +15,8 @@ pub fn analyze(domain: &Domain) -> Analysis {
     let env = Env::new(domain, &mut diags);
     let mut used = Used::default();
     reqs::unknown_flags(&domain.requirements, &mut diags);
+    super::dialect::notes(&domain.dialects, &mut diags);
+    pddl_plus_names(domain, &mut diags);
     mark_typing(domain, &mut used);
     for f in &domain.functions {
         match f.ty {
@@ -34,6 +36,34 @@ pub fn analyze(domain: &Domain) -> Analysis {
         diagnostics: diags,
         used,
         env,
+    }
+}
+
+/// A PDDL+ process or event may not share its name with an action or with
+/// another process or event (a plan, and VAL's report, name them alike).
+fn pddl_plus_names(domain: &Domain, diags: &mut Diagnostics) {
+    let actions = domain
+        .actions
+        .iter()
+        .map(|a| a.name)
+        .chain(domain.durative_actions.iter().map(|a| a.name));
+    let mut seen: Vec<Name> = actions.collect();
+    for (what, list) in [("process", &domain.processes), ("event", &domain.events)] {
+        for a in list {
+            if let Some(prev) = seen.iter().find(|n| **n == a.name) {
+                diags.push(
+                    Diagnostic::error(
+                        codes::DUPLICATE_DECLARATION,
+                        format!("{what} `{}` is declared twice", a.name),
+                    )
+                    .at(a.name.span, "second declaration")
+                    .also(prev.span, "first declared here")
+                    .help("give every action, process and event its own name"),
+                );
+            } else {
+                seen.push(a.name);
+            }
+        }
     }
 }
 
@@ -75,6 +105,28 @@ fn body(w: &mut Walker<'_>, domain: &Domain) {
             }
         });
         w.ctx = saved;
+    }
+    for a in &domain.processes {
+        w.used.mark(Requirement::Time, a.name.span);
+        w.with_vars_as(&a.params, false, |w| {
+            if let Some(g) = &a.precondition {
+                w.gd(g);
+            }
+            if let Some(e) = &a.effect {
+                w.process_effect(e);
+            }
+        });
+    }
+    for a in &domain.events {
+        w.used.mark(Requirement::Time, a.name.span);
+        w.with_vars_as(&a.params, false, |w| {
+            if let Some(g) = &a.precondition {
+                w.gd(g);
+            }
+            if let Some(e) = &a.effect {
+                w.effect(e);
+            }
+        });
     }
     for d in &domain.derived {
         w.used.mark(Requirement::DerivedPredicates, d.span);

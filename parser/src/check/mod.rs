@@ -11,6 +11,7 @@
 //! - [`summary`]: counts and requirement use, for `tplan check`.
 
 pub mod codes;
+mod dialect;
 mod domain;
 mod env;
 mod plan;

@@ -40,6 +40,7 @@ pub fn analyze(domain: &Domain, problem: &Problem) -> Analysis {
         );
     }
     reqs::unknown_flags(&problem.requirements, &mut diags);
+    super::dialect::notes(&problem.dialects, &mut diags);
     let mut used = Used::default();
     if let Some(o) = problem.objects.iter().find(|o| o.ty.is_some()) {
         used.mark(Requirement::Typing, o.name.span);
@@ -329,7 +330,7 @@ fn metric_fluents<'a>(e: &'a NumExpr, out: &mut Vec<&'a FluentTerm>) {
 /// Functions that some action sets with `assign` (those need no initial value).
 fn assigned_functions(domain: &Domain) -> IndexSet<Symbol> {
     let mut out = IndexSet::default();
-    for a in &domain.actions {
+    for a in domain.actions.iter().chain(&domain.events) {
         if let Some(e) = &a.effect {
             effect_assigns(e, &mut out);
         }

@@ -118,6 +118,8 @@ pub fn feature_name(req: Requirement) -> &'static str {
         Requirement::Preferences => "a preference",
         Requirement::Constraints => "a constraint",
         Requirement::ActionCosts => "action costs",
+        Requirement::TimedInitialEffects => "a timed initial effect",
+        Requirement::Time => "a PDDL+ process or event",
         Requirement::Other(_) => "an unknown feature",
     }
 }

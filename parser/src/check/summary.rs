@@ -26,6 +26,15 @@ pub struct DomainSummary {
     pub instant_actions: usize,
     pub durative_actions: usize,
     pub derived_predicates: usize,
+    /// PDDL+ processes and events (left out of the JSON when there are none).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub processes: usize,
+    #[serde(skip_serializing_if = "is_zero")]
+    pub events: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Sizes of a problem.
@@ -115,6 +124,8 @@ pub fn summarize(
             instant_actions: domain.actions.len(),
             durative_actions: domain.durative_actions.len(),
             derived_predicates: domain.derived.len(),
+            processes: domain.processes.len(),
+            events: domain.events.len(),
         },
         problem: problem.map(problem_summary),
         plans: plans
@@ -227,6 +238,12 @@ impl Summary {
             d.durative_actions
         ));
         out.push_str(&format!("  derived predicates: {}\n", d.derived_predicates));
+        if d.processes + d.events > 0 {
+            out.push_str(&format!(
+                "  PDDL+ processes: {}, events: {}\n",
+                d.processes, d.events
+            ));
+        }
         if let Some(p) = &self.problem {
             out.push_str(&format!("problem: {}\n", p.name));
             out.push_str(&format!("  objects: {}\n", p.objects));

@@ -337,6 +337,9 @@ mod tests {
             actions: vec![],
             durative_actions: vec![],
             derived: vec![],
+            processes: vec![],
+            events: vec![],
+            dialects: vec![],
             span: Span::DUMMY,
         }
     }

@@ -9,9 +9,9 @@ use super::env::{show_types, Env, FuncRet, Param};
 use super::reqs::Used;
 use super::suggest::did_you_mean;
 use crate::ast::{
-    Atom, CompOp, Con, ConKind, DurEffect, DurEffectKind, DurGd, DurGdKind, DurationConstraint,
-    DurationKind, Effect, EffectKind, FluentTerm, Gd, GdKind, Name, NumExpr, NumExprKind,
-    Requirement, Term, Typed,
+    AssignOp, Atom, CompOp, Con, ConKind, DurEffect, DurEffectKind, DurGd, DurGdKind,
+    DurationConstraint, DurationKind, Effect, EffectKind, FluentTerm, Gd, GdKind, Name, NumExpr,
+    NumExprKind, Requirement, Term, Typed,
 };
 use crate::diagnostic::{Diagnostic, Diagnostics};
 use crate::span::Span;
@@ -586,6 +586,43 @@ impl<'a> Walker<'a> {
         }
     }
 
+    /// Checks the effect of a PDDL+ process: continuous change only,
+    /// `(increase|decrease (f ...) (* #t e))` (Fox & Long 2006), possibly
+    /// under `and`, `forall` and `when`.
+    pub fn process_effect(&mut self, e: &Effect) {
+        match &e.kind {
+            EffectKind::And(v) => v.iter().for_each(|x| self.process_effect(x)),
+            EffectKind::Forall(vars, x) => {
+                self.used.mark(Requirement::ConditionalEffects, e.span);
+                self.with_vars(vars, |w| w.process_effect(x));
+            }
+            EffectKind::When(c, x) => {
+                self.used.mark(Requirement::ConditionalEffects, e.span);
+                self.gd(c);
+                self.process_effect(x);
+            }
+            EffectKind::Assign(AssignOp::Increase | AssignOp::Decrease, f, rate)
+                if mentions_continuous_time(rate) =>
+            {
+                self.used.mark(Requirement::ContinuousEffects, e.span);
+                self.assign_target(f);
+                let saved = self.ctx;
+                self.ctx.continuous = true;
+                self.num(rate);
+                self.ctx = saved;
+            }
+            _ => self.diags.push(
+                Diagnostic::error(
+                    codes::PROCESS_EFFECT_NOT_CONTINUOUS,
+                    "a process effect must be continuous change",
+                )
+                .at(e.span, "not `(increase|decrease (f ...) (* #t rate))`")
+                .note("a PDDL+ process only changes numeric fluents continuously while it runs")
+                .help("move discrete effects to an `(:event ...)` or an action"),
+            ),
+        }
+    }
+
     fn assign_target(&mut self, f: &FluentTerm) {
         self.used.mark(Requirement::NumericFluents, f.span);
         self.fluent(f, true);
@@ -736,6 +773,16 @@ impl<'a> Walker<'a> {
 }
 
 /// A term as written: `?x`, `obj`, `(f ...)`.
+/// True when `#t` occurs in `e`.
+fn mentions_continuous_time(e: &NumExpr) -> bool {
+    match &e.kind {
+        NumExprKind::ContinuousTime => true,
+        NumExprKind::Op(_, v) => v.iter().any(mentions_continuous_time),
+        NumExprKind::Neg(x) => mentions_continuous_time(x),
+        _ => false,
+    }
+}
+
 pub fn show_term(t: &Term) -> String {
     match t {
         Term::Var(n) => format!("?{n}"),

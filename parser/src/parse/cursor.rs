@@ -36,6 +36,8 @@ pub(crate) struct Parser<'a> {
     pub numeric_functions: FxHashSet<Symbol>,
     /// Scratch stack for argument lists (see `expr::terms`).
     pub scratch: Vec<Term>,
+    /// Departures from the grammar accepted so far (see [`crate::ast::Dialect`]).
+    pub dialects: Vec<crate::ast::Dialect>,
     /// Names already interned in this parse, by source text.
     names: FxHashMap<&'a str, (Symbol, Symbol)>,
 }
@@ -56,6 +58,7 @@ impl<'a> Parser<'a> {
             numeric_functions: FxHashSet::default(),
             names: FxHashMap::default(),
             scratch: Vec::new(),
+            dialects: Vec::new(),
         }
     }
 

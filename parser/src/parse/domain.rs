@@ -167,7 +167,7 @@ pub(crate) fn duplicate<T>(p: &mut Parser<'_>, t: Token) -> PResult<T> {
     p.fail(d)
 }
 
-const DOMAIN_SECTIONS: [&str; 9] = [
+const DOMAIN_SECTIONS: [&str; 11] = [
     ":requirements",
     ":types",
     ":constants",
@@ -177,6 +177,8 @@ const DOMAIN_SECTIONS: [&str; 9] = [
     ":action",
     ":durative-action",
     ":derived",
+    ":process",
+    ":event",
 ];
 
 const PROBLEM_ONLY: [&str; 6] = [
@@ -197,6 +199,9 @@ pub(crate) fn domain(p: &mut Parser<'_>) -> Option<Domain> {
         actions: Vec::new(),
         durative_actions: Vec::new(),
         derived: Vec::new(),
+        processes: Vec::new(),
+        events: Vec::new(),
+        dialects: Vec::new(),
         span: name.span,
     };
     let mut seen: Vec<String> = Vec::new();
@@ -237,7 +242,7 @@ pub(crate) fn domain(p: &mut Parser<'_>) -> Option<Domain> {
             }
             ":constraints" => {
                 p.word("keyword")?;
-                d.constraints = Some(super::effect::con(p)?);
+                d.constraints = Some(super::effect::constraint_section(p)?);
             }
             ":action" => {
                 p.word("keyword")?;
@@ -252,6 +257,18 @@ pub(crate) fn domain(p: &mut Parser<'_>) -> Option<Domain> {
             ":derived" => {
                 p.word("keyword")?;
                 d.derived.push(derived(p, sopen)?);
+                return Ok(());
+            }
+            // PDDL+ (Fox & Long 2006): a process and an event have the
+            // parts of an action; `crate::check` holds them to their rules.
+            ":process" => {
+                p.word("keyword")?;
+                d.processes.push(action(p, sopen)?);
+                return Ok(());
+            }
+            ":event" => {
+                p.word("keyword")?;
+                d.events.push(action(p, sopen)?);
                 return Ok(());
             }
             k if PROBLEM_ONLY.contains(&k) => {
@@ -272,6 +289,7 @@ pub(crate) fn domain(p: &mut Parser<'_>) -> Option<Domain> {
         Ok(())
     })?;
     d.span = p.span_from(open, end);
+    d.dialects = std::mem::take(&mut p.dialects);
     Some(d)
 }
 

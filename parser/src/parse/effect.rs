@@ -288,6 +288,36 @@ pub(crate) fn duration(p: &mut Parser<'_>) -> PResult<DurationConstraint> {
 }
 
 /// A PDDL 3 constraint.
+/// The body of a `(:constraints ...)` section after the keyword, up to
+/// (not including) its `)`: one constraint, or several, as Unified
+/// Planning's `PDDLWriter` and other writers emit, read as their
+/// conjunction and recorded as a [`DialectKind::ConstraintList`].
+pub(crate) fn constraint_section(p: &mut Parser<'_>) -> PResult<Con> {
+    let first = con(p)?;
+    if p.at_close() {
+        return Ok(first);
+    }
+    let start = first.span.start;
+    let mut parts = vec![first];
+    while !p.at_close() {
+        parts.push(con(p)?);
+    }
+    let end = parts.last().map_or(start, |c| c.span.end);
+    let span = crate::span::Span {
+        start,
+        end,
+        ..parts[0].span
+    };
+    p.dialects.push(Dialect {
+        kind: DialectKind::ConstraintList,
+        span,
+    });
+    Ok(Con {
+        kind: ConKind::And(parts),
+        span,
+    })
+}
+
 pub(crate) fn con(p: &mut Parser<'_>) -> PResult<Con> {
     let open = p.open("constraint `(...)`")?;
     if p.at_close() {

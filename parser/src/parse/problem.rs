@@ -3,7 +3,7 @@
 use super::codes;
 use super::cursor::{PResult, Parser};
 use super::domain::{define_header, duplicate, requirements, sections, unknown_keyword};
-use super::effect::con;
+use super::effect::constraint_section;
 use super::expr::{atom, atom_rest, fluent_term, gd, num_expr, typed_list};
 use super::lexer::{parse_number, TokKind};
 use crate::ast::*;
@@ -43,6 +43,7 @@ pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
         constraints: None,
         metrics: Vec::new(),
         length: None,
+        dialects: Vec::new(),
         span: name.span,
     };
     let mut domain_seen = false;
@@ -101,7 +102,7 @@ pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
             }
             ":constraints" => {
                 p.word("keyword")?;
-                pr.constraints = Some(con(p)?);
+                pr.constraints = Some(constraint_section(p)?);
             }
             ":metric" => {
                 p.word("keyword")?;
@@ -171,6 +172,7 @@ pub(crate) fn problem(p: &mut Parser<'_>) -> Option<Problem> {
         Ok(())
     })?;
     pr.span = p.span_from(open, end);
+    pr.dialects = std::mem::take(&mut p.dialects);
     if !domain_seen {
         let d = Diagnostic::error(codes::EXPECTED, "the problem does not name its domain")
             .at(name.span, "problem declared here")
@@ -217,7 +219,14 @@ pub(crate) fn init_elem(p: &mut Parser<'_>) -> PResult<InitElem> {
     {
         p.word("`at`")?;
         let (t, _) = p.number("time")?;
-        InitKind::At(t, Box::new(init_elem(p)?))
+        let inner = if p.peek_nth(1).kind == TokKind::Word
+            && p.text_of(p.peek_nth(1)).eq_ignore_ascii_case("assign")
+        {
+            timed_assign(p)?
+        } else {
+            init_elem(p)?
+        };
+        InitKind::At(t, Box::new(inner))
     } else {
         let a = atom_rest(p, open)?;
         let span = a.span;
@@ -231,4 +240,41 @@ pub(crate) fn init_elem(p: &mut Parser<'_>) -> PResult<InitElem> {
         kind,
         span: p.span_from(open, end),
     })
+}
+
+/// `(assign (f args) v)` inside a timed initial element, as Unified
+/// Planning's `PDDLWriter` writes timed initial effects (under its
+/// `:timed-initial-effects` flag). The grammar has `(= (f args) v)` there;
+/// an assignment of a number or an object is read as that and recorded as
+/// a [`DialectKind::TimedAssign`]. Any other value (an expression) has no
+/// timed-initial-fluent reading and is refused.
+fn timed_assign(p: &mut Parser<'_>) -> PResult<InitElem> {
+    let open = p.open("`(assign (f) v)`")?;
+    let kw = p.word("`assign`")?;
+    let target = fluent_term(p)?;
+    let v = p.peek();
+    let kind = match (v.kind, parse_number(p.text_of(v))) {
+        (TokKind::Word, Some(x)) => {
+            p.word("number")?;
+            InitKind::NumAssign(target, x)
+        }
+        (TokKind::Word, None) if !p.at_var() => InitKind::ObjAssign(target, p.name("object name")?),
+        _ => {
+            let d = Diagnostic::error(
+                codes::MISPLACED,
+                "a timed initial effect must assign a number or an object",
+            )
+            .at(p.span(v), "not a constant")
+            .also(p.span(kw), "timed assignment")
+            .note("`(at t (assign (f) v))` is read as the timed initial fluent `(at t (= (f) v))`");
+            return p.fail(d);
+        }
+    };
+    let end = p.close(open)?;
+    let span = p.span_from(open, end);
+    p.dialects.push(Dialect {
+        kind: DialectKind::TimedAssign,
+        span,
+    });
+    Ok(InitElem { kind, span })
 }

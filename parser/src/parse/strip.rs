@@ -4,7 +4,8 @@
 //! The derived `PartialEq` of the AST compares spans, and [`Name`] equality
 //! compares only the canonical symbol; the round-trip tests therefore strip
 //! spans and, separately, compare printed texts (which carry the original
-//! spellings).
+//! spellings). Dialect records ([`Dialect`]) are facts about the source
+//! text, not the tree: stripping clears them.
 
 use crate::ast::*;
 use crate::span::Span;
@@ -312,6 +313,11 @@ impl StripSpans for Domain {
         self.actions.strip_spans();
         self.durative_actions.strip_spans();
         self.derived.strip_spans();
+        self.processes.strip_spans();
+        self.events.strip_spans();
+        // Dialect records say where the source text departed from the
+        // grammar; the printer writes the standard form, so they go too.
+        self.dialects.clear();
         self.span.strip_spans();
     }
 }
@@ -351,6 +357,7 @@ impl StripSpans for Problem {
         if let Some((_, _, s)) = &mut self.length {
             s.strip_spans();
         }
+        self.dialects.clear();
         self.span.strip_spans();
     }
 }

@@ -583,3 +583,83 @@ fn problem_without_domain_is_an_error() {
     let e = parse_problem("(define (problem p) (:init))", F).unwrap_err();
     assert!(e.0[0].message.contains("does not name its domain"));
 }
+
+#[test]
+fn up_timed_initial_effects_read_as_timed_fluents() {
+    let text = "(define (problem p) (:domain d) (:init (= (value) 0) \
+                (at 1.0 (assign (value) 1)) (at 2.5 (assign (holder) robot)) (at 3 (= (value) 4))) \
+                (:goal (and)))";
+    let p = problem(text);
+    assert!(matches!(
+        &p.init[1].kind,
+        InitKind::At(t, e) if *t == 1.0 && matches!(&e.kind, InitKind::NumAssign(f, v) if f.func.as_str() == "value" && *v == 1.0)
+    ));
+    assert!(matches!(
+        &p.init[2].kind,
+        InitKind::At(_, e) if matches!(&e.kind, InitKind::ObjAssign(_, o) if o.as_str() == "robot")
+    ));
+    // The two UP forms are recorded, the standard `=` form is not.
+    assert_eq!(p.dialects.len(), 2);
+    assert!(p
+        .dialects
+        .iter()
+        .all(|d| d.kind == DialectKind::TimedAssign));
+    let printed = problem_to_string(&p);
+    assert!(printed.contains("(at 1 (= (value) 1))"), "{printed}");
+}
+
+#[test]
+fn timed_assign_of_an_expression_is_refused() {
+    let text = "(define (problem p) (:domain d) (:init (at 1 (assign (value) (+ (value) 1)))) (:goal (and)))";
+    let e = parse_problem(text, F).unwrap_err();
+    assert_eq!(e.0[0].code, codes::MISPLACED, "{e}");
+    let increase =
+        "(define (problem p) (:domain d) (:init (at 1 (increase (value) 1))) (:goal (and)))";
+    assert!(parse_problem(increase, F).is_err());
+}
+
+#[test]
+fn several_constraints_in_one_section_are_a_conjunction() {
+    let p = problem(
+        "(define (problem p) (:domain d) (:init) (:goal (and)) \
+         (:constraints (always (a)) (sometime (b)) (at end (c))))",
+    );
+    let Some(Con {
+        kind: ConKind::And(parts),
+        ..
+    }) = &p.constraints
+    else {
+        panic!("{:?}", p.constraints)
+    };
+    assert_eq!(parts.len(), 3);
+    assert_eq!(p.dialects.len(), 1);
+    assert_eq!(p.dialects[0].kind, DialectKind::ConstraintList);
+    // One constraint is not a dialect, nor is an explicit `and`.
+    let one = problem(
+        "(define (problem p) (:domain d) (:init) (:goal (and)) (:constraints (always (a))))",
+    );
+    assert!(one.dialects.is_empty());
+    let d = domain("(define (domain d) (:constraints (always (a)) (sometime (b))))");
+    assert_eq!(d.dialects.len(), 1);
+}
+
+#[test]
+fn pddl_plus_processes_and_events() {
+    let d = domain(
+        "(define (domain tank) (:requirements :time) (:predicates (open) (over)) (:functions (level))
+         (:process fill :parameters () :precondition (open)
+            :effect (and (increase (level) (* #t 2.5))))
+         (:event overflow :parameters () :precondition (and (open) (>= (level) 10))
+            :effect (and (over) (not (open))))
+         (:action open :parameters () :effect (open)))",
+    );
+    assert_eq!(d.processes.len(), 1);
+    assert_eq!(d.events.len(), 1);
+    assert_eq!(d.actions.len(), 1);
+    assert_eq!(d.processes[0].name.as_str(), "fill");
+    assert_eq!(d.events[0].name.as_str(), "overflow");
+    assert!(d.requirements.iter().any(|r| r.req == Requirement::Time));
+    let printed = domain_to_string(&d);
+    assert!(printed.contains("(:process fill"), "{printed}");
+    assert!(printed.contains("(:event overflow"), "{printed}");
+}

@@ -138,22 +138,12 @@ fn write_domain(s: &mut String, d: &Domain) -> std::fmt::Result {
         writeln!(s, ")\n    {})", dp.body)?;
     }
     for a in &d.actions {
-        writeln!(s, "  (:action {}", a.name)?;
-        writeln!(
-            s,
-            "    :parameters ({})",
-            TypedList {
-                items: &a.params,
-                vars: true
-            }
-        )?;
-        if let Some(pre) = &a.precondition {
-            writeln!(s, "    :precondition {pre}")?;
+        write_action(s, "action", a)?;
+    }
+    for (keyword, list) in [("process", &d.processes), ("event", &d.events)] {
+        for a in list {
+            write_action(s, keyword, a)?;
         }
-        if let Some(e) = &a.effect {
-            writeln!(s, "    :effect {e}")?;
-        }
-        s.push_str("  )\n");
     }
     for a in &d.durative_actions {
         writeln!(s, "  (:durative-action {}", a.name)?;
@@ -175,6 +165,28 @@ fn write_domain(s: &mut String, d: &Domain) -> std::fmt::Result {
         s.push_str("  )\n");
     }
     s.push_str(")\n");
+    Ok(())
+}
+
+/// An `(:action ...)`, or a PDDL+ `(:process ...)` / `(:event ...)`, which
+/// have the same parts.
+fn write_action(s: &mut String, keyword: &str, a: &Action) -> std::fmt::Result {
+    writeln!(s, "  (:{keyword} {}", a.name)?;
+    writeln!(
+        s,
+        "    :parameters ({})",
+        TypedList {
+            items: &a.params,
+            vars: true
+        }
+    )?;
+    if let Some(pre) = &a.precondition {
+        writeln!(s, "    :precondition {pre}")?;
+    }
+    if let Some(e) = &a.effect {
+        writeln!(s, "    :effect {e}")?;
+    }
+    s.push_str("  )\n");
     Ok(())
 }
 

@@ -14,6 +14,18 @@ use rustc_hash::FxHashMap;
 
 /// Normalises a domain and problem.
 pub fn normalise(d: &Domain, p: &Problem, u: &mut Universe) -> Result<Lifted, GroundError> {
+    if let Some(a) = d.processes.first() {
+        return Err(GroundError::unsupported(
+            format!("PDDL+ processes (`{}`)", a.name),
+            a.span,
+        ));
+    }
+    if let Some(a) = d.events.first() {
+        return Err(GroundError::unsupported(
+            format!("PDDL+ events (`{}`)", a.name),
+            a.span,
+        ));
+    }
     let mut preds = Vec::new();
     let mut pred_index = FxHashMap::default();
     for pd in &d.predicates {
