@@ -1,0 +1,539 @@
+"""The Unified Planning engine: UP problem -> PDDL (UP's ``PDDLWriter``) ->
+the ``tplan`` binary -> plans parsed back (UP's ``PDDLReader``).
+
+tplan prints each strictly better plan as a block on stdout (``; plan N``,
+``; time T s``, ``; metric = V`` or a makespan note, ``; makespan = M``, the
+steps, then a blank line; see ``docs/formats.md``) and flushes after each
+block, so the anytime planner yields each plan as soon as it is printed.
+The exit codes (``docs/exit-codes.md``) give the final status.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sysconfig
+import tempfile
+import threading
+import time
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import IO, Callable, Dict, Iterator, List, Optional, Tuple
+
+import unified_planning as up
+from unified_planning.engines import (
+    Engine,
+    LogLevel,
+    LogMessage,
+    PlanGenerationResult,
+    PlanGenerationResultStatus,
+    ValidationResult,
+    ValidationResultStatus,
+)
+from unified_planning.engines.mixins import (
+    AnytimePlannerMixin,
+    OneshotPlannerMixin,
+    PlanValidatorMixin,
+)
+from unified_planning.engines.mixins.anytime_planner import AnytimeGuarantee
+from unified_planning.exceptions import UPException
+from unified_planning.io import PDDLReader, PDDLWriter
+from unified_planning.model import ProblemKind
+from unified_planning.plans import PlanKind, SequentialPlan, TimeTriggeredPlan
+
+#: Exit codes of ``tplan`` (``docs/exit-codes.md``, ``src/exit.rs``).
+EXIT_SUCCESS = 0
+EXIT_PLAN_INVALID = 1
+EXIT_USAGE = 2
+EXIT_INPUT = 3
+EXIT_UNSUPPORTED = 4
+EXIT_UNSOLVABLE = 10
+EXIT_LIMITS = 11
+EXIT_INTERNAL = 70
+
+#: Seconds between the caller's timeout and SIGTERM (tplan's own
+#: ``--time-limit`` is the caller's timeout, so it normally stops first),
+#: and between SIGTERM and SIGKILL.
+TERM_GRACE = 1.0
+KILL_GRACE = 2.0
+
+
+def tplan_binary() -> str:
+    """The ``tplan`` executable: ``$TPLAN`` if set, else the one this
+    wheel installed next to the interpreter's scripts, else ``tplan`` on
+    ``PATH``."""
+    env = os.environ.get("TPLAN")
+    if env:
+        return env
+    exe = "tplan.exe" if os.name == "nt" else "tplan"
+    schemes = [None, f"{os.name}_user"]
+    for scheme in schemes:
+        try:
+            scripts = sysconfig.get_path("scripts", scheme) if scheme else sysconfig.get_path("scripts")
+        except KeyError:
+            continue
+        if scripts and (Path(scripts) / exe).is_file():
+            return str(Path(scripts) / exe)
+    found = shutil.which(exe)
+    if found:
+        return found
+    raise UPException(
+        "the tplan binary was not found: install the up-tplan wheel, put tplan on PATH or set $TPLAN"
+    )
+
+
+def supported_kind() -> ProblemKind:
+    """Exactly what tplan plans and validates from UP problems (written by
+    ``PDDLWriter``). Bounded numeric types are compiled away with UP's
+    ``BoundedTypesRemover`` before writing. Numeric conditions and effects
+    must be linear: tplan refuses a non-linear one by name (status
+    ``UNSUPPORTED_PROBLEM``), which UP's ``GENERAL_NUMERIC_PLANNING`` does
+    not distinguish."""
+    kind = ProblemKind(version=2)
+    kind.set_problem_class("ACTION_BASED")
+    kind.set_problem_type("SIMPLE_NUMERIC_PLANNING")
+    kind.set_problem_type("GENERAL_NUMERIC_PLANNING")
+    kind.set_typing("FLAT_TYPING")
+    kind.set_typing("HIERARCHICAL_TYPING")
+    kind.set_numbers("CONTINUOUS_NUMBERS")
+    kind.set_numbers("DISCRETE_NUMBERS")
+    kind.set_numbers("BOUNDED_TYPES")
+    kind.set_fluents_type("INT_FLUENTS")
+    kind.set_fluents_type("REAL_FLUENTS")
+    for c in [
+        "NEGATIVE_CONDITIONS",
+        "DISJUNCTIVE_CONDITIONS",
+        "EQUALITIES",
+        "EXISTENTIAL_CONDITIONS",
+        "UNIVERSAL_CONDITIONS",
+    ]:
+        kind.set_conditions_kind(c)
+    for e in [
+        "CONDITIONAL_EFFECTS",
+        "INCREASE_EFFECTS",
+        "DECREASE_EFFECTS",
+        "STATIC_FLUENTS_IN_NUMERIC_ASSIGNMENTS",
+        "FLUENTS_IN_NUMERIC_ASSIGNMENTS",
+        "FORALL_EFFECTS",
+    ]:
+        kind.set_effects_kind(e)
+    for t in ["CONTINUOUS_TIME", "TIMED_EFFECTS", "DURATION_INEQUALITIES"]:
+        kind.set_time(t)
+    for d in ["STATIC_FLUENTS_IN_DURATIONS", "INT_TYPE_DURATIONS", "REAL_TYPE_DURATIONS"]:
+        kind.set_expression_duration(d)
+    for m in ["ACTIONS_COST", "FINAL_VALUE", "MAKESPAN", "PLAN_LENGTH"]:
+        kind.set_quality_metrics(m)
+    for a in [
+        "STATIC_FLUENTS_IN_ACTIONS_COST",
+        "FLUENTS_IN_ACTIONS_COST",
+        "INT_NUMBERS_IN_ACTIONS_COST",
+        "REAL_NUMBERS_IN_ACTIONS_COST",
+    ]:
+        kind.set_actions_cost_kind(a)
+    kind.set_constraints_kind("TRAJECTORY_CONSTRAINTS")
+    kind.set_constraints_kind("STATE_INVARIANTS")
+    # A numeric fluent without an initial value is undefined until assigned,
+    # and reading it is an error (PDDL 2.1, VAL, tplan). Undefined booleans
+    # are not claimed: PDDL reads them as false (closed world).
+    kind.set_initial_state("UNDEFINED_INITIAL_NUMERIC")
+    return kind
+
+
+@dataclass
+class _Block:
+    """One ``; plan N`` block of tplan's output."""
+
+    number: int
+    lines: List[str] = field(default_factory=list)
+    metric: Optional[float] = None
+    seconds: Optional[float] = None
+
+    def steps_text(self) -> str:
+        return "\n".join(self.lines)
+
+
+class _BlockReader:
+    """Splits tplan's stdout into plan blocks as lines arrive."""
+
+    def __init__(self) -> None:
+        self.current: Optional[_Block] = None
+
+    def feed(self, line: str) -> Optional[_Block]:
+        """Takes one line; returns a block when the line completes it."""
+        text = line.rstrip("\n")
+        if text.startswith("; plan ") and text[7:].strip().isdigit():
+            done = self.finish()
+            self.current = _Block(number=int(text[7:].strip()))
+            return done
+        if self.current is None:
+            return None
+        if not text.strip():
+            # tplan ends every block with a blank line; a block may have no
+            # steps (the goal holds initially).
+            return self.finish()
+        if text.startswith(";"):
+            body = text.lstrip(";").strip()
+            if body.startswith("metric ="):
+                try:
+                    self.current.metric = float(body.split("=", 1)[1])
+                except ValueError:
+                    pass
+            elif body.startswith("time ") and body.endswith(" s"):
+                try:
+                    self.current.seconds = float(body[5:-2])
+                except ValueError:
+                    pass
+            return None
+        self.current.lines.append(text)
+        return None
+
+    def finish(self) -> Optional[_Block]:
+        done, self.current = self.current, None
+        return done
+
+
+class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidatorMixin):
+    """tplan as a one-shot planner, an anytime planner and a plan validator.
+
+    Options (``OneshotPlanner(name="tplan", params={...})``):
+
+    - ``time_limit`` (seconds): tplan's ``--time-limit`` when the caller
+      gives no ``timeout`` (default: tplan's, 300 s);
+    - ``first`` (bool, one-shot only, default ``True``): stop at the first
+      plan; ``False`` returns the best plan found until the time limit;
+    - ``memory_limit`` (MB), ``weight`` (weighted A*), ``no_ehc`` (bool),
+      ``til_deadlines`` (bool): passed to ``tplan plan``;
+    - ``tolerance``: the validator's ε (``tplan validate -t``).
+
+    The metric is the problem's own (UP quality metric, written to PDDL as
+    ``:metric``): tplan improves it, or the makespan without one.
+    """
+
+    _OPTIONS = {"time_limit", "first", "memory_limit", "weight", "no_ehc", "til_deadlines", "tolerance"}
+
+    def __init__(self, **options) -> None:
+        Engine.__init__(self)
+        OneshotPlannerMixin.__init__(self)
+        AnytimePlannerMixin.__init__(self)
+        PlanValidatorMixin.__init__(self)
+        unknown = set(options) - self._OPTIONS
+        if unknown:
+            raise UPException(f"unknown tplan option(s): {', '.join(sorted(unknown))}")
+        self._options = dict(options)
+        self._binary: Optional[str] = None
+
+    @property
+    def name(self) -> str:
+        return "tplan"
+
+    @staticmethod
+    def supported_kind() -> ProblemKind:
+        return supported_kind()
+
+    @staticmethod
+    def supports(problem_kind: ProblemKind) -> bool:
+        return problem_kind <= supported_kind()
+
+    @staticmethod
+    def supports_plan(plan_kind: PlanKind) -> bool:
+        return plan_kind in (PlanKind.SEQUENTIAL_PLAN, PlanKind.TIME_TRIGGERED_PLAN)
+
+    @staticmethod
+    def ensures(anytime_guarantee: AnytimeGuarantee) -> bool:
+        return anytime_guarantee == AnytimeGuarantee.INCREASING_QUALITY
+
+    @staticmethod
+    def satisfies(optimality_guarantee) -> bool:
+        return False
+
+    # ----- planning -----------------------------------------------------
+
+    def _solve(
+        self,
+        problem: "up.model.AbstractProblem",
+        heuristic: Optional[Callable] = None,
+        timeout: Optional[float] = None,
+        output_stream: Optional[IO[str]] = None,
+    ) -> PlanGenerationResult:
+        if heuristic is not None:
+            import warnings
+
+            warnings.warn("tplan does not use a custom heuristic; it is ignored")
+        first = bool(self._options.get("first", True))
+        final = None
+        for result in self._plan(problem, timeout, output_stream, first=first):
+            final = result
+        assert final is not None
+        return final
+
+    def _get_solutions(
+        self,
+        problem: "up.model.AbstractProblem",
+        timeout: Optional[float] = None,
+        output_stream: Optional[IO[str]] = None,
+    ) -> Iterator[PlanGenerationResult]:
+        return self._plan(problem, timeout, output_stream, first=False, stream=True)
+
+    def _plan(
+        self,
+        problem,
+        timeout: Optional[float],
+        output_stream: Optional[IO[str]],
+        first: bool,
+        stream: bool = False,
+    ) -> Iterator[PlanGenerationResult]:
+        """Runs tplan; yields an INTERMEDIATE result per plan block when
+        ``stream`` is set, then the final result (the best plan and the
+        status from the exit code)."""
+        compiled, map_back = _compile_bounded_types(problem)
+        writer = PDDLWriter(compiled, rewrite_bool_assignments=True)
+        with tempfile.TemporaryDirectory(prefix="up-tplan-") as tmp:
+            domain, prob = os.path.join(tmp, "domain.pddl"), os.path.join(tmp, "problem.pddl")
+            writer.write_domain(domain)
+            writer.write_problem(prob)
+            limit = timeout if timeout is not None else self._options.get("time_limit")
+            cmd = [self._tplan(), "plan", domain, prob] + self._plan_flags(limit, first)
+            run = _Run(cmd, limit)
+            best: Optional[up.plans.Plan] = None
+            best_metric: Optional[float] = None
+            try:
+                for line in run.lines():
+                    if output_stream is not None:
+                        output_stream.write(line)
+                    block = run.reader.feed(line)
+                    if block is None:
+                        continue
+                    plan = self._to_plan(problem, compiled, block, writer, map_back)
+                    best, best_metric = plan, block.metric
+                    if stream:
+                        yield PlanGenerationResult(
+                            PlanGenerationResultStatus.INTERMEDIATE,
+                            plan,
+                            self.name,
+                            metrics=_metrics(block),
+                        )
+                block = run.reader.finish()
+                # A block without its closing blank line is complete only if
+                # tplan ended by itself (it writes each block in one go).
+                if block is not None and not run.stopped_by_us:
+                    best = self._to_plan(problem, compiled, block, writer, map_back)
+                    best_metric = block.metric
+            finally:
+                run.stop()
+            status = _status(run.returncode, run.stderr, best is not None, run.stopped_by_us)
+            logs = [LogMessage(LogLevel.INFO, run.stderr)] if run.stderr.strip() else []
+            if run.returncode not in (EXIT_SUCCESS, EXIT_UNSOLVABLE, EXIT_LIMITS) and not run.stopped_by_us:
+                logs.append(LogMessage(LogLevel.ERROR, f"tplan exited with {run.returncode}: {run.stderr.strip()}"))
+            metrics = {"engine_internal_time": f"{run.elapsed:.3f}"}
+            if best_metric is not None:
+                metrics["metric"] = repr(best_metric)
+            yield PlanGenerationResult(
+                status,
+                best if status in _WITH_PLAN else None,
+                self.name,
+                metrics=metrics,
+                log_messages=logs,
+            )
+
+    def _plan_flags(self, limit: Optional[float], first: bool) -> List[str]:
+        flags: List[str] = []
+        if limit is not None:
+            flags += ["--time-limit", f"{float(limit):g}"]
+        if first:
+            flags.append("--first")
+        o = self._options
+        if "memory_limit" in o:
+            flags += ["--memory-limit", str(int(o["memory_limit"]))]
+        if "weight" in o:
+            flags += ["--weight", f"{float(o['weight']):g}"]
+        if o.get("no_ehc"):
+            flags.append("--no-ehc")
+        if o.get("til_deadlines"):
+            flags.append("--til-deadlines")
+        return flags
+
+    def _to_plan(self, problem, compiled, block: _Block, writer: PDDLWriter, map_back):
+        plan = PDDLReader(environment=compiled.environment).parse_plan_string(
+            compiled, block.steps_text(), writer.get_item_named
+        )
+        if not compiled.kind.has_continuous_time() and isinstance(plan, TimeTriggeredPlan):
+            # tplan writes every plan with start times; a classical problem
+            # gets a sequential plan in start-time order.
+            ordered = sorted(plan.timed_actions, key=lambda t: t[0])
+            plan = SequentialPlan([a for _, a, _ in ordered], environment=compiled.environment)
+        if map_back is not None:
+            plan = plan.replace_action_instances(map_back)
+        return plan
+
+    # ----- validation ---------------------------------------------------
+
+    def _validate(self, problem: "up.model.AbstractProblem", plan: "up.plans.Plan") -> ValidationResult:
+        # Bounded types become conditions (as for planning), so a plan that
+        # leaves a bound is invalid; the compiled actions keep their names.
+        compiled, _ = _compile_bounded_types(problem)
+        writer = PDDLWriter(compiled, rewrite_bool_assignments=True)
+        with tempfile.TemporaryDirectory(prefix="up-tplan-") as tmp:
+            domain, prob, plan_file = (os.path.join(tmp, n) for n in ("domain.pddl", "problem.pddl", "plan.txt"))
+            writer.write_domain(domain)
+            writer.write_problem(prob)
+            with open(plan_file, "w") as f:
+                f.write(_plan_text(plan, writer, compiled))
+            cmd = [self._tplan(), "validate", domain, prob, plan_file]
+            if "tolerance" in self._options:
+                cmd += ["-t", f"{float(self._options['tolerance']):g}"]
+            done = subprocess.run(cmd, capture_output=True, text=True)
+        report = (done.stdout + done.stderr).strip()
+        logs = [LogMessage(LogLevel.INFO, report)] if report else []
+        if done.returncode == EXIT_SUCCESS:
+            status = ValidationResultStatus.VALID
+        elif done.returncode == EXIT_PLAN_INVALID:
+            status = ValidationResultStatus.INVALID
+        else:
+            status = ValidationResultStatus.UNKNOWN
+            logs.append(LogMessage(LogLevel.ERROR, f"tplan validate exited with {done.returncode}"))
+        return ValidationResult(status, self.name, log_messages=logs)
+
+    def _tplan(self) -> str:
+        if self._binary is None:
+            self._binary = tplan_binary()
+        return self._binary
+
+
+_WITH_PLAN = {
+    PlanGenerationResultStatus.SOLVED_SATISFICING,
+    PlanGenerationResultStatus.SOLVED_OPTIMALLY,
+}
+
+
+def _status(code: Optional[int], stderr: str, has_plan: bool, stopped_by_us: bool) -> PlanGenerationResultStatus:
+    """UP's status from tplan's exit code (``docs/exit-codes.md``)."""
+    S = PlanGenerationResultStatus
+    if has_plan and (code == EXIT_SUCCESS or stopped_by_us):
+        return S.SOLVED_SATISFICING
+    if stopped_by_us:
+        return S.TIMEOUT
+    if code == EXIT_UNSOLVABLE:
+        return S.UNSOLVABLE_PROVEN
+    if code == EXIT_LIMITS:
+        if "memory" in stderr:
+            return S.MEMOUT
+        if "exhausted" in stderr:
+            return S.UNSOLVABLE_INCOMPLETELY
+        return S.TIMEOUT
+    if code == EXIT_UNSUPPORTED:
+        return S.UNSUPPORTED_PROBLEM
+    return S.INTERNAL_ERROR
+
+
+def _metrics(block: _Block) -> Dict[str, str]:
+    out = {"plan_number": str(block.number)}
+    if block.metric is not None:
+        out["metric"] = repr(block.metric)
+    if block.seconds is not None:
+        out["time"] = f"{block.seconds:.3f}"
+    return out
+
+
+def _plan_text(plan, writer: PDDLWriter, written) -> str:
+    """A UP plan in the IPC format tplan reads, with the names ``writer``
+    gave the actions (looked up by name in ``written``, the problem it
+    wrote) and objects."""
+
+    def head(ai) -> str:
+        args = " ".join(writer.get_pddl_name(p.object()) for p in ai.actual_parameters)
+        name = writer.get_pddl_name(written.action(ai.action.name))
+        return f"({name}{' ' + args if args else ''})"
+
+    if isinstance(plan, TimeTriggeredPlan):
+        lines = []
+        for start, ai, dur in plan.timed_actions:
+            tail = f" [{float(dur):.6f}]" if dur is not None else ""
+            lines.append(f"{float(start):.6f}: {head(ai)}{tail}")
+        return "\n".join(lines) + "\n"
+    if isinstance(plan, SequentialPlan):
+        return "".join(f"{head(ai)}\n" for ai in plan.actions)
+    raise UPException(f"tplan validates sequential and time-triggered plans, not {plan.kind}")
+
+
+def _compile_bounded_types(problem):
+    """Bounded numeric types have no PDDL form: compile them into
+    conditions with UP's ``BoundedTypesRemover``; returns the problem to
+    write and the function mapping its action instances back (or None)."""
+    if not problem.kind.has_bounded_types():
+        return problem, None
+    from unified_planning.engines.compilers import BoundedTypesRemover
+    from unified_planning.engines import CompilationKind
+
+    compiler = BoundedTypesRemover()
+    result = compiler.compile(problem, CompilationKind.BOUNDED_TYPES_REMOVING)
+    return result.problem, result.map_back_action_instance
+
+
+class _Run:
+    """One tplan process: its stdout lines as they come, its stderr, the
+    caller's timeout enforced with SIGTERM (then SIGKILL)."""
+
+    def __init__(self, cmd: List[str], timeout: Optional[float]) -> None:
+        self.reader = _BlockReader()
+        self.started = time.monotonic()
+        self.proc = subprocess.Popen(
+            cmd,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            bufsize=1,
+        )
+        self._stderr: List[str] = []
+        self._err_thread = threading.Thread(target=self._drain_stderr, daemon=True)
+        self._err_thread.start()
+        self.stopped_by_us = False
+        self.eof = False
+        self.elapsed = 0.0
+        self.returncode: Optional[int] = None
+        self._timer: Optional[threading.Timer] = None
+        if timeout is not None:
+            self._timer = threading.Timer(float(timeout) + TERM_GRACE, self._terminate)
+            self._timer.daemon = True
+            self._timer.start()
+
+    def _drain_stderr(self) -> None:
+        assert self.proc.stderr is not None
+        for line in self.proc.stderr:
+            self._stderr.append(line)
+
+    def _terminate(self) -> None:
+        if self.proc.poll() is None:
+            self.stopped_by_us = True
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(KILL_GRACE)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+
+    def lines(self) -> Iterator[str]:
+        assert self.proc.stdout is not None
+        for line in self.proc.stdout:
+            yield line
+        self.eof = True
+
+    def stop(self) -> None:
+        """Ends the run: waits for tplan if it finished its output, stops it
+        (SIGTERM) if the caller stopped reading early."""
+        if not self.eof and self.proc.poll() is None:
+            # The caller left before the end (a closed generator): stop tplan.
+            self._terminate()
+        self.returncode = self.proc.wait()
+        if self._timer is not None:
+            self._timer.cancel()
+        self._err_thread.join(timeout=KILL_GRACE)
+        self.elapsed = time.monotonic() - self.started
+        for stream in (self.proc.stdout, self.proc.stderr):
+            if stream is not None:
+                stream.close()
+
+    @property
+    def stderr(self) -> str:
+        return "".join(self._stderr)

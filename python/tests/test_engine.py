@@ -1,0 +1,331 @@
+"""The up-tplan engine against Unified Planning's own examples and validator.
+
+Run against the installed wheel (``scripts/python-tests.sh``); ``$TPLAN``
+points the engine at another binary.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import sys
+import time
+import warnings
+from fractions import Fraction
+
+import pytest
+
+import up_tplan
+import unified_planning.test.examples as examples
+from unified_planning.engines import PlanGenerationResultStatus as Status
+from unified_planning.engines import ValidationResultStatus
+from unified_planning.engines.plan_validator import (
+    SequentialPlanValidator,
+    TimeTriggeredPlanValidator,
+)
+from unified_planning.exceptions import UPNoSuitableEngineAvailableException, UPUsageError
+from unified_planning.plans import SequentialPlan
+from unified_planning.shortcuts import (
+    AnytimePlanner,
+    BoolType,
+    DurativeAction,
+    Fluent,
+    GE,
+    InstantaneousAction,
+    IntType,
+    MinimizeMakespan,
+    MinimizeSequentialPlanLength,
+    Not,
+    OneshotPlanner,
+    PlanValidator,
+    Problem,
+    RealType,
+    StartTiming,
+    EndTiming,
+    Times,
+    get_environment,
+)
+
+warnings.simplefilter("ignore")
+get_environment().credits_stream = None
+
+EXAMPLES = examples.get_example_problems()
+CLAIMED = sorted(n for n, c in EXAMPLES.items() if up_tplan.TPlanEngine.supports(c.problem.kind))
+REFUSED = sorted(n for n, c in EXAMPLES.items() if n not in CLAIMED)
+
+
+def up_validator(problem, plan):
+    env = problem.environment
+    return (
+        SequentialPlanValidator(environment=env)
+        if isinstance(plan, SequentialPlan)
+        else TimeTriggeredPlanValidator(environment=env)
+    )
+
+
+def up_validate(problem, plan):
+    """UP's own validator (sequential or time-triggered)."""
+    return up_validator(problem, plan).validate(problem, plan)
+
+
+#: Claimed examples UP's validator cannot check (undefined initial numeric
+#: fluents); their plans are checked by tplan's own validator instead.
+NOT_UP_VALIDATABLE = []
+
+
+def test_the_engine_is_registered_with_the_factory():
+    assert "tplan" in get_environment().factory.engines
+    with OneshotPlanner(name="tplan") as planner:
+        assert planner.name == "tplan"
+
+
+def test_claimed_examples_cover_uses_of_every_claimed_family():
+    # The claim is exercised: dozens of UP examples fall inside it, temporal
+    # and classical, with and without metrics.
+    assert len(CLAIMED) >= 40, CLAIMED
+    kinds = [EXAMPLES[n].problem.kind for n in CLAIMED]
+    assert any(k.has_continuous_time() for k in kinds)
+    assert any(k.has_timed_effects() for k in kinds)
+    assert any(k.has_state_invariants() for k in kinds)
+    assert any(k.has_bounded_types() for k in kinds)
+
+
+@pytest.mark.parametrize("name", CLAIMED)
+def test_claimed_example_is_solved_and_up_validates_the_plan(name):
+    case = EXAMPLES[name]
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(case.problem, timeout=30)
+    if not case.solvable:
+        assert result.status in (Status.UNSOLVABLE_PROVEN, Status.UNSOLVABLE_INCOMPLETELY)
+        return
+    assert result.status == Status.SOLVED_SATISFICING, result
+    if not up_validator(case.problem, result.plan).supports(case.problem.kind):
+        NOT_UP_VALIDATABLE.append(name)
+        assert case.problem.kind.has_undefined_initial_numeric(), name
+        with PlanValidator(name="tplan") as validator:
+            check = validator.validate(case.problem, result.plan)
+        assert check.status == ValidationResultStatus.VALID, check.log_messages
+        return
+    check = up_validate(case.problem, result.plan)
+    assert check.status == ValidationResultStatus.VALID, (check.reason, result.plan)
+
+
+@pytest.mark.parametrize("name", REFUSED)
+def test_problem_outside_the_kind_is_refused_before_tplan_runs(name, tmp_path, monkeypatch):
+    marker = tmp_path / "ran"
+    fake = tmp_path / "tplan"
+    fake.write_text(f"#!/bin/sh\ntouch {marker}\nexit 70\n")
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("TPLAN", str(fake))
+    problem = EXAMPLES[name].problem
+    assert not up_tplan.TPlanEngine.supports(problem.kind)
+    # Chosen by kind, UP finds no engine (tplan does not claim the kind) ...
+    get_environment().factory.preference_list = ["tplan"]
+    try:
+        with pytest.raises(UPNoSuitableEngineAvailableException):
+            OneshotPlanner(problem_kind=problem.kind)
+    finally:
+        get_environment().factory.preference_list = list(get_environment().factory.engines)
+    # ... and chosen by name, UP's kind check stops the call.
+    with OneshotPlanner(name="tplan") as planner:
+        planner.error_on_failed_checks = True
+        with pytest.raises(UPUsageError):
+            planner.solve(problem)
+    assert not marker.exists()
+
+
+def _metric_value(problem, plan):
+    evaluation = up_validate(problem, plan)
+    assert evaluation.status == ValidationResultStatus.VALID
+    ((_, value),) = evaluation.metric_evaluations.items()
+    return value
+
+
+@pytest.mark.parametrize("name", ["travel_with_consumptions", "locations_connected_cost_minimize"])
+def test_anytime_plans_strictly_improve(name):
+    problem = EXAMPLES[name].problem
+    with AnytimePlanner(name="tplan") as planner:
+        results = list(planner.get_solutions(problem, timeout=20))
+    intermediate = [r for r in results if r.status == Status.INTERMEDIATE]
+    assert len(intermediate) >= 2, results
+    assert results[-1].status == Status.SOLVED_SATISFICING
+    values = [_metric_value(problem, r.plan) for r in intermediate]
+    # Every plan UP evaluates is strictly better than the one before (a cost: smaller).
+    assert all(b < a for a, b in zip(values, values[1:])), values
+    assert results[-1].plan == intermediate[-1].plan
+
+
+def _long_problem(n: int = 9):
+    """A makespan problem tplan keeps improving until its time limit."""
+    problem = Problem("chain")
+    done = [Fluent(f"done{i}", BoolType()) for i in range(n)]
+    for f in done:
+        problem.add_fluent(f, default_initial_value=False)
+    for i, f in enumerate(done):
+        for d in (1, 3):
+            a = DurativeAction(f"work{i}_{d}")
+            a.set_fixed_duration(d * (i + 1))
+            a.add_condition(StartTiming(), Not(f))
+            a.add_effect(EndTiming(), f, True)
+            problem.add_action(a)
+        problem.add_goal(f)
+    problem.add_quality_metric(MinimizeMakespan())
+    return problem
+
+
+def test_anytime_stops_on_the_callers_timeout_with_its_best_plan():
+    problem = _long_problem()
+    start = time.monotonic()
+    with AnytimePlanner(name="tplan") as planner:
+        results = list(planner.get_solutions(problem, timeout=2))
+    elapsed = time.monotonic() - start
+    assert results[-1].status == Status.SOLVED_SATISFICING
+    assert up_validate(problem, results[-1].plan).status == ValidationResultStatus.VALID
+    # tplan's --time-limit is the timeout; SIGTERM follows 1 s later, SIGKILL 2 s after.
+    assert elapsed < 2 + 1 + 2 + 5, elapsed
+
+
+def test_leaving_the_anytime_loop_early_stops_tplan():
+    problem = EXAMPLES["travel_with_consumptions"].problem
+    with AnytimePlanner(name="tplan") as planner:
+        solutions = planner.get_solutions(problem, timeout=60)
+        first = next(solutions)
+        solutions.close()
+    assert first.status == Status.INTERMEDIATE
+    assert up_validate(problem, first.plan).status == ValidationResultStatus.VALID
+
+
+def test_oneshot_best_plan_within_the_time_limit_option():
+    problem = EXAMPLES["travel_with_consumptions"].problem
+    with OneshotPlanner(name="tplan", params={"first": False, "time_limit": 20}) as planner:
+        best = planner.solve(problem)
+    with OneshotPlanner(name="tplan") as planner:
+        first = planner.solve(problem)
+    assert _metric_value(problem, best.plan) < _metric_value(problem, first.plan)
+
+
+def test_plan_length_metric_is_planned():
+    problem = EXAMPLES["robot"].problem.clone()
+    problem.clear_quality_metrics()
+    problem.add_quality_metric(MinimizeSequentialPlanLength())
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=20)
+    assert result.status == Status.SOLVED_SATISFICING
+    assert up_validate(problem, result.plan).status == ValidationResultStatus.VALID
+
+
+def test_exit_codes_map_to_statuses():
+    # Unsolvable (exit 10): the goal needs a fact no action adds.
+    problem = Problem("unsolvable")
+    p, q = Fluent("p", BoolType()), Fluent("q", BoolType())
+    problem.add_fluent(p, default_initial_value=False)
+    problem.add_fluent(q, default_initial_value=False)
+    a = InstantaneousAction("a")
+    a.add_effect(p, True)
+    problem.add_action(a)
+    problem.add_goal(q)
+    with OneshotPlanner(name="tplan") as planner:
+        assert planner.solve(problem, timeout=10).status == Status.UNSOLVABLE_PROVEN
+    # Unsupported (exit 4): a non-linear condition, inside UP's
+    # GENERAL_NUMERIC_PLANNING but outside tplan's linear fragment.
+    problem = Problem("nonlinear")
+    x, y = Fluent("x", RealType()), Fluent("y", RealType())
+    problem.add_fluent(x, default_initial_value=2)
+    problem.add_fluent(y, default_initial_value=3)
+    done = Fluent("done", BoolType())
+    problem.add_fluent(done, default_initial_value=False)
+    b = InstantaneousAction("b")
+    b.add_precondition(GE(Times(x, y), 5))
+    b.add_effect(done, True)
+    b.add_increase_effect(x, 1)
+    b.add_decrease_effect(y, 1)
+    problem.add_action(b)
+    problem.add_goal(done)
+    assert up_tplan.TPlanEngine.supports(problem.kind)
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=10)
+    assert result.status == Status.UNSUPPORTED_PROBLEM
+    assert any("non-linear" in m.message or "nonlinear" in m.message.lower() for m in result.log_messages)
+
+
+VALIDATION_CASES = [
+    (name, kind, i)
+    for name in CLAIMED
+    if TimeTriggeredPlanValidator.supports(EXAMPLES[name].problem.kind)
+    or SequentialPlanValidator.supports(EXAMPLES[name].problem.kind)
+    for kind, plans in (("valid", EXAMPLES[name].valid_plans), ("invalid", EXAMPLES[name].invalid_plans))
+    for i in range(len(plans))
+]
+
+
+@pytest.mark.parametrize("name,which,index", VALIDATION_CASES)
+def test_validator_agrees_with_up(name, which, index):
+    case = EXAMPLES[name]
+    plan = (case.valid_plans if which == "valid" else case.invalid_plans)[index]
+    expected = up_validate(case.problem, plan).status
+    with PlanValidator(name="tplan") as validator:
+        got = validator.validate(case.problem, plan)
+    report = "\n".join(m.message for m in got.log_messages)
+    if got.status != expected:
+        # The one known difference of semantics: UP applies happenings at the
+        # same instant one after the other, PDDL 2.1 and VAL (so tplan)
+        # refuse interfering ones closer than the tolerance. tplan must then
+        # say exactly that.
+        assert expected == ValidationResultStatus.VALID and got.status == ValidationResultStatus.INVALID, report
+        assert "mutex violation" in report, report
+
+
+def test_validator_catches_a_broken_plan():
+    case = EXAMPLES["matchcellar"]
+    plan = case.valid_plans[0]
+    # Drop the last step: the goal is no longer reached.
+    broken = type(plan)(plan.timed_actions[:-1])
+    assert up_validate(case.problem, broken).status == ValidationResultStatus.INVALID
+    with PlanValidator(name="tplan") as validator:
+        assert validator.validate(case.problem, broken).status == ValidationResultStatus.INVALID
+    with PlanValidator(name="tplan") as validator:
+        assert validator.validate(case.problem, plan).status == ValidationResultStatus.VALID
+
+
+def test_trajectory_constraints_are_planned():
+    # UP's validator has no trajectory constraints; tplan's validator and the
+    # plan's order show them kept: `visit b` must come before `visit c`.
+    from unified_planning.shortcuts import SometimeBefore, Sometime
+
+    problem = Problem("tour")
+    seen = {n: Fluent(f"seen_{n}", BoolType()) for n in "abc"}
+    for f in seen.values():
+        problem.add_fluent(f, default_initial_value=False)
+    for n, f in seen.items():
+        a = InstantaneousAction(f"visit_{n}")
+        a.add_effect(f, True)
+        problem.add_action(a)
+    problem.add_goal(seen["c"])
+    problem.add_trajectory_constraint(Sometime(seen["a"]))
+    problem.add_trajectory_constraint(SometimeBefore(seen["c"], seen["b"]))
+    assert up_tplan.TPlanEngine.supports(problem.kind)
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=10)
+    assert result.status == Status.SOLVED_SATISFICING
+    names = [ai.action.name for ai in result.plan.actions]
+    assert "visit_a" in names and names.index("visit_b") < names.index("visit_c"), names
+    with PlanValidator(name="tplan") as validator:
+        assert validator.validate(problem, result.plan).status == ValidationResultStatus.VALID
+
+
+def test_validator_checks_bounds_of_bounded_types():
+    # A bounded integer (0..2) that a plan pushes past its bound: UP says
+    # invalid, and so must tplan (bounds become conditions before writing).
+    problem = Problem("bounded")
+    level = Fluent("level", IntType(0, 2))
+    problem.add_fluent(level, default_initial_value=0)
+    up_action = InstantaneousAction("up")
+    up_action.add_increase_effect(level, 1)
+    problem.add_action(up_action)
+    problem.add_goal(GE(level, 1))
+    good = SequentialPlan([up_action()])
+    bad = SequentialPlan([up_action(), up_action(), up_action()])
+    for plan, expected in ((good, ValidationResultStatus.VALID), (bad, ValidationResultStatus.INVALID)):
+        assert up_validate(problem, plan).status == expected
+        with PlanValidator(name="tplan") as validator:
+            assert validator.validate(problem, plan).status == expected
