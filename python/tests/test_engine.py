@@ -329,3 +329,63 @@ def test_validator_checks_bounds_of_bounded_types():
         assert up_validate(problem, plan).status == expected
         with PlanValidator(name="tplan") as validator:
             assert validator.validate(problem, plan).status == expected
+
+
+def test_a_tplan_that_overruns_the_timeout_is_stopped_with_sigterm(tmp_path, monkeypatch):
+    # A stand-in for tplan that prints one plan block, then ignores its
+    # --time-limit: the engine must stop it (SIGTERM one second after the
+    # caller's timeout) and return the plan it printed.
+    fake = tmp_path / "tplan"
+    fake.write_text(
+        "#!/bin/sh\n"
+        "printf '; plan 1\\n; time 0.001 s\\n; metric = 1\\n; makespan = 0\\n0.000: (a)\\n\\n'\n"
+        "exec sleep 60\n"
+    )
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("TPLAN", str(fake))
+    problem = Problem("one-step")
+    p = Fluent("p", BoolType())
+    problem.add_fluent(p, default_initial_value=False)
+    a = InstantaneousAction("a")
+    a.add_effect(p, True)
+    problem.add_action(a)
+    problem.add_goal(p)
+    start = time.monotonic()
+    with AnytimePlanner(name="tplan") as planner:
+        results = list(planner.get_solutions(problem, timeout=1))
+    elapsed = time.monotonic() - start
+    assert [r.status for r in results] == [Status.INTERMEDIATE, Status.SOLVED_SATISFICING]
+    assert [ai.action.name for ai in results[-1].plan.actions] == ["a"]
+    assert elapsed < 1 + 1 + 2 + 5, elapsed
+    with OneshotPlanner(name="tplan") as planner:
+        assert planner.solve(problem, timeout=1).status == Status.SOLVED_SATISFICING
+
+
+@pytest.mark.parametrize(
+    "code,stderr,expected",
+    [
+        (11, "no plan within the time limit (1 s)", Status.TIMEOUT),
+        (11, "no plan within the memory limit (64 MB)", Status.MEMOUT),
+        (11, "no plan: the search space was exhausted, but duplicate pruning ...", Status.UNSOLVABLE_INCOMPLETELY),
+        (10, "unsolvable: goal (q) is unreachable", Status.UNSOLVABLE_PROVEN),
+        (4, "error: unsupported feature: PDDL+ processes (`p`)", Status.UNSUPPORTED_PROBLEM),
+        (3, "error[E0103]: ...", Status.INTERNAL_ERROR),
+        (70, "internal error", Status.INTERNAL_ERROR),
+    ],
+)
+def test_every_exit_code_has_its_status(code, stderr, expected, tmp_path, monkeypatch):
+    fake = tmp_path / "tplan"
+    fake.write_text(f"#!/bin/sh\necho '{stderr}' >&2\nexit {code}\n")
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("TPLAN", str(fake))
+    problem = Problem("one-step")
+    p = Fluent("p", BoolType())
+    problem.add_fluent(p, default_initial_value=False)
+    a = InstantaneousAction("a")
+    a.add_effect(p, True)
+    problem.add_action(a)
+    problem.add_goal(p)
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=5)
+    assert result.status == expected
+    assert result.plan is None
