@@ -16,9 +16,13 @@
 //! improvement it finds. The run ends at a limit, or when a round exhausts its bounded
 //! space: then no better plan exists, unless duplicate pruning (which
 //! ignores temporal constraints) may have hidden one, which the result says.
+//!
+//! Every search of the run prunes states dominated in a monotone metric
+//! variable ([`super::dominance`]) unless [`SearchOptions::dominance`] is off.
 
 use super::astar;
 use super::criterion::{Criterion, CriterionKind};
+use super::dominance::monotone_vars;
 use super::ehc;
 use super::engine::{Bound, Engine, NoPlan, Node, SearchStats};
 use super::limits::LimitHit;
@@ -100,8 +104,14 @@ pub(crate) fn run(
     let task = succ.task();
     let criterion = Criterion::new(task);
     let mut stats = SearchStats::default();
+    let monotone = if opts.dominance {
+        monotone_vars(task)
+    } else {
+        Vec::new()
+    };
     let first = {
         let mut engine = Engine::new(succ, trpg, opts.limits);
+        engine.monotone = monotone.clone();
         let outcome = super::first_plan(&mut engine, opts);
         stats.absorb(&engine.stats);
         outcome
@@ -160,6 +170,7 @@ pub(crate) fn run(
         };
         trpg.set_bound(bound);
         let mut engine = Engine::new(succ, trpg, opts.limits);
+        engine.monotone = monotone.clone();
         engine.bound = Some(Bound::new(criterion.clone(), best));
         let found = improve(&mut engine, &mut use_ehc, weight);
         stats.absorb(&engine.stats);

@@ -1,14 +1,13 @@
 //! Weighted A*: `f = g + w·h` over snap-action steps, ties broken by lower
 //! `h`, then insertion order. With duplicate pruning as in [`super::closed`].
 
-use super::closed::Closed;
 use super::engine::{Engine, NoPlan, Node};
 use super::open_list::OpenList;
 use super::plan::Plan;
 
 /// Runs weighted A* from `start` with weight `w`.
 pub fn weighted_astar(engine: &mut Engine<'_, '_>, start: Node, w: u64) -> Result<Plan, NoPlan> {
-    let mut closed = Closed::default();
+    let mut closed = engine.closed();
     closed.insert(&start.state);
     let mut open = OpenList::default();
     let mut stored = start.state.bytes();

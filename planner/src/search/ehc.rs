@@ -3,14 +3,13 @@
 //! value, which becomes the current state. Fails (and the caller falls back
 //! to best-first search) when a breadth-first search exhausts.
 
-use super::closed::Closed;
 use super::engine::{Engine, NoPlan, Node};
 use super::plan::Plan;
 use std::collections::VecDeque;
 
 /// Runs EHC from `start`; `Ok(goal state)` or why it stopped.
 pub fn ehc(engine: &mut Engine<'_, '_>, start: Node) -> Result<Plan, NoPlan> {
-    let mut closed = Closed::default();
+    let mut closed = engine.closed();
     closed.insert(&start.state);
     let mut current = start;
     loop {

@@ -3,6 +3,7 @@
 
 use super::closed::Closed;
 use super::criterion::{Criterion, MakespanPrune};
+use super::dominance::Monotone;
 use super::limits::{LimitHit, Limits};
 use super::plan::Plan;
 use super::state::{trace_iter, State, StepKind};
@@ -87,10 +88,14 @@ pub struct Engine<'a, 't> {
     pub lossy: bool,
     /// Only plans beating this count as goals (anytime improvement).
     pub bound: Option<Bound>,
+    /// Variables for dominance pruning ([`super::dominance`]).
+    pub monotone: Vec<Monotone>,
     scratch: Vec<Snap>,
 }
 
 impl<'a, 't> Engine<'a, 't> {
+    /// An engine for one search, without dominance pruning until
+    /// [`Engine::monotone`] is set.
     pub fn new(succ: &'a Successors<'t>, trpg: &'a Trpg<'t>, limits: Limits) -> Engine<'a, 't> {
         Engine {
             succ,
@@ -99,6 +104,7 @@ impl<'a, 't> Engine<'a, 't> {
             stats: SearchStats::default(),
             lossy: false,
             bound: None,
+            monotone: Vec::new(),
             scratch: Vec::new(),
         }
     }
@@ -180,9 +186,7 @@ impl<'a, 't> Engine<'a, 't> {
                         out.push((snap, next));
                     } else {
                         self.stats.duplicates += 1;
-                        if self.temporal() {
-                            self.lossy = true;
-                        }
+                        self.note_duplicate();
                     }
                 }
                 None => self.stats.inconsistent += 1,
@@ -192,10 +196,23 @@ impl<'a, 't> Engine<'a, 't> {
         out
     }
 
+    /// Records that a duplicate was pruned (lossy for temporal tasks).
+    pub fn note_duplicate(&mut self) {
+        if self.temporal() {
+            self.lossy = true;
+        }
+    }
+
     /// True when temporal constraints can make otherwise equal states differ.
     fn temporal(&self) -> bool {
         let task = self.succ.task();
         !task.timeline.is_empty() || task.actions.iter().any(|a| a.durative)
+    }
+
+    /// A duplicate detection for this task (with dominance when it has
+    /// monotone variables).
+    pub fn closed(&self) -> Closed {
+        Closed::new(&self.monotone)
     }
 
     /// The first limit reached, counting `stored` bytes of states kept.

@@ -19,6 +19,7 @@ pub mod axioms;
 pub mod bitset;
 pub mod closed;
 pub mod criterion;
+pub mod dominance;
 pub mod ehc;
 pub mod engine;
 pub mod eval;
@@ -53,6 +54,9 @@ pub struct SearchOptions {
     /// Make the relaxation respect deadlines of timed initial literals
     /// ([`Trpg::use_deadlines`]).
     pub til_deadlines: bool,
+    /// Prune states dominated in a monotone metric variable
+    /// ([`dominance`], [`closed`]).
+    pub dominance: bool,
 }
 
 impl Default for SearchOptions {
@@ -62,6 +66,7 @@ impl Default for SearchOptions {
             weight: 5,
             ehc: true,
             til_deadlines: false,
+            dominance: true,
         }
     }
 }

@@ -81,12 +81,24 @@ impl State {
     /// position (the temporal constraints are not part of it; see
     /// [`super::closed`]).
     pub fn key(&self) -> StateKey {
+        self.key_without(&[])
+    }
+
+    /// The key with the values of `left_out` variables (indices, sorted)
+    /// replaced by a constant (see [`super::closed`]).
+    pub fn key_without(&self, left_out: &[(usize, f64)]) -> StateKey {
         StateKey {
             facts: self.facts.words().to_vec(),
             values: self
                 .values
                 .iter()
-                .map(|v| v.map_or(u64::MAX, |x| if x == 0.0 { 0 } else { x.to_bits() }))
+                .enumerate()
+                .map(|(i, v)| {
+                    if left_out.iter().any(|&(k, _)| k == i) {
+                        return 0;
+                    }
+                    v.map_or(u64::MAX, |x| if x == 0.0 { 0 } else { x.to_bits() })
+                })
                 .collect(),
             open: self
                 .open
