@@ -110,7 +110,7 @@ pub(crate) fn run(
         Vec::new()
     };
     let first = {
-        let mut engine = Engine::new(succ, trpg, opts.limits);
+        let mut engine = Engine::new(succ, trpg, opts.limits.clone());
         engine.monotone = monotone.clone();
         let outcome = super::first_plan(&mut engine, opts);
         stats.absorb(&engine.stats);
@@ -169,7 +169,7 @@ pub(crate) fn run(
             WEIGHT_STEPS[weight_step]
         };
         trpg.set_bound(bound);
-        let mut engine = Engine::new(succ, trpg, opts.limits);
+        let mut engine = Engine::new(succ, trpg, opts.limits.clone());
         engine.monotone = monotone.clone();
         engine.bound = Some(Bound::new(criterion.clone(), best));
         let found = improve(&mut engine, &mut use_ehc, weight);
