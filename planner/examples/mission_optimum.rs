@@ -2,7 +2,7 @@
 //! optimum (the reference solver in `tests/support/uav_optimum.rs`):
 //!
 //!     cargo run --release -p planner --example mission_optimum -- \
-//!         [--sizes 6-17] [--seeds 1-10] [--limit SECONDS] [--csv FILE] [--no-dominance]
+//!         [--sizes 6-17] [--seeds 1-10] [--limit SECONDS] [--csv FILE] [--no-dominance] [--threads N]
 //!
 //! Each mission is `tplan gen uav --seed S --max-patterns N --modes 2`
 //! (more modes when two do not give N candidates). One anytime run of
@@ -58,6 +58,7 @@ fn main() {
     let mut limit = 10.0f64;
     let mut csv: Option<String> = None;
     let mut dominance = true;
+    let mut threads = 1usize;
     let mut i = 0;
     while i < args.len() {
         if args[i] == "--no-dominance" {
@@ -74,6 +75,7 @@ fn main() {
             "--seeds" => seeds = range(&val),
             "--limit" => limit = val.parse().unwrap_or(10.0),
             "--csv" => csv = Some(val),
+            "--threads" => threads = val.parse().unwrap_or(1),
             other => panic!("unknown argument {other}"),
         }
         i += 2;
@@ -105,8 +107,11 @@ fn main() {
             let task = ground(&domain, &problem, &GroundOptions::default())
                 .expect("grounds")
                 .task;
-            let mut opts = SearchOptions::default();
-            opts.dominance = dominance;
+            let mut opts = SearchOptions {
+                dominance,
+                threads,
+                ..SearchOptions::default()
+            };
             let start = Instant::now();
             opts.limits.deadline = Some(start + Duration::from_secs_f64(limit));
             let r = solve_anytime(&task, &opts, false, &mut |_| {}).expect("supported");
@@ -134,8 +139,17 @@ fn main() {
                         .zip(b.plan.metric)
                         .is_some_and(|(a, m)| (a - m).abs() < 1e-6)
             });
-            let first_s = r.plans.first().map_or(f64::NAN, |f| f.elapsed.as_secs_f64());
-            let frac = |v: f64| if opt.reward > 0.0 { v / opt.reward } else { 1.0 };
+            let first_s = r
+                .plans
+                .first()
+                .map_or(f64::NAN, |f| f.elapsed.as_secs_f64());
+            let frac = |v: f64| {
+                if opt.reward > 0.0 {
+                    v / opt.reward
+                } else {
+                    1.0
+                }
+            };
             println!(
                 "size {size:2} seed {seed:2}: optimum {:.4} ({} patterns, {} labels, {:.2} s); tplan {:.4} at 1 s ({:.1}%), {:.4} at {limit} s ({:.1}%), {} plans, stop {:?}{}",
                 opt.reward,
@@ -167,7 +181,8 @@ fn main() {
     for (size, v) in &rows {
         let n = v.len() as f64;
         let mean = |f: fn(&(f64, f64)) -> f64| 100.0 * v.iter().map(f).sum::<f64>() / n;
-        let worst = |f: fn(&(f64, f64)) -> f64| 100.0 * v.iter().map(f).fold(f64::INFINITY, f64::min);
+        let worst =
+            |f: fn(&(f64, f64)) -> f64| 100.0 * v.iter().map(f).fold(f64::INFINITY, f64::min);
         println!(
             "| {size} | {} | {:.1}% | {:.1}% | {:.1}% | {:.1}% |",
             v.len(),

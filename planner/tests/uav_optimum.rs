@@ -41,7 +41,9 @@ fn validated(d: &pddl::ast::Domain, p: &pddl::ast::Problem, text: &str) -> f64 {
 
 /// Plans `p` for `secs` seconds; the best reward (each plan validated).
 fn planned(d: &pddl::ast::Domain, p: &pddl::ast::Problem, secs: u64) -> f64 {
-    let task = ground(d, p, &GroundOptions::default()).expect("grounds").task;
+    let task = ground(d, p, &GroundOptions::default())
+        .expect("grounds")
+        .task;
     let mut opts = SearchOptions::default();
     opts.limits.deadline = Some(std::time::Instant::now() + std::time::Duration::from_secs(secs));
     let r = solve_anytime(&task, &opts, false, &mut |_| {}).expect("supported");
@@ -103,5 +105,8 @@ fn waiting_for_a_richer_step_is_optimal_and_found() {
     let v = validated(&d, &p, &model.plan_text(&opt.steps));
     assert!((v - 10.0).abs() < 1e-6);
     let ours = planned(&d, &p, 2);
-    assert!((ours - 10.0).abs() < 1e-6, "the planner gets {ours}, not 10");
+    assert!(
+        (ours - 10.0).abs() < 1e-6,
+        "the planner gets {ours}, not 10"
+    );
 }

@@ -61,6 +61,10 @@ pub struct PlanArgs {
     /// about 3x slower per state).
     #[arg(long)]
     pub til_deadlines: bool,
+    /// Search threads: a portfolio of differently configured searches, one
+    /// per thread, merged deterministically (0: one per core).
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub threads: usize,
 }
 
 pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
@@ -79,6 +83,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             weight: args.weight,
             ehc: !args.no_ehc,
             til_deadlines: args.til_deadlines,
+            threads: args.threads,
             ..SearchOptions::default()
         },
         ..Options::default()

@@ -23,90 +23,96 @@ use crate::task::{AssignOp, CompOp, Condition, Effects, Formula, LinExpr, Optimi
 /// A monotone variable: its index and +1 when larger is better, -1 when smaller.
 pub type Monotone = (usize, f64);
 
+/// What reads and what disqualifies each variable.
+struct Uses {
+    read: Vec<bool>,
+    bad: Vec<bool>,
+}
+
+impl Uses {
+    fn expr(&mut self, e: &LinExpr) {
+        if !e.is_linear() {
+            self.bad.iter_mut().for_each(|b| *b = true);
+        }
+        for &(v, _) in &e.terms {
+            if let Some(r) = self.read.get_mut(v.index()) {
+                *r = true;
+            }
+        }
+    }
+
+    fn condition(&mut self, c: &Condition) {
+        for nc in &c.num {
+            self.expr(&nc.expr);
+        }
+        for f in &c.complex {
+            formula_exprs(f, &mut |e| self.expr(e));
+        }
+    }
+
+    /// Effects read their expressions and conditions; a write other than an
+    /// action's `increase`/`decrease` disqualifies its target.
+    fn effects(&mut self, e: &Effects, from_action: bool) {
+        let nums = e
+            .num
+            .iter()
+            .chain(e.conditional.iter().flat_map(|c| c.num.iter()));
+        for ne in nums {
+            self.expr(&ne.expr);
+            let relative = matches!(ne.op, AssignOp::Increase | AssignOp::Decrease);
+            if !(from_action && relative) {
+                self.disqualify(ne.var.index());
+            }
+        }
+        for c in &e.conditional {
+            self.condition(&c.cond);
+        }
+    }
+
+    fn disqualify(&mut self, v: usize) {
+        if let Some(b) = self.bad.get_mut(v) {
+            *b = true;
+        }
+    }
+}
+
 /// The monotone variables of `task`, by index.
 pub fn monotone_vars(task: &Task) -> Vec<Monotone> {
     let n = task.vars.len();
     if n == 0 || !task.constraints.is_empty() {
         return Vec::new();
     }
-    let mut read = vec![false; n];
-    let mut bad = vec![false; n];
-    let mut mark = |e: &LinExpr, read: &mut [bool], bad: &mut [bool]| {
-        if !e.is_linear() {
-            bad.iter_mut().for_each(|b| *b = true);
-        }
-        for &(v, _) in &e.terms {
-            if let Some(r) = read.get_mut(v.index()) {
-                *r = true;
-            }
-        }
-    };
-    let cond = |c: &Condition,
-                read: &mut [bool],
-                bad: &mut [bool],
-                mark: &mut dyn FnMut(&LinExpr, &mut [bool], &mut [bool])| {
-        for nc in &c.num {
-            mark(&nc.expr, read, bad);
-        }
-        for f in &c.complex {
-            formula_exprs(f, &mut |e| mark(e, read, bad));
-        }
-    };
-    let effects = |e: &Effects,
-                   from_action: bool,
-                   read: &mut [bool],
-                   bad: &mut [bool],
-                   mark: &mut dyn FnMut(&LinExpr, &mut [bool], &mut [bool])| {
-        let nums = e
-            .num
-            .iter()
-            .chain(e.conditional.iter().flat_map(|c| c.num.iter()));
-        for ne in nums {
-            mark(&ne.expr, read, bad);
-            let relative = matches!(ne.op, AssignOp::Increase | AssignOp::Decrease);
-            if !(from_action && relative) {
-                if let Some(b) = bad.get_mut(ne.var.index()) {
-                    *b = true;
-                }
-            }
-        }
-        for c in &e.conditional {
-            for nc in &c.cond.num {
-                mark(&nc.expr, read, bad);
-            }
-            for f in &c.cond.complex {
-                formula_exprs(f, &mut |x| mark(x, read, bad));
-            }
-        }
+    let mut uses = Uses {
+        read: vec![false; n],
+        bad: vec![false; n],
     };
     for a in &task.actions {
-        for c in [&a.start_cond, &a.inv, &a.end_cond] {
-            cond(c, &mut read, &mut bad, &mut mark);
-        }
-        for e in a.duration.min.iter().chain(&a.duration.max) {
-            mark(e, &mut read, &mut bad);
-        }
-        for e in [&a.start_eff, &a.end_eff] {
-            effects(e, true, &mut read, &mut bad, &mut mark);
-        }
         if !a.continuous.is_empty() {
             return Vec::new();
         }
+        for c in [&a.start_cond, &a.inv, &a.end_cond] {
+            uses.condition(c);
+        }
+        for e in a.duration.min.iter().chain(&a.duration.max) {
+            uses.expr(e);
+        }
+        uses.effects(&a.start_eff, true);
+        uses.effects(&a.end_eff, true);
     }
+    // A timed event writing a variable breaks it.
     for ev in &task.timeline {
-        effects(&ev.effects, false, &mut read, &mut bad, &mut mark);
-        // A timed event writing a variable reads nothing of it, but breaks it.
+        uses.effects(&ev.effects, false);
     }
     for ax in task.axiom_strata.iter().flatten() {
-        cond(&ax.body, &mut read, &mut bad, &mut mark);
+        uses.condition(&ax.body);
     }
     // Directions wanted by the metric and the goal.
     let mut dir = vec![0.0f64; n];
-    let want = |v: usize, d: f64, dir: &mut [f64], bad: &mut [bool]| {
+    let mut want = |v: usize, d: f64, uses: &mut Uses| {
         if dir[v] == 0.0 {
             dir[v] = d;
         } else if dir[v] != d {
-            bad[v] = true;
+            uses.disqualify(v);
         }
     };
     if let Some(m) = &task.metric {
@@ -119,36 +125,34 @@ pub fn monotone_vars(task: &Task) -> Vec<Monotone> {
         };
         for &(v, c) in &m.expr.terms {
             if v.index() < n {
-                want(v.index(), sign * c.signum(), &mut dir, &mut bad);
+                want(v.index(), sign * c.signum(), &mut uses);
             }
         }
     }
     for nc in &task.goal.num {
+        if !nc.expr.is_linear() {
+            return Vec::new();
+        }
         for &(v, c) in &nc.expr.terms {
             if v.index() >= n {
                 continue;
             }
             match nc.op {
-                CompOp::Ge | CompOp::Gt => want(v.index(), c.signum(), &mut dir, &mut bad),
-                CompOp::Le | CompOp::Lt => want(v.index(), -c.signum(), &mut dir, &mut bad),
-                CompOp::Eq => bad[v.index()] = true,
+                CompOp::Ge | CompOp::Gt => want(v.index(), c.signum(), &mut uses),
+                CompOp::Le | CompOp::Lt => want(v.index(), -c.signum(), &mut uses),
+                CompOp::Eq => uses.disqualify(v.index()),
             }
-        }
-        if !nc.expr.is_linear() {
-            return Vec::new();
         }
     }
     for f in &task.goal.complex {
         formula_exprs(f, &mut |e| {
             for &(v, _) in &e.terms {
-                if let Some(b) = bad.get_mut(v.index()) {
-                    *b = true;
-                }
+                uses.disqualify(v.index());
             }
         });
     }
     (0..n)
-        .filter(|&v| !read[v] && !bad[v] && dir[v] != 0.0)
+        .filter(|&v| !uses.read[v] && !uses.bad[v] && dir[v] != 0.0)
         .map(|v| (v, dir[v]))
         .collect()
 }
@@ -233,7 +237,10 @@ mod tests {
 
     #[test]
     fn an_accumulated_reward_is_monotone() {
-        assert_eq!(monotone_vars(&task_with(AssignOp::Increase, false)), vec![(0, 1.0)]);
+        assert_eq!(
+            monotone_vars(&task_with(AssignOp::Increase, false)),
+            vec![(0, 1.0)]
+        );
     }
 
     #[test]

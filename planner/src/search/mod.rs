@@ -11,6 +11,9 @@
 //!   "better" means);
 //! - [`plan`]: the resulting plans and their printers.
 //!
+//! - [`portfolio`]: with [`SearchOptions::threads`] > 1, several anytime
+//!   searches with different configurations, one per thread, merged.
+//!
 //! [`solve`] finds one plan; [`solve_anytime`] keeps improving it.
 
 pub mod anytime;
@@ -26,6 +29,7 @@ pub mod eval;
 pub mod limits;
 pub mod open_list;
 pub mod plan;
+pub mod portfolio;
 pub mod snap;
 pub mod state;
 pub mod successor;
@@ -57,6 +61,21 @@ pub struct SearchOptions {
     /// Prune states dominated in a monotone metric variable
     /// ([`dominance`], [`closed`]).
     pub dominance: bool,
+    /// Search threads: 1 runs one search; more run a portfolio of
+    /// differently configured searches ([`portfolio`]); 0 means one per
+    /// available core.
+    pub threads: usize,
+}
+
+impl SearchOptions {
+    /// The number of threads [`SearchOptions::threads`] asks for (0 resolved
+    /// to the available cores).
+    pub fn thread_count(&self) -> usize {
+        match self.threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        }
+    }
 }
 
 impl Default for SearchOptions {
@@ -67,6 +86,7 @@ impl Default for SearchOptions {
             ehc: true,
             til_deadlines: false,
             dominance: true,
+            threads: 1,
         }
     }
 }
@@ -123,6 +143,21 @@ pub fn solve_anytime(
 ) -> Result<AnytimeResult, SearchError> {
     let t0 = Instant::now();
     check_supported(task)?;
+    SnapTable::new(task)?;
+    match opts.thread_count() {
+        0 | 1 => solve_single(task, opts, first_only, t0, on_plan),
+        n => portfolio::run(task, opts, n, first_only, t0, on_plan),
+    }
+}
+
+/// One anytime search on this thread.
+fn solve_single(
+    task: &Task,
+    opts: &SearchOptions,
+    first_only: bool,
+    t0: Instant,
+    on_plan: &mut dyn FnMut(&Found),
+) -> Result<AnytimeResult, SearchError> {
     let table = SnapTable::new(task)?;
     let succ = Successors::new(table);
     let mut trpg = Trpg::new(task);

@@ -367,3 +367,37 @@ fn anytime_improves_then_proves_optimality() {
     assert_eq!(first.stop, Some(super::Stop::First));
     assert!(matches!(first.first, super::Outcome::Solved(_)));
 }
+
+#[test]
+fn a_two_thread_portfolio_proves_the_same_optimum_every_time() {
+    let task = two_prices();
+    let opts = super::SearchOptions {
+        threads: 2,
+        ..super::SearchOptions::default()
+    };
+    for _ in 0..5 {
+        let mut seen = Vec::new();
+        let r = super::solve_anytime(&task, &opts, false, &mut |f| seen.push(f.cost)).unwrap();
+        assert_eq!(r.stop, Some(super::Stop::Optimal));
+        assert_eq!(r.best().and_then(|f| f.cost), Some(1.0));
+        // Passed-on plans strictly improve and end with the best.
+        assert!(seen.windows(2).all(|w| w[1] < w[0]), "{seen:?}");
+        assert_eq!(seen.last().copied().flatten(), Some(1.0));
+        let names: Vec<&str> = r
+            .best()
+            .unwrap()
+            .plan
+            .steps
+            .iter()
+            .map(|s| s.name.as_str())
+            .collect();
+        assert_eq!(names, vec!["(prepare)", "(cheap)"]);
+    }
+    let first = super::solve_anytime(&task, &opts, true, &mut |_| {}).unwrap();
+    assert_eq!(first.plans.len(), 1);
+    assert_eq!(first.stop, Some(super::Stop::First));
+    // The lowest member's first plan wins: the same as one thread's.
+    let single =
+        super::solve_anytime(&task, &super::SearchOptions::default(), true, &mut |_| {}).unwrap();
+    assert_eq!(first.plans[0].plan, single.plans[0].plan);
+}
