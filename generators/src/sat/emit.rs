@@ -292,6 +292,7 @@ pub fn problem(m: &Mission) -> Problem {
             span: Span::DUMMY,
         }],
         length: None,
+        dialects: Vec::new(),
         span: Span::DUMMY,
     }
 }
