@@ -1,21 +1,63 @@
-//! Campaign runner: plan a list of benchmark problems with the release
-//! `tplan` binary under limits, validate every plan with the `validator`
-//! library (independent of the planner), and tabulate coverage per group
-//! next to OPTIC's column from the oracle baseline.
+//! `tplan bench`: planning-competition campaigns for any planner.
+//!
+//! Suites ([`suite`]) × planners ([`planners`]: built-in tplan configurations or external
+//! commands) are run under limits on the whole process tree ([`child`]); the plans are
+//! collected from standard output or plan files ([`extract`]), every one validated
+//! ([`validate`]); each run becomes a [`record::RunRecord`] (`runs.jsonl`, `runs.csv`),
+//! scored the IPC way ([`score`]: coverage, quality, agile, anytime curves), reported
+//! ([`report`], [`plots`]). [`campaign`] ties it together, resumable and sharded
+//! (`cluster::Shard`); [`output::merge`] joins shards.
 
-pub mod list;
+pub mod baseline;
+pub mod campaign;
+pub mod child;
+pub mod extract;
+pub mod output;
+pub mod planners;
+pub mod plots;
+pub mod record;
 pub mod report;
 pub mod run;
+pub mod score;
+pub mod shard;
+pub mod slurm;
+pub mod suite;
 pub mod validate;
 
-pub use list::{read_list, ListRow};
-pub use report::{quality_markdown, summary_markdown, write_csv, GroupSummary, Versus};
-pub use run::{run_tplan, PlanTimes, RunOutcome, RunStatus};
-pub use validate::{validate_plan_file, Validation};
+pub use campaign::{run_campaign, CampaignOptions, CampaignOutcome, Provenance};
+pub use child::Limits;
+pub use output::{merge, ReportInputs, Summary};
+pub use planners::{parse_planners, PlannerSpec};
 
-use std::path::PathBuf;
+use std::path::Path;
 
-/// The benchmark corpus: `$TPLAN_CORPUS`, else `../shared/benchmarks` beside the repository.
-pub fn corpus_dir() -> PathBuf {
-    pddl::corpus::benchmarks_dir()
+/// Why a campaign could not run or be reported.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    #[error(transparent)]
+    Suite(#[from] suite::SuiteError),
+    #[error(transparent)]
+    Planner(#[from] planners::PlannerError),
+    #[error(transparent)]
+    Record(#[from] record::RecordError),
+    #[error(transparent)]
+    Reference(#[from] score::ReferenceError),
+    #[error(transparent)]
+    Baseline(#[from] baseline::BaselineError),
+    #[error("`{path}`: {source}")]
+    Io {
+        path: std::path::PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{0}")]
+    Usage(String),
+}
+
+impl BenchError {
+    pub fn io(path: &Path, source: std::io::Error) -> BenchError {
+        BenchError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
 }

@@ -1,358 +1,250 @@
-//! Campaign results: the per-problem CSV and the per-group summary table.
+//! `report.md`: invalid plans first (loudly), then the scores per planner, per domain,
+//! the statuses, and the figures.
 
-use crate::list::ListRow;
-use crate::run::{RunOutcome, RunStatus};
-use crate::validate::Validation;
+use crate::campaign::CampaignFile;
+use crate::output::{ReportInputs, Summary};
+use crate::record::Status;
+use crate::score::Totals;
 use std::fmt::Write as _;
 
-/// One problem's result.
-#[derive(Clone, Debug)]
-pub struct ResultRow {
-    pub row: ListRow,
-    pub run: RunOutcome,
-    pub validation: Option<Validation>,
+fn f2(x: f64) -> String {
+    format!("{x:.2}")
 }
 
-impl ResultRow {
-    /// Solved with a plan the validator accepts.
-    pub fn solved_valid(&self) -> bool {
-        self.run.status == RunStatus::Solved && self.validation.as_ref().is_some_and(|v| v.valid)
-    }
-
-    /// Our best plan against OPTIC's best, by the validator's value and
-    /// VAL's (both solved, both values known); with the problem's metric
-    /// direction, or fewer steps being better without `:metric`.
-    pub fn versus_optic(&self) -> Option<Versus> {
-        if !self.solved_valid() || self.row.optic_status != "solved" {
-            return None;
-        }
-        let v = self.validation.as_ref()?;
-        let ours = v.value?;
-        let theirs = self.row.optic_best?;
-        let tol = 1e-3 * theirs.abs().max(1.0);
-        let gain = if v.maximize == Some(true) {
-            ours - theirs
-        } else {
-            theirs - ours
+/// The totals table: one row per planner.
+pub fn totals_table(summary: &Summary) -> String {
+    let mut out = String::from(
+        "| planner | instances | coverage | quality | agile | plans | invalid plans | timeout | memout | crash | unsupported | other |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for p in &summary.board.planners {
+        let Some(t) = summary.board.total.get(p) else {
+            continue;
         };
-        Some(if gain > tol {
-            Versus::Better
-        } else if gain < -tol {
-            Versus::Worse
-        } else {
-            Versus::Equal
-        })
-    }
-
-    /// The problem has a `:metric` (as the validator read it).
-    pub fn has_metric(&self) -> bool {
-        self.validation
-            .as_ref()
-            .is_some_and(|v| v.maximize.is_some())
-    }
-}
-
-/// How our best plan compares with OPTIC's (tolerance 0.1 %, VAL prints
-/// values rounded).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Versus {
-    Better,
-    Equal,
-    Worse,
-}
-
-impl Versus {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Versus::Better => "better",
-            Versus::Equal => "equal",
-            Versus::Worse => "worse",
-        }
-    }
-}
-
-/// Coverage of one group.
-#[derive(Clone, Debug, PartialEq)]
-pub struct GroupSummary {
-    pub group: String,
-    pub problems: usize,
-    pub optic_solved: usize,
-    pub solved_valid: usize,
-    pub invalid: usize,
-    pub median_first_s: Option<f64>,
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// The per-problem CSV.
-pub fn write_csv(rows: &[ResultRow]) -> String {
-    let mut out = String::from("folder,problem,status,exit,wall_s,valid,value,plans,first_plan_s,best_plan_s,optic_status,optic_first_s,optic_best,vs_optic,note\n");
-    let opt = |x: Option<f64>| x.map(|x| format!("{x}")).unwrap_or_default();
-    for r in rows {
-        let v = r.validation.as_ref();
+        let count = |s: Status| t.statuses.get(&s).copied().unwrap_or(0);
+        let listed = [
+            Status::Solved,
+            Status::Timeout,
+            Status::Memout,
+            Status::Crash,
+            Status::Unsupported,
+        ];
+        let other: usize = t
+            .statuses
+            .iter()
+            .filter(|(s, _)| !listed.contains(s))
+            .map(|(_, n)| n)
+            .sum();
+        let recorded = summary.rows.iter().any(|r| &r.planner == p && r.recorded);
         let _ = writeln!(
             out,
-            "{},{},{},{},{:.3},{},{},{},{},{},{},{},{},{},{}",
-            csv_field(&r.row.folder),
-            csv_field(&r.row.problem),
-            r.run.status.as_str(),
-            r.run.exit_code.map(|c| c.to_string()).unwrap_or_default(),
-            r.run.wall_s,
-            v.map(|v| v.valid.to_string()).unwrap_or_default(),
-            v.and_then(|v| v.value)
-                .map(|x| format!("{x}"))
-                .unwrap_or_default(),
-            r.run.times.plans,
-            opt(r.run.times.first_s),
-            opt(r.run.times.best_s),
-            csv_field(&r.row.optic_status),
-            r.row
-                .optic_first_s
-                .map(|x| format!("{x}"))
-                .unwrap_or_default(),
-            r.row.optic_best.map(|x| format!("{x}")).unwrap_or_default(),
-            r.versus_optic().map(Versus::as_str).unwrap_or_default(),
-            csv_field(v.and_then(|v| v.reason.as_deref()).unwrap_or(&r.run.note)),
+            "| {}{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            p,
+            if recorded { " (recorded)" } else { "" },
+            t.instances,
+            t.coverage,
+            f2(t.quality),
+            f2(t.agile),
+            t.plans,
+            if t.invalid_plans > 0 {
+                format!("**{}**", t.invalid_plans)
+            } else {
+                "0".into()
+            },
+            count(Status::Timeout),
+            count(Status::Memout),
+            count(Status::Crash),
+            count(Status::Unsupported),
+            other
         );
     }
     out
 }
 
-fn median(mut xs: Vec<f64>) -> Option<f64> {
-    if xs.is_empty() {
-        return None;
+/// Coverage / quality / agile per domain, one column group per planner.
+pub fn domain_table(summary: &Summary) -> String {
+    let board = &summary.board;
+    let mut out = String::from("| domain | instances |");
+    let mut rule = String::from("|---|---:|");
+    for p in &board.planners {
+        let _ = write!(out, " {p} coverage | {p} quality | {p} agile |");
+        rule.push_str("---:|---:|---:|");
     }
-    xs.sort_by(f64::total_cmp);
-    let n = xs.len();
-    Some(if n % 2 == 1 {
-        xs[n / 2]
-    } else {
-        (xs[n / 2 - 1] + xs[n / 2]) / 2.0
-    })
+    out.push('\n');
+    out.push_str(&rule);
+    out.push('\n');
+    let empty = Totals::default();
+    for d in &board.domains {
+        let instances = board
+            .planners
+            .iter()
+            .filter_map(|p| board.per_domain.get(&(p.clone(), d.clone())))
+            .map(|t| t.instances)
+            .max()
+            .unwrap_or(0);
+        let _ = write!(out, "| {d} | {instances} |");
+        for p in &board.planners {
+            let t = board
+                .per_domain
+                .get(&(p.clone(), d.clone()))
+                .unwrap_or(&empty);
+            let voided = if t.invalid_plans > 0 { " ⚠" } else { "" };
+            let _ = write!(
+                out,
+                " {}{voided} | {} | {} |",
+                t.coverage,
+                f2(t.quality),
+                f2(t.agile)
+            );
+        }
+        out.push('\n');
+    }
+    let _ = write!(out, "| **total** | |");
+    for p in &board.planners {
+        let t = board.total.get(p).unwrap_or(&empty);
+        let _ = write!(
+            out,
+            " **{}** | **{}** | **{}** |",
+            t.coverage,
+            f2(t.quality),
+            f2(t.agile)
+        );
+    }
+    out.push('\n');
+    out
 }
 
-/// Per-group summaries in first-appearance order.
-pub fn summarise(rows: &[ResultRow]) -> Vec<GroupSummary> {
+/// Coverage per group (the first component of the domain folder).
+pub fn group_table(summary: &Summary) -> String {
+    let board = &summary.board;
     let mut groups: Vec<String> = Vec::new();
-    for r in rows {
-        if !groups.iter().any(|g| g == r.row.group()) {
-            groups.push(r.row.group().to_string());
+    for d in &board.domains {
+        let g = d.split('/').next().unwrap_or(d).to_string();
+        if !groups.contains(&g) {
+            groups.push(g);
         }
     }
-    groups
-        .into_iter()
-        .map(|g| {
-            let in_group: Vec<&ResultRow> = rows.iter().filter(|r| r.row.group() == g).collect();
-            GroupSummary {
-                problems: in_group.len(),
-                optic_solved: in_group
-                    .iter()
-                    .filter(|r| r.row.optic_status == "solved")
-                    .count(),
-                solved_valid: in_group.iter().filter(|r| r.solved_valid()).count(),
-                invalid: in_group
-                    .iter()
-                    .filter(|r| r.run.status == RunStatus::Solved && !r.solved_valid())
-                    .count(),
-                median_first_s: median(
-                    in_group
-                        .iter()
-                        .filter(|r| r.solved_valid())
-                        .map(|r| r.run.first_plan_s())
-                        .collect(),
-                ),
-                group: g,
+    let mut out = String::from("| group | instances |");
+    let mut rule = String::from("|---|---:|");
+    for p in &board.planners {
+        let _ = write!(out, " {p} coverage | {p} quality | {p} invalid |");
+        rule.push_str("---:|---:|---:|");
+    }
+    out.push('\n');
+    out.push_str(&rule);
+    out.push('\n');
+    for g in &groups {
+        let in_group = |d: &String| d.split('/').next() == Some(g.as_str());
+        let mut instances = 0;
+        let mut cells = String::new();
+        for p in &board.planners {
+            let mut t = Totals::default();
+            for d in board.domains.iter().filter(|d| in_group(d)) {
+                if let Some(x) = board.per_domain.get(&(p.clone(), d.clone())) {
+                    t.instances += x.instances;
+                    t.coverage += x.coverage;
+                    t.quality += x.quality;
+                    t.invalid_plans += x.invalid_plans;
+                }
             }
-        })
-        .collect()
+            instances = instances.max(t.instances);
+            let _ = write!(
+                cells,
+                " {} | {} | {} |",
+                t.coverage,
+                f2(t.quality),
+                t.invalid_plans
+            );
+        }
+        let _ = writeln!(out, "| {g} | {instances} |{cells}");
+    }
+    out
 }
 
-/// The Markdown table: group, problems, OPTIC solved, tplan solved (valid),
-/// invalid plans, median time to the first plan (search seconds from its `; time` header).
-pub fn summary_markdown(rows: &[ResultRow]) -> String {
-    let sums = summarise(rows);
-    let mut out = String::from("| group | problems | OPTIC solved | tplan solved (valid) | tplan invalid plans | tplan median first-plan s |\n|---|---:|---:|---:|---:|---:|\n");
-    let mut total = (0, 0, 0, 0);
-    for s in &sums {
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {} | {} | {} |",
-            s.group,
-            s.problems,
-            s.optic_solved,
-            s.solved_valid,
-            s.invalid,
-            s.median_first_s
-                .map(|m| format!("{m:.2}"))
-                .unwrap_or_else(|| "-".into())
-        );
-        total.0 += s.problems;
-        total.1 += s.optic_solved;
-        total.2 += s.solved_valid;
-        total.3 += s.invalid;
-    }
-    let all = median(
-        rows.iter()
-            .filter(|r| r.solved_valid())
-            .map(|r| r.run.first_plan_s())
-            .collect(),
-    );
+/// The whole report.
+pub fn markdown(summary: &Summary, file: &CampaignFile, inputs: &ReportInputs) -> String {
+    let mut out = String::from("# Campaign report\n\n");
+    let p = &file.provenance;
     let _ = writeln!(
         out,
-        "| total | {} | {} | {} | {} | {} |",
-        total.0,
-        total.1,
-        total.2,
-        total.3,
-        all.map(|m| format!("{m:.2}")).unwrap_or_else(|| "-".into())
+        "- date: {}\n- machine: {}\n- tplan: {}\n- command: `{}`\n- limits: {} s wall, {} per run (process tree)\n- planners: {}\n",
+        p.date,
+        p.machine,
+        p.tplan_version,
+        p.command,
+        file.time_limit_s,
+        file.memory_limit_mb
+            .map(|m| format!("{m} MB"))
+            .unwrap_or_else(|| "no memory limit".into()),
+        summary.board.planners.join(", ")
     );
-    out
-}
-
-/// Plan quality against OPTIC, per group: on problems both solved, how
-/// often our best plan is better, equal or worse than OPTIC's best; problems
-/// with a `:metric` and without (where both values are plan lengths, which
-/// neither planner optimises: tplan improves makespan there) apart.
-pub fn quality_markdown(rows: &[ResultRow]) -> String {
-    let mut groups: Vec<&str> = Vec::new();
-    for r in rows {
-        if !groups.contains(&r.row.group()) {
-            groups.push(r.row.group());
-        }
-    }
-    let mut out = String::from("| group | both solved, :metric | better | equal | worse | both solved, no :metric (steps) | better | equal | worse | median plans per solved problem |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-    let count = |rs: &[&ResultRow], metric: bool| -> [usize; 4] {
-        let mut c = [0usize; 4];
-        for r in rs.iter().filter(|r| r.has_metric() == metric) {
-            if let Some(v) = r.versus_optic() {
-                c[0] += 1;
-                c[match v {
-                    Versus::Better => 1,
-                    Versus::Equal => 2,
-                    Versus::Worse => 3,
-                }] += 1;
-            }
-        }
-        c
-    };
-    let line = |name: &str, rs: &[&ResultRow]| -> String {
-        let m = count(rs, true);
-        let n = count(rs, false);
-        let plans = median(
-            rs.iter()
-                .filter(|r| r.solved_valid())
-                .map(|r| r.run.times.plans as f64)
-                .collect(),
+    if summary.invalid.is_empty() {
+        out.push_str("**No invalid plan**: every plan of every run was validated.\n\n");
+    } else {
+        let _ = writeln!(
+            out,
+            "## ⚠ {} INVALID PLANS\n\nIn the IPC an invalid plan voids the planner's score on its domain \
+             (marked ⚠ in the domain table; the scores below count only valid plans).\n\n\
+             | planner | instance | plan | reason |\n|---|---|---:|---|",
+            summary.invalid.len()
         );
-        format!(
-            "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-            m[0],
-            m[1],
-            m[2],
-            m[3],
-            n[0],
-            n[1],
-            n[2],
-            n[3],
-            plans.map(|p| format!("{p}")).unwrap_or_else(|| "-".into())
-        )
-    };
-    for g in &groups {
-        let rs: Vec<&ResultRow> = rows.iter().filter(|r| r.row.group() == *g).collect();
-        out.push_str(&line(g, &rs));
-    }
-    let all: Vec<&ResultRow> = rows.iter().collect();
-    out.push_str(&line("total", &all));
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn row(group: &str, optic: &str, status: RunStatus, valid: Option<bool>, t: f64) -> ResultRow {
-        ResultRow {
-            row: ListRow {
-                folder: format!("{group}/d"),
-                problem: "p.pddl".into(),
-                optic_status: optic.into(),
-                optic_first_s: None,
-                optic_best: None,
-            },
-            run: RunOutcome {
-                status,
-                exit_code: Some(0),
-                wall_s: t,
-                plan: None,
-                note: "a, \"b\"".into(),
-                times: Default::default(),
-            },
-            validation: valid.map(|v| Validation {
-                valid: v,
-                value: None,
-                reason: None,
-                maximize: None,
-            }),
+        for i in &summary.invalid {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} |",
+                i.planner,
+                i.instance,
+                i.plan,
+                i.reason.replace('|', "\\|")
+            );
         }
+        out.push('\n');
     }
-
-    #[test]
-    fn summary_counts_only_valid_plans() {
-        let rows = vec![
-            row("g", "solved", RunStatus::Solved, Some(true), 1.0),
-            row("g", "solved", RunStatus::Solved, Some(false), 2.0),
-            row("g", "timeout-no-plan", RunStatus::NoPlan, None, 10.0),
-            row("h", "solved", RunStatus::Solved, Some(true), 3.0),
-        ];
-        let s = summarise(&rows);
-        assert_eq!(s[0].problems, 3);
-        assert_eq!(s[0].optic_solved, 2);
-        assert_eq!(s[0].solved_valid, 1);
-        assert_eq!(s[0].invalid, 1);
-        assert_eq!(s[0].median_first_s, Some(1.0));
-        let md = summary_markdown(&rows);
-        assert!(md.contains("| total | 4 | 3 | 2 | 1 | 2.00 |"), "{md}");
-        assert!(write_csv(&rows).contains("\"a, \"\"b\"\"\""));
-    }
-
-    #[test]
-    fn quality_follows_the_metric_direction() {
-        let mut r = row("g", "solved", RunStatus::Solved, Some(true), 1.0);
-        r.row.optic_best = Some(10.0);
-        let with = |r: &ResultRow, value: f64, maximize: Option<bool>| {
-            let mut r = r.clone();
-            r.validation = Some(Validation {
-                valid: true,
-                value: Some(value),
-                reason: None,
-                maximize,
-            });
-            r.versus_optic()
-        };
-        assert_eq!(with(&r, 8.0, Some(false)), Some(Versus::Better));
-        assert_eq!(with(&r, 8.0, Some(true)), Some(Versus::Worse));
-        assert_eq!(with(&r, 10.004, Some(true)), Some(Versus::Equal));
-        assert_eq!(with(&r, 12.0, None), Some(Versus::Worse));
-        let mut better = r.clone();
-        better.validation = Some(Validation {
-            valid: true,
-            value: Some(8.0),
-            reason: None,
-            maximize: Some(false),
-        });
-        better.run.times.plans = 3;
-        let md = quality_markdown(&[better]);
-        assert!(
-            md.contains("| total | 1 | 1 | 0 | 0 | 0 | 0 | 0 | 0 | 3 |"),
-            "{md}"
+    out.push_str(
+        "## Scores\n\nCoverage: instances with a valid plan. Quality: IPC score of the best valid plan \
+         (best known / ours to minimise, ours / best known to maximise). Agile: 1 for a first plan within 1 s, \
+         else 1 - log t / log limit.\n\n",
+    );
+    out.push_str(&totals_table(summary));
+    let refs: Vec<String> = inputs
+        .references
+        .iter()
+        .map(|r| format!("`{}`", r.display()))
+        .collect();
+    let _ = writeln!(
+        out,
+        "\nBest known values: the planners above{}; {} instances have one.\n",
+        if refs.is_empty() {
+            String::new()
+        } else {
+            format!(" and {}", refs.join(", "))
+        },
+        summary.best.values.len()
+    );
+    out.push_str("## Per group\n\n");
+    out.push_str(&group_table(summary));
+    out.push_str("\n## Per domain\n\n");
+    out.push_str(&domain_table(summary));
+    out.push_str("\n## Figures\n\n");
+    for (name, what) in [
+        ("cactus", "time to the first valid plan, instances sorted"),
+        (
+            "coverage-over-time",
+            "instances with a valid plan by time t",
+        ),
+        (
+            "quality-over-time",
+            "summed quality of the best valid plan found by time t (anytime)",
+        ),
+    ] {
+        let _ = writeln!(
+            out,
+            "- {what}: [{name}.svg]({name}.svg), [{name}.png]({name}.png)"
         );
-        r.row.optic_status = "timeout-no-plan".into();
-        assert_eq!(with(&r, 8.0, Some(false)), None);
     }
+    for e in &summary.plot_errors {
+        let _ = writeln!(out, "- a figure could not be drawn: {e}");
+    }
+    out.push_str("\nPer-run rows: `runs.csv`, `runs.jsonl` (every plan with its verdicts).\n");
+    out
 }

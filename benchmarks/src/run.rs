@@ -1,190 +1,196 @@
-//! Running the `tplan` binary on one problem as a subprocess, with a limit.
+//! One run: a planner on an instance, under limits, every plan validated.
 
-use std::io::Read;
-use std::path::Path;
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use crate::child::{run_limited, ChildOutcome, Killed, Limits};
+use crate::extract::{plans_from_files, plans_from_lines};
+use crate::planners::{command_line, Invocation, PlannerSpec};
+use crate::record::{PlanRecord, RunRecord, Status};
+use crate::suite::Instance;
+use crate::validate;
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
 
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RunStatus {
-    /// Exit 0 with a plan.
-    Solved,
-    /// Exit 10.
-    Unsolvable,
-    /// Exit 11 (time or memory limit, or exhausted without proof).
-    NoPlan,
-    /// Exit 4.
-    Unsupported,
-    /// Exit 3.
-    InputError,
-    /// Killed after the limit plus a grace period.
-    Killed,
-    /// Any other exit (a crash is a bug).
-    Crash,
-}
-
-impl RunStatus {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            RunStatus::Solved => "solved",
-            RunStatus::Unsolvable => "unsolvable",
-            RunStatus::NoPlan => "no-plan",
-            RunStatus::Unsupported => "unsupported",
-            RunStatus::InputError => "input-error",
-            RunStatus::Killed => "killed",
-            RunStatus::Crash => "crash",
-        }
-    }
-}
-
-/// The result of one run.
+/// What every run of a campaign shares.
 #[derive(Clone, Debug)]
-pub struct RunOutcome {
-    pub status: RunStatus,
-    pub exit_code: Option<i32>,
-    pub wall_s: f64,
-    /// The plan file written by `--output` (solved runs).
-    pub plan: Option<String>,
-    /// The last line of stderr (the reason for a failure).
-    pub note: String,
-    /// The anytime plans printed on stdout (see [`PlanTimes`]).
-    pub times: PlanTimes,
+pub struct RunSettings {
+    pub limits: Limits,
+    /// The `tplan` executable the built-in planners run as.
+    pub tplan: PathBuf,
+    /// `--validator CMD`.
+    pub validator: Option<String>,
+    /// The campaign's output folder; run files go under `runs/`.
+    pub out: PathBuf,
 }
 
-impl RunOutcome {
-    /// Seconds to the first plan: its `; time` header (search time), else
-    /// the wall time of the run.
-    pub fn first_plan_s(&self) -> f64 {
-        self.times.first_s.unwrap_or(self.wall_s)
-    }
+/// `runs/PLANNER/FOLDER/PROBLEM-STEM`, relative to the output folder.
+pub fn run_dir(planner: &str, instance: &Instance) -> PathBuf {
+    let stem = Path::new(&instance.problem)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| instance.problem.clone());
+    Path::new("runs")
+        .join(planner)
+        .join(&instance.folder)
+        .join(stem)
 }
 
-/// What the `; plan N` / `; time T s` headers of an anytime run's stdout say.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct PlanTimes {
-    /// Plans printed.
-    pub plans: usize,
-    /// Search time of the first plan, seconds.
-    pub first_s: Option<f64>,
-    /// Search time of the last (best) plan, seconds.
-    pub best_s: Option<f64>,
-}
-
-impl PlanTimes {
-    /// Reads the headers of the planner's multi-plan output.
-    pub fn parse(stdout: &str) -> PlanTimes {
-        let mut t = PlanTimes::default();
-        for line in stdout.lines() {
-            if line.starts_with("; plan ") {
-                t.plans += 1;
-            } else if let Some(rest) = line.strip_prefix("; time ") {
-                let v = rest.trim_end_matches(" s").trim().parse::<f64>().ok();
-                if t.first_s.is_none() {
-                    t.first_s = v;
-                }
-                t.best_s = v;
-            }
-        }
-        t
-    }
-}
-
-/// Runs `tplan DOMAIN PROBLEM --time-limit T --output PLAN` (anytime: the
-/// plan file ends up holding the best plan); kills the process if it
-/// outlives the limit by 5 s. Stdout goes to `PLAN.stdout`, read for the
-/// plan count and times.
-pub fn run_tplan(
-    tplan: &Path,
-    domain: &Path,
-    problem: &Path,
-    time_limit: f64,
-    plan_file: &Path,
-) -> std::io::Result<RunOutcome> {
-    let _ = std::fs::remove_file(plan_file);
-    let stdout_file = plan_file.with_extension("stdout");
-    let stdout = std::fs::File::create(&stdout_file)?;
-    let t0 = Instant::now();
-    let mut child = Command::new(tplan)
-        .arg(domain)
-        .arg(problem)
-        .arg("--time-limit")
-        .arg(format!("{time_limit}"))
-        .arg("--output")
-        .arg(plan_file)
-        .stdout(Stdio::from(stdout))
-        .stderr(Stdio::piped())
-        .spawn()?;
-    let mut stderr = child.stderr.take();
-    let reader = std::thread::spawn(move || {
-        let mut s = String::new();
-        if let Some(e) = stderr.as_mut() {
-            let _ = e.read_to_string(&mut s);
-        }
-        s
-    });
-    let hard = Duration::from_secs_f64(time_limit + 5.0);
-    let mut killed = false;
-    let status = loop {
-        if let Some(st) = child.try_wait()? {
-            break st;
-        }
-        if t0.elapsed() > hard {
-            let _ = child.kill();
-            killed = true;
-            break child.wait()?;
-        }
-        std::thread::sleep(Duration::from_millis(10));
+/// Runs `planner` on `instance` and validates every plan it produced.
+pub fn run_one(spec: &PlannerSpec, instance: &Instance, settings: &RunSettings) -> RunRecord {
+    let rel_dir = run_dir(&spec.name, instance);
+    let dir = settings.out.join(&rel_dir);
+    let direction = validate::direction_of(&instance.domain_path, &instance.problem_path);
+    let mut record = RunRecord {
+        planner: spec.name.clone(),
+        folder: instance.folder.clone(),
+        problem: instance.problem.clone(),
+        status: Status::Error,
+        exit_code: None,
+        signal: None,
+        killed: None,
+        time_limit_s: settings.limits.time_s,
+        memory_limit_mb: settings.limits.memory_mb,
+        wall_s: 0.0,
+        cpu_s: 0.0,
+        peak_mb: 0.0,
+        direction,
+        plans: Vec::new(),
+        valid_plans: 0,
+        invalid_plans: 0,
+        first_plan_s: None,
+        best_value: None,
+        best_plan_s: None,
+        note: String::new(),
+        recorded: false,
     };
-    let wall_s = t0.elapsed().as_secs_f64();
-    let err = reader.join().unwrap_or_default();
-    let note = err
+    if let Err(e) = std::fs::remove_dir_all(&dir) {
+        if e.kind() != std::io::ErrorKind::NotFound {
+            record.note = format!("cannot clear `{}`: {e}", dir.display());
+            return record;
+        }
+    }
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        record.note = format!("cannot create `{}`: {e}", dir.display());
+        return record;
+    }
+    let abs = |p: &Path| p.canonicalize().unwrap_or_else(|_| p.to_path_buf());
+    let (domain, problem) = (abs(&instance.domain_path), abs(&instance.problem_path));
+    let plan = abs(&dir).join("plan");
+    let (program, args) = command_line(
+        spec,
+        &Invocation {
+            domain: &domain,
+            problem: &problem,
+            plan: &plan,
+            time_limit_s: settings.limits.time_s,
+            memory_limit_mb: settings.limits.memory_mb,
+            tplan: &settings.tplan,
+        },
+    );
+    let started = SystemTime::now();
+    let child = match run_limited(
+        &program,
+        &args,
+        &dir,
+        settings.limits,
+        &dir.join("stdout.log"),
+        &dir.join("stderr.log"),
+    ) {
+        Ok(c) => c,
+        Err(e) => {
+            record.note = format!("cannot start `{}`: {e}", program.display());
+            return record;
+        }
+    };
+    let found = if spec.writes_plan_files() {
+        plans_from_files(&plan, started)
+    } else {
+        plans_from_lines(&child.stdout)
+    };
+    for (i, p) in found.iter().enumerate() {
+        let name = format!("found-{}.plan", i + 1);
+        let file = dir.join(&name);
+        if let Err(e) = std::fs::write(&file, &p.text) {
+            record.note = format!("cannot write `{}`: {e}", file.display());
+            continue;
+        }
+        let builtin = validate::builtin(&domain, &problem, &file);
+        let external = settings
+            .validator
+            .as_deref()
+            .map(|cmd| validate::external(cmd, &domain, &problem, &file));
+        record.plans.push(PlanRecord {
+            index: i + 1,
+            found_s: p.found_s,
+            file: rel_dir.join(&name).to_string_lossy().into_owned(),
+            builtin,
+            external,
+        });
+    }
+    fill_from_child(&mut record, &child, spec.is_builtin());
+    record
+}
+
+/// Status, times and note from the process outcome and the validated plans.
+fn fill_from_child(record: &mut RunRecord, child: &ChildOutcome, builtin: bool) {
+    record.exit_code = child.exit_code;
+    record.signal = child.signal;
+    record.killed = child.killed;
+    record.wall_s = child.wall_s;
+    record.cpu_s = child.cpu_s;
+    record.peak_mb = child.peak_mb;
+    record.summarise_plans();
+    let limit = record.time_limit_s;
+    let near_memory_limit = record
+        .memory_limit_mb
+        .is_some_and(|mb| child.peak_mb >= 0.8 * mb as f64);
+    record.status = if record.valid_plans > 0 {
+        Status::Solved
+    } else if !record.plans.is_empty() {
+        Status::InvalidOnly
+    } else if let Some(k) = child.killed {
+        match k {
+            Killed::Time => Status::Timeout,
+            Killed::Memory => Status::Memout,
+        }
+    } else if child.signal == Some(libc::SIGXCPU) {
+        Status::Timeout
+    } else if builtin {
+        match child.exit_code {
+            Some(10) => Status::Unsolvable,
+            Some(11) if child.wall_s >= 0.9 * limit => Status::Timeout,
+            Some(11) if near_memory_limit => Status::Memout,
+            Some(11) | Some(0) => Status::NoPlan,
+            Some(4) => Status::Unsupported,
+            Some(3) => Status::InputError,
+            _ if near_memory_limit => Status::Memout,
+            _ => Status::Crash,
+        }
+    } else {
+        match child.exit_code {
+            Some(0) => Status::NoPlan,
+            _ if near_memory_limit => Status::Memout,
+            _ => Status::Crash,
+        }
+    };
+    let stderr_line = child
+        .stderr_tail
         .lines()
         .rev()
-        .find(|l| !l.trim().is_empty())
-        .unwrap_or("")
-        .trim()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or_default()
         .to_string();
-    let code = status.code();
-    let plan = std::fs::read_to_string(plan_file).ok();
-    let times = std::fs::read_to_string(&stdout_file)
-        .map(|s| PlanTimes::parse(&s))
-        .unwrap_or_default();
-    let _ = std::fs::remove_file(&stdout_file);
-    let status = if killed {
-        RunStatus::Killed
-    } else {
-        match code {
-            Some(0) if plan.is_some() => RunStatus::Solved,
-            Some(10) => RunStatus::Unsolvable,
-            Some(11) => RunStatus::NoPlan,
-            Some(4) => RunStatus::Unsupported,
-            Some(3) => RunStatus::InputError,
-            _ => RunStatus::Crash,
-        }
+    let first_invalid = record.plans.iter().find(|p| p.is_invalid());
+    record.note = match (first_invalid, &child.signal) {
+        (Some(p), _) => format!("plan {} INVALID: {}", p.index, p.reason()),
+        (None, Some(sig)) if child.killed.is_none() => format!("signal {sig}; {stderr_line}"),
+        _ if !record.note.is_empty() => record.note.clone(),
+        _ => stderr_line,
     };
-    Ok(RunOutcome {
-        status,
-        exit_code: code,
-        wall_s,
-        plan,
-        note,
-        times,
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn plan_headers_give_count_and_times() {
-        let out = "; plan 1\n; time 0.010 s\n; metric = 3\n0.000: (a)  [1.000]\n\n\
-                   ; plan 2\n; time 2.500 s\n; metric = 2\n0.000: (b)  [1.000]\n";
-        let t = PlanTimes::parse(out);
-        assert_eq!(t.plans, 2);
-        assert_eq!(t.first_s, Some(0.01));
-        assert_eq!(t.best_s, Some(2.5));
-        assert_eq!(PlanTimes::parse(""), PlanTimes::default());
+    if record.note.len() > 300 {
+        let mut cut = 300;
+        while !record.note.is_char_boundary(cut) {
+            cut -= 1;
+        }
+        record.note.truncate(cut);
     }
 }
