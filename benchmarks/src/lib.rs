@@ -11,12 +11,14 @@
 pub mod baseline;
 pub mod campaign;
 pub mod child;
+pub mod criterion_figures;
 pub mod extract;
 pub mod output;
 pub mod planners;
 pub mod plots;
 pub mod record;
 pub mod report;
+pub mod results_md;
 pub mod run;
 pub mod score;
 pub mod shard;
