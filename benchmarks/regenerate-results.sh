@@ -35,6 +35,6 @@ if [ -z "${SKIP_CAMPAIGN:-}" ]; then
 fi
 [ -n "${SKIP_CRITERION:-}" ] || benchmarks/criterion.sh
 note="commit $(git rev-parse --short HEAD), $(rustc --version | cut -d' ' -f1-2), load average $(cut -d' ' -f1-3 /proc/loadavg)"
-target/release/results-md --campaign "$OUT" --criterion target/criterion \
+target/release/results-md --campaign "$OUT" --criterion "${CARGO_TARGET_DIR:-target}/criterion" \
   --results benchmarks/RESULTS.md --runs-csv benchmarks/results/campaign.csv \
   --note "$note" "${report[@]}"

@@ -3,8 +3,8 @@
 //! resume and shards. Every plan is validated by the campaign itself.
 
 use benchmarks::record::{RunRecord, Status};
-use benchmarks::shard::Shard;
 use benchmarks::{CampaignOptions, Limits, PlannerSpec, Provenance, ReportInputs};
+use cluster::Shard;
 use std::path::{Path, PathBuf};
 
 const DOMAIN: &str = "(define (domain work)
@@ -113,13 +113,19 @@ fn limits_hold_on_sleeping_forking_and_allocating_planners() {
         "eater",
         "for i in 1 2; do awk 'BEGIN{s=\"x\"; while (length(s) < 60000000) s = s s; system(\"sleep 30\")}' & done\nwait\n",
     );
+    // A busy background child its shell never reaps once the group is killed.
+    let burner = fake(
+        tmp.path(),
+        "burner",
+        "sh -c 'while :; do :; done' &\nsleep 30\n",
+    );
     let out = tmp.path().join("out");
-    let mut opts = options(&suite, vec![sleeper, forker, eater], &out, 1.5);
+    let mut opts = options(&suite, vec![sleeper, forker, eater, burner], &out, 1.5);
     opts.limits.memory_mb = Some(100);
     opts.jobs = 1;
     let outcome = benchmarks::run_campaign(&opts).unwrap();
     let r = &outcome.records;
-    assert_eq!(r.len(), 3);
+    assert_eq!(r.len(), 4);
     for rec in r {
         assert!(rec.wall_s < 6.0, "{} ran {} s", rec.planner, rec.wall_s);
         assert!(rec.plans.is_empty(), "{}", rec.planner);
@@ -138,6 +144,9 @@ fn limits_hold_on_sleeping_forking_and_allocating_planners() {
         state.is_empty() || state.contains(") Z"),
         "orphan alive: {state}"
     );
+    let burner = only(r, "burner")[0];
+    assert_eq!(burner.status, Status::Timeout);
+    assert!(burner.cpu_s > 0.01, "cpu {}", burner.cpu_s);
     let eater = only(r, "eater")[0];
     assert_eq!(eater.status, Status::Memout, "{eater:?}");
     assert!(eater.peak_mb > 100.0, "peak {}", eater.peak_mb);
@@ -229,7 +238,7 @@ fn scores_match_a_hand_checked_example() {
     )
     .unwrap();
     let merged = benchmarks::merge(
-        &[out.clone()],
+        std::slice::from_ref(&out),
         &tmp.path().join("again"),
         &ReportInputs {
             references: vec![reference],

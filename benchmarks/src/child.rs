@@ -129,6 +129,9 @@ pub fn run_limited(
     let limit_kb = limits.memory_mb.map(|mb| mb as f64 * 1024.0);
     let mut last_memory_poll = Instant::now() - MEMORY_POLL;
     let mut term_sent: Option<Instant> = None;
+    // CPU ticks of every group member seen (a killed grandchild is never reaped by
+    // its parent, so `wait4` alone would miss it).
+    let mut cpu_seen: std::collections::HashMap<i32, u64> = Default::default();
     let (status, usage) = loop {
         if let Some(done) = try_wait(pid)? {
             break done;
@@ -136,7 +139,12 @@ pub fn run_limited(
         keep(&mut outcome, &mut log);
         if last_memory_poll.elapsed() >= MEMORY_POLL {
             last_memory_poll = Instant::now();
-            let kb = group_rss_kb(pid);
+            let sample = sample_group(pid);
+            let kb = sample.rss_kb;
+            for (member, ticks) in sample.cpu_ticks {
+                let seen = cpu_seen.entry(member).or_insert(0);
+                *seen = (*seen).max(ticks);
+            }
             outcome.peak_mb = outcome.peak_mb.max(kb / 1024.0);
             if term_sent.is_none() && limit_kb.is_some_and(|limit| kb > limit) {
                 outcome.killed = Some(Killed::Memory);
@@ -174,7 +182,10 @@ pub fn run_limited(
         outcome.signal = Some(libc::WTERMSIG(status));
     }
     let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    outcome.cpu_s = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+    // SAFETY: sysconf has no preconditions.
+    let ticks_per_s = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;
+    let polled = cpu_seen.values().sum::<u64>() as f64 / ticks_per_s;
+    outcome.cpu_s = (seconds(usage.ru_utime) + seconds(usage.ru_stime)).max(polled);
     outcome.peak_mb = outcome.peak_mb.max(usage.ru_maxrss as f64 / 1024.0);
     outcome.stderr_tail = tail(stderr_log, 2000);
     Ok(outcome)
@@ -220,35 +231,50 @@ fn kill_group(pgid: libc::pid_t, signal: i32) {
     }
 }
 
-/// Resident memory (KB) of every process in group `pgid`, from `/proc/*/stat`.
-pub fn group_rss_kb(pgid: libc::pid_t) -> f64 {
+/// One look at a process group in `/proc`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GroupSample {
+    /// Resident memory of every member, summed, KB.
+    pub rss_kb: f64,
+    /// (pid, user + system clock ticks) of every member.
+    pub cpu_ticks: Vec<(i32, u64)>,
+}
+
+/// Resident memory and CPU ticks of every process in group `pgid`, from `/proc/*/stat`.
+pub fn sample_group(pgid: libc::pid_t) -> GroupSample {
     // SAFETY: sysconf has no preconditions.
     let page_kb = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(4096) as f64 / 1024.0;
-    let mut total = 0.0;
+    let mut sample = GroupSample::default();
     let Ok(dir) = std::fs::read_dir("/proc") else {
-        return 0.0;
+        return sample;
     };
     for entry in dir.flatten() {
         let name = entry.file_name();
-        let Some(name) = name.to_str() else { continue };
-        if !name.bytes().all(|b| b.is_ascii_digit()) {
+        let Some(pid) = name.to_str().and_then(|n| n.parse::<i32>().ok()) else {
             continue;
-        }
+        };
         let Ok(stat) = std::fs::read_to_string(entry.path().join("stat")) else {
             continue;
         };
-        // Fields after the parenthesised command name: state ppid pgrp ... rss is field 24.
+        // Fields after the parenthesised command name, from field 3 (state) on:
+        // pgrp is field 5, utime 14, stime 15, rss 24.
         let Some(rest) = stat.rfind(')').map(|i| &stat[i + 1..]) else {
             continue;
         };
         let fields: Vec<&str> = rest.split_whitespace().collect();
-        if fields.get(2).and_then(|g| g.parse::<i32>().ok()) == Some(pgid) {
-            if let Some(rss) = fields.get(21).and_then(|r| r.parse::<f64>().ok()) {
-                total += rss * page_kb;
-            }
+        if fields.get(2).and_then(|g| g.parse::<i32>().ok()) != Some(pgid) {
+            continue;
         }
+        let number = |i: usize| {
+            fields
+                .get(i)
+                .and_then(|v| v.parse::<u64>().ok())
+                .unwrap_or(0)
+        };
+        sample.rss_kb += number(21) as f64 * page_kb;
+        sample.cpu_ticks.push((pid, number(11) + number(12)));
     }
-    total
+    sample
 }
 
 /// The last `max` bytes of a file, cut at a line start.

@@ -21,7 +21,6 @@ pub mod report;
 pub mod results_md;
 pub mod run;
 pub mod score;
-pub mod shard;
 pub mod slurm;
 pub mod suite;
 pub mod validate;

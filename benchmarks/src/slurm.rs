@@ -35,13 +35,33 @@ fn quote(s: &str) -> String {
         .unwrap_or_else(|_| s.to_string())
 }
 
-/// Writes `OUT/bench.sbatch` for `shards` tasks and returns its path.
+/// What the script needs to size one array task.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArraySize {
+    /// Shards (array tasks).
+    pub shards: usize,
+    /// Runs of the whole campaign.
+    pub runs: usize,
+    pub time_limit_s: f64,
+    pub memory_limit_mb: Option<u64>,
+}
+
+impl ArraySize {
+    /// Minutes for one task: its share of the runs at the time limit plus a second of
+    /// grace and validation each, 1.5 times, plus 10 minutes.
+    pub fn task_minutes(&self) -> u64 {
+        let per_task = self.runs.div_ceil(self.shards.max(1)) as f64;
+        (per_task * (self.time_limit_s + 1.0) * 1.5 / 60.0).ceil() as u64 + 10
+    }
+}
+
+/// Writes `OUT/bench.sbatch` (a `cluster::SlurmArray`) and returns its path.
 pub fn write_array_script(
     out: &Path,
-    shards: usize,
+    size: ArraySize,
     argv: &[String],
 ) -> Result<PathBuf, BenchError> {
-    if shards == 0 {
+    if size.shards == 0 {
         return Err(BenchError::Usage("--slurm needs at least one shard".into()));
     }
     std::fs::create_dir_all(out).map_err(|e| BenchError::io(out, e))?;
@@ -49,22 +69,30 @@ pub fn write_array_script(
     let cwd = std::env::current_dir().map_err(|e| BenchError::io(Path::new("."), e))?;
     let exe = std::env::current_exe().map_err(|e| BenchError::io(Path::new("tplan"), e))?;
     let args: Vec<String> = campaign_args(argv).iter().map(|a| quote(a)).collect();
-    let task_out = format!("{}/shard-${{SLURM_ARRAY_TASK_ID}}", out_abs.display());
+    let out_text = quote(&out_abs.display().to_string());
     let command = format!(
-        "{} {} --resume --quiet --shard \"${{SLURM_ARRAY_TASK_ID}}/{shards}\" --out \"{task_out}\"",
+        "cd {} && {} {} --resume --quiet --shard {{shard}} --out {out_text}/shard-{{index}}",
+        quote(&cwd.display().to_string()),
         quote(&exe.display().to_string()),
         args.join(" "),
     );
-    let script = crate::shard::ArrayScript {
+    let log_dir = out_abs.join("slurm-logs");
+    std::fs::create_dir_all(&log_dir).map_err(|e| BenchError::io(&log_dir, e))?;
+    let script = cluster::SlurmArray {
         job_name: "tplan-bench".into(),
-        tasks: shards,
-        chdir: cwd,
-        log_dir: out_abs.join("slurm-logs"),
+        shards: size.shards,
         command,
+        minutes: size.task_minutes(),
+        memory_mb: size.memory_limit_mb.unwrap_or(4096) + 1024,
+        cpus: 1,
+        log_dir: log_dir.display().to_string(),
+        parallel: None,
+        then: Some(format!(
+            "{} bench merge {out_text}/shard-* --out {out_text}/merged",
+            quote(&exe.display().to_string())
+        )),
     }
-    .render();
-    std::fs::create_dir_all(out_abs.join("slurm-logs"))
-        .map_err(|e| BenchError::io(&out_abs.join("slurm-logs"), e))?;
+    .script();
     let path = out_abs.join("bench.sbatch");
     crate::output::write_atomic(&path, script.as_bytes())?;
     Ok(path)

@@ -233,7 +233,7 @@ mod tests {
                 "#problem\tdomain\np01.pddl\tdomain.pddl\np02.pddl\tdomain.pddl\n",
             );
         }
-        let all = load_suites(&[root.clone()]).unwrap();
+        let all = load_suites(std::slice::from_ref(&root)).unwrap();
         let keys: Vec<String> = all.iter().map(Instance::key).collect();
         assert_eq!(
             keys,

@@ -6,9 +6,9 @@
 //! `tplan bench merge DIR... --out DIR`. See docs/bench.md.
 
 use crate::exit::Code;
-use benchmarks::shard::Shard;
 use benchmarks::{Limits, Provenance, ReportInputs, Summary};
 use clap::{Args, Subcommand};
+use cluster::Shard;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -111,7 +111,14 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     let planners = benchmarks::parse_planners(&args.planners)?;
     let command: Vec<String> = std::env::args().collect();
     if let Some(n) = args.slurm {
-        let script = benchmarks::slurm::write_array_script(&args.out, n, &command)?;
+        let runs = benchmarks::suite::load_suites(&args.suites)?.len() * planners.len();
+        let size = benchmarks::slurm::ArraySize {
+            shards: n,
+            runs,
+            time_limit_s: args.time_limit,
+            memory_limit_mb: (args.memory_limit > 0).then_some(args.memory_limit),
+        };
+        let script = benchmarks::slurm::write_array_script(&args.out, size, &command)?;
         println!("wrote {}", script.display());
         println!("submit: sbatch {}", script.display());
         println!(
