@@ -65,34 +65,69 @@ pub fn campaign_block(summary: &Summary, file: &CampaignFile, command: &str, not
          (all planners here and `../shared/oracle/best-known.csv`).\n\n",
     );
     out.push_str(&crate::report::totals_table(summary));
-    if summary.invalid.is_empty() {
-        out.push_str("\nNo invalid plan.\n");
-    } else {
-        let _ = writeln!(out, "\n**{} invalid plans:**\n", summary.invalid.len());
-        for i in summary.invalid.iter().take(40) {
-            let _ = writeln!(
-                out,
-                "- {} `{}` plan {}: {}",
-                i.planner,
-                i.instance,
-                i.plan,
-                i.reason.replace('|', "\\|")
-            );
-        }
-        if summary.invalid.len() > 40 {
-            let _ = writeln!(
-                out,
-                "- ... {} more in the campaign's report.md",
-                summary.invalid.len() - 40
-            );
-        }
-    }
+    out.push_str(&invalid_summary(summary));
     out.push_str("\nPer group:\n\n");
     out.push_str(&crate::report::group_table(summary));
     out.push_str(
         "\nPer-run rows: [results/campaign.csv](results/campaign.csv). Per-domain scores, figures and every \
          plan: the campaign's output folder (`report.md`, `*.svg`, `runs.jsonl`).\n",
     );
+    out
+}
+
+/// Invalid plans per planner (which validator rejected them) and per domain and reason.
+pub fn invalid_summary(summary: &Summary) -> String {
+    let mut out = String::new();
+    if summary.invalid.is_empty() {
+        out.push_str("\nNo invalid plan.\n");
+        return out;
+    }
+    out.push_str(
+        "\nInvalid plans of the live runs (recorded baselines: their own count above):\n\n\
+         | planner | plans | invalid | rejected by VAL only | rejected by the built-in validator |\n|---|---:|---:|---:|---:|\n",
+    );
+    let mut groups: Vec<(String, String, String, usize)> = Vec::new();
+    for p in &summary.board.planners {
+        let plans: Vec<_> = summary
+            .rows
+            .iter()
+            .filter(|r| &r.planner == p && !r.recorded)
+            .flat_map(|r| r.plans.iter().map(move |pl| (r, pl)))
+            .collect();
+        if plans.is_empty() {
+            continue;
+        }
+        let invalid = plans.iter().filter(|(_, pl)| pl.is_invalid()).count();
+        let val_only = plans
+            .iter()
+            .filter(|(_, pl)| pl.builtin.valid == Some(true) && pl.is_invalid())
+            .count();
+        let builtin = plans
+            .iter()
+            .filter(|(_, pl)| pl.builtin.valid == Some(false))
+            .count();
+        let _ = writeln!(out, "| {p} | {} | {invalid} | {val_only} | {builtin} |", plans.len());
+        for (r, pl) in plans.iter().filter(|(_, pl)| pl.is_invalid()) {
+            let reason = pl.reason();
+            let reason: String = reason.chars().take(90).collect();
+            match groups
+                .iter_mut()
+                .find(|g| g.0 == *p && g.1 == r.folder && g.2 == reason)
+            {
+                Some(g) => g.3 += 1,
+                None => groups.push((p.clone(), r.folder.clone(), reason, 1)),
+            }
+        }
+    }
+    out.push_str("\nBy domain and reason:\n\n");
+    for (planner, folder, reason, n) in &groups {
+        let _ = writeln!(
+            out,
+            "- {planner} `{folder}`: {n} plan{} — {}",
+            if *n == 1 { "" } else { "s" },
+            reason.replace('|', "\\|")
+        );
+    }
     out
 }
 

@@ -13,7 +13,7 @@ cd "$(dirname "$0")/../.."
 SHARDS=${1:-3}
 LIMIT=${LIMIT:-20}
 WORK=${WORK:-target/bench-array}
-TPLAN=target/release/tplan
+TPLAN=${TPLAN:-target/release/tplan}
 [ -x "$TPLAN" ] || cargo build --release -p tplan
 scripts/slurm/local-cluster.sh start
 rm -rf "$WORK"
