@@ -28,7 +28,7 @@ pub fn replace_block(text: &str, name: &str, body: &str) -> String {
         }
     }
     match text.find("\n## ") {
-        Some(i) => format!("{}\n{block}\n{}", &text[..i + 1], &text[i + 1..]),
+        Some(i) => format!("{}{block}\n\n{}", &text[..i + 1], &text[i + 1..]),
         None => format!("{}\n\n{block}\n", text.trim_end()),
     }
 }
