@@ -106,7 +106,11 @@ pub fn invalid_summary(summary: &Summary) -> String {
             .iter()
             .filter(|(_, pl)| pl.builtin.valid == Some(false))
             .count();
-        let _ = writeln!(out, "| {p} | {} | {invalid} | {val_only} | {builtin} |", plans.len());
+        let _ = writeln!(
+            out,
+            "| {p} | {} | {invalid} | {val_only} | {builtin} |",
+            plans.len()
+        );
         for (r, pl) in plans.iter().filter(|(_, pl)| pl.is_invalid()) {
             let reason = pl.reason();
             let reason: String = reason.chars().take(90).collect();
