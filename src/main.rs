@@ -34,6 +34,8 @@ enum Command {
     Plan(cmd::plan::PlanArgs),
     /// Generate a search-and-tracking mission (domain, problem, pictures).
     Gen(cmd::gen::GenArgs),
+    /// Simulate search-and-tracking missions: track, lose, plan, dispatch (docs/sim.md).
+    Sim(cmd::sim::SimArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +46,7 @@ fn main() -> ExitCode {
         Some(Command::Ground(args)) => cmd::ground::run(args),
         Some(Command::Plan(args)) => cmd::plan::run(args),
         Some(Command::Gen(args)) => cmd::gen::run(args),
+        Some(Command::Sim(args)) => cmd::sim::run(args),
         None => cmd::plan::run(cli.plan),
     };
     match result {

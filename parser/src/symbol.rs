@@ -139,6 +139,18 @@ impl Symbol {
     }
 }
 
+/// How many distinct strings the global interner holds and their total
+/// length in bytes. Interned text is never freed, so a long-running loop
+/// (the simulator re-plans thousands of times) must keep the names it
+/// interns to a bounded vocabulary; this is how it checks (docs/sim.md).
+pub fn interned() -> (usize, usize) {
+    let guard = interner().read().unwrap_or_else(|e| e.into_inner());
+    (
+        guard.strings.len(),
+        guard.strings.iter().map(|s| s.len()).sum(),
+    )
+}
+
 impl PartialOrd for Symbol {
     fn partial_cmp(&self, other: &Symbol) -> Option<Ordering> {
         Some(self.cmp(other))

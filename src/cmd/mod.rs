@@ -4,4 +4,5 @@ pub mod check;
 pub mod gen;
 pub mod ground;
 pub mod plan;
+pub mod sim;
 pub mod validate;
