@@ -255,16 +255,17 @@ impl Run<'_> {
         }
     }
 
-    /// Starts with the target undetected at its origin, the vehicle's
-    /// narrow imager cued on the origin (the target drives out of its view).
+    /// Starts with the target undetected as it drives off from its origin,
+    /// the vehicle's narrow imager cued on it (the target is in the
+    /// observer's search arc, as in the paper).
     fn acquire(&mut self) -> bool {
-        let origin = self.route.points[0];
         while self.t < self.cfg.mission.acquire_time {
-            if self.look(origin, Imager::Narrow) {
+            let cue = self.target();
+            if self.look(cue, Imager::Narrow) {
                 self.tracking = true;
                 return true;
             }
-            self.sample(origin);
+            self.sample(cue);
             self.tick();
         }
         false
