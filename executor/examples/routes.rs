@@ -10,8 +10,7 @@ use generators::map::Terrain;
 fn main() {
     let cfg = SimConfig::builtin();
     let map = generators::map::scotland().expect("built-in map");
-    let (world, routes) =
-        World::build(&map, &RouteSpec::defaults(), &cfg.world).expect("world");
+    let (world, routes) = World::build(&map, &RouteSpec::defaults(), &cfg.world).expect("world");
     println!(
         "world grid {} x {} cells of {} m, {} road cells",
         world.graph.grid.nx,
@@ -19,7 +18,9 @@ fn main() {
         world.graph.grid.delta,
         world.graph.node_count()
     );
-    println!("| # | route | km | min at mid speed | rough | mountainous | urban | suburban | forested |");
+    println!(
+        "| # | route | km | min at mid speed | rough | mountainous | urban | suburban | forested |"
+    );
     println!("|---:|---|---:|---:|---:|---:|---:|---:|---:|");
     for (i, r) in routes.iter().enumerate() {
         let mut share = [0.0f64; 5];

@@ -199,7 +199,9 @@ impl SimConfig {
             return bad("mission.destinations must be at least 1");
         }
         if self.fixed.spiral_turns == 0 || self.fixed.lawnmower_legs < 2 {
-            return bad("fixed.spiral_turns must be at least 1 and fixed.lawnmower_legs at least 2");
+            return bad(
+                "fixed.spiral_turns must be at least 1 and fixed.lawnmower_legs at least 2",
+            );
         }
         if self.quadcopter.takeoff_factor < 0.0 || self.quadcopter.strong_wind_factor <= 0.0 {
             return bad("quadcopter factors must be positive");

@@ -138,8 +138,13 @@ impl<'a> Dispatcher<'a> {
         model: VehicleModel,
         plan_start: f64,
     ) -> Dispatcher<'a> {
-        let mut steps: Vec<(usize, &pddl::ast::PlanStep)> =
-            plan.plan.steps.iter().enumerate().map(|(i, s)| (i + 1, s)).collect();
+        let mut steps: Vec<(usize, &pddl::ast::PlanStep)> = plan
+            .plan
+            .steps
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (i + 1, s))
+            .collect();
         steps.sort_by(|a, b| {
             a.1.time
                 .unwrap_or(0.0)
@@ -246,10 +251,7 @@ impl<'a> Dispatcher<'a> {
             if p.dist(v.pos) > POSITION_TOLERANCE {
                 return Err(fail(
                     DeviationKind::Position,
-                    format!(
-                        "{text}: the vehicle is {:.0} m from `{w}`",
-                        p.dist(v.pos)
-                    ),
+                    format!("{text}: the vehicle is {:.0} m from `{w}`", p.dist(v.pos)),
                 ));
             }
             Ok(p)
@@ -260,7 +262,11 @@ impl<'a> Dispatcher<'a> {
                     DeviationKind::Airborne,
                     format!(
                         "{text}: the vehicle is {}",
-                        if v.airborne { "airborne" } else { "on the ground" }
+                        if v.airborne {
+                            "airborne"
+                        } else {
+                            "on the ground"
+                        }
                     ),
                 ));
             }
@@ -352,14 +358,7 @@ impl<'a> Dispatcher<'a> {
                 pay(cost)?;
                 Ok(m(stationary(), duration, cost, 0.0, effect, None))
             }
-            "operate" => Ok(m(
-                stationary(),
-                0.0,
-                0.0,
-                0.0,
-                Effect::Nothing,
-                None,
-            )),
+            "operate" => Ok(m(stationary(), 0.0, 0.0, 0.0, Effect::Nothing, None)),
             _ if name.starts_with("do") => {
                 let (from_name, to_name, p_name) = (arg(0), arg(1), arg(2));
                 let from = at(&from_name)?;

@@ -168,8 +168,8 @@ pub fn from_csv(text: &str, file: &str) -> Result<Vec<RunResult>, CsvError> {
             f[k].parse::<f64>()
                 .map_err(|_| row(format!("field {} is not a number: `{}`", k + 1, f[k])))
         };
-        let strategy = Strategy::from_name(f[0])
-            .ok_or_else(|| row(format!("unknown strategy `{}`", f[0])))?;
+        let strategy =
+            Strategy::from_name(f[0]).ok_or_else(|| row(format!("unknown strategy `{}`", f[0])))?;
         out.push(RunResult {
             strategy,
             route_index: int(1)? as usize,
@@ -201,7 +201,8 @@ pub fn merge(parts: Vec<Vec<RunResult>>) -> Result<Vec<RunResult>, String> {
     let mut all: Vec<RunResult> = parts.into_iter().flatten().collect();
     all.sort_by_key(|r| (r.route_index, r.run, r.strategy));
     for w in all.windows(2) {
-        if (w[0].route_index, w[0].run, w[0].strategy) == (w[1].route_index, w[1].run, w[1].strategy)
+        if (w[0].route_index, w[0].run, w[0].strategy)
+            == (w[1].route_index, w[1].run, w[1].strategy)
         {
             return Err(format!(
                 "run {} of route {} ({}) appears twice",

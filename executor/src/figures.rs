@@ -2,10 +2,10 @@
 //! route per strategy), Fig. 12 (time tracked and time of last loss against
 //! journey length) and the picture of one run (`tplan sim --replay`).
 
+use crate::mission::RunResult;
 use crate::mission::{Strategy, Trace};
 use crate::stats::by_route;
 use crate::world::{Route, World};
-use crate::mission::RunResult;
 use generators::geom::Point;
 use generators::map::RoadClass;
 use plotters::coord::Shift;
@@ -93,7 +93,10 @@ fn draw_fig11<DB: DrawingBackend>(
     {
         root.fill(&WHITE).map_err(de)?;
         let mut chart = ChartBuilder::on(root)
-            .caption("Proportion of targets tracked to destination", ("sans-serif", 20))
+            .caption(
+                "Proportion of targets tracked to destination",
+                ("sans-serif", 20),
+            )
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(50)
@@ -124,7 +127,9 @@ fn draw_fig11<DB: DrawingBackend>(
                 .draw_series(bars)
                 .map_err(de)?
                 .label(s.name())
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour(s).filled()));
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour(s).filled())
+                });
         }
         chart
             .configure_series_labels()
@@ -192,7 +197,11 @@ fn draw_fig12<DB: DrawingBackend>(
             chart
                 .configure_mesh()
                 .x_desc("mean journey (min)")
-                .y_desc(if loss { "mean last loss (min)" } else { "mean tracked (min)" })
+                .y_desc(if loss {
+                    "mean last loss (min)"
+                } else {
+                    "mean tracked (min)"
+                })
                 .draw()
                 .map_err(de)?;
             chart
@@ -253,7 +262,10 @@ pub fn replay(
     let aspect = ((y1 - y0) / (x1 - x0)).clamp(0.3, 3.0);
     let height = (f64::from(width) * aspect + 60.0) as u32;
     let view = (x0, x1, y0, y1);
-    render_both!((width, height), draw_replay(world, route, trace, title, view))
+    render_both!(
+        (width, height),
+        draw_replay(world, route, trace, title, view)
+    )
 }
 
 fn draw_replay<DB: DrawingBackend>(
@@ -292,7 +304,10 @@ fn draw_replay<DB: DrawingBackend>(
                 RoadClass::BRoad => RGBColor(225, 205, 170).stroke_width(1),
             };
             chart
-                .draw_series(LineSeries::new(road.points.iter().map(|p| (p.x, p.y)), style))
+                .draw_series(LineSeries::new(
+                    road.points.iter().map(|p| (p.x, p.y)),
+                    style,
+                ))
                 .map_err(de)?;
         }
         for s in &trace.searches {
@@ -337,7 +352,10 @@ fn draw_replay<DB: DrawingBackend>(
             };
             chart
                 .draw_series(LineSeries::new(
-                    [(w[0].vehicle.x, w[0].vehicle.y), (w[1].vehicle.x, w[1].vehicle.y)],
+                    [
+                        (w[0].vehicle.x, w[0].vehicle.y),
+                        (w[1].vehicle.x, w[1].vehicle.y),
+                    ],
                     style,
                 ))
                 .map_err(de)?;
@@ -347,7 +365,10 @@ fn draw_replay<DB: DrawingBackend>(
                 TriangleMarker::new((s.lkp.x, s.lkp.y), 7, RGBColor(200, 0, 120).filled())
             }))
             .map_err(de)?;
-        let (o, d) = (route.points[0], *route.points.last().unwrap_or(&route.points[0]));
+        let (o, d) = (
+            route.points[0],
+            *route.points.last().unwrap_or(&route.points[0]),
+        );
         chart
             .draw_series([
                 Circle::new((o.x, o.y), 6, GREEN.filled()),

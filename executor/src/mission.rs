@@ -198,7 +198,12 @@ impl Run<'_> {
             speed: self.journey.speed_at(self.t),
             distance: view.dist(target),
         };
-        let seen = detect(&self.cfg.sensor, &frame, self.frames_per_pass, &mut self.rng);
+        let seen = detect(
+            &self.cfg.sensor,
+            &frame,
+            self.frames_per_pass,
+            &mut self.rng,
+        );
         if seen {
             self.detected(target);
         }

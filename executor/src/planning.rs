@@ -1,11 +1,13 @@
-//! Planning a belief in-process with a time budget, and the gate between the
-//! planner and the dispatcher: the best plan found is printed, read back
-//! through the `pddl` plan types the validator uses, and validated; only a
-//! plan the validator accepts is handed on.
+//! Planning a belief in-process with a time budget (`planner::pipeline` on
+//! the mission's ASTs), and the gate between the planner and the
+//! dispatcher: the best plan found is printed, read back through the `pddl`
+//! plan types the validator uses, and validated; only a plan the validator
+//! accepts is handed on.
 
 use crate::observer::Belief;
-use planner::ground::{ground, GroundOptions};
-use planner::search::{print_ipc, solve_anytime, Limits, SearchOptions};
+use planner::cancel::CancelToken;
+use planner::pipeline::{self, Input, Options};
+use planner::search::print_ipc;
 use std::time::{Duration, Instant};
 
 /// How long and how hard to plan.
@@ -15,6 +17,9 @@ pub struct Budget {
     pub seconds: f64,
     /// Stop at the first plan (deterministic whatever the machine's load).
     pub first_only: bool,
+    /// Stop after this many plans (each better than the one before): with a
+    /// time budget that does not bind, deterministic too.
+    pub max_plans: Option<usize>,
 }
 
 /// A plan ready for dispatch.
@@ -41,43 +46,35 @@ pub struct Planned {
 /// Plans for `belief` within `budget`.
 pub fn plan(belief: &Belief, budget: Budget) -> Planned {
     let t0 = Instant::now();
-    let deadline = t0 + Duration::from_secs_f64(budget.seconds.clamp(0.001, 1e6));
-    let done = |approved, improvements, refusal: Option<String>| Planned {
+    let cancel = CancelToken::new();
+    let opts = Options {
+        time_limit: Some(Duration::from_secs_f64(budget.seconds.clamp(0.001, 1e6))),
+        memory_bytes: Some(512 << 20),
+        first_only: budget.first_only,
+        cancel: Some(cancel.clone()),
+        ..Options::default()
+    };
+    let input = Input::Ast {
+        domain: &belief.domain,
+        problem: &belief.problem,
+    };
+    let outcome = pipeline::run(input, &opts, &mut |event| {
+        if budget.max_plans.is_some_and(|k| event.number >= k) {
+            cancel.cancel();
+        }
+    });
+    let done = |approved, refusal: Option<String>| Planned {
         approved,
-        improvements,
+        improvements: outcome.plans.len(),
         refusal,
         seconds: t0.elapsed().as_secs_f64(),
     };
-    let opts = GroundOptions {
-        deadline: Some(deadline),
-        ..GroundOptions::default()
+    let Some(best) = outcome.best() else {
+        return done(None, Some(format!("no plan: {:?}", outcome.status)));
     };
-    let grounded = match ground(&belief.domain, &belief.problem, &opts) {
-        Ok(g) => g,
-        Err(e) => return done(None, 0, Some(format!("grounding: {e}"))),
-    };
-    let search = SearchOptions {
-        limits: Limits {
-            deadline: Some(deadline),
-            memory_bytes: Some(512 << 20),
-        },
-        ..SearchOptions::default()
-    };
-    let mut best: Option<planner::search::Plan> = None;
-    let mut improvements = 0usize;
-    let result = solve_anytime(&grounded.task, &search, budget.first_only, &mut |found| {
-        improvements += 1;
-        best = Some(found.plan.clone());
-    });
-    if let Err(e) = result {
-        return done(None, improvements, Some(format!("search: {e}")));
-    }
-    let Some(best) = best else {
-        return done(None, 0, Some("no plan within the budget".to_string()));
-    };
-    match approve(belief, &print_ipc(&best)) {
-        Ok(a) => done(Some(a), improvements, None),
-        Err(reason) => done(None, improvements, Some(reason)),
+    match approve(belief, &print_ipc(&best.plan)) {
+        Ok(a) => done(Some(a), None),
+        Err(reason) => done(None, Some(reason)),
     }
 }
 

@@ -159,7 +159,11 @@ pub fn report(s: &QuadSearch) -> String {
         );
     }
     for d in &s.deviations {
-        let _ = writeln!(o, "deviation: step {} at {:.1} s ({:?}): {}", d.step, d.time, d.kind, d.message);
+        let _ = writeln!(
+            o,
+            "deviation: step {} at {:.1} s ({:?}): {}",
+            d.step, d.time, d.kind, d.message
+        );
     }
     o
 }

@@ -110,7 +110,11 @@ mod tests {
             x += v * s.cycle;
         }
         let p = 0.8 * s.wide_factor;
-        assert!((1.0 - miss - p).abs() < 0.02, "pass detects with {}", 1.0 - miss);
+        assert!(
+            (1.0 - miss - p).abs() < 0.02,
+            "pass detects with {}",
+            1.0 - miss
+        );
     }
 
     #[test]
@@ -142,7 +146,12 @@ mod tests {
         assert!((off - 0.8 * wide * (-0.5f64).exp()).abs() < 1e-12);
         // Outside the footprint: never.
         assert_eq!(
-            f(Terrain::Rough, Imager::Narrow, 0.0, cfg.narrow_footprint + 1.0),
+            f(
+                Terrain::Rough,
+                Imager::Narrow,
+                0.0,
+                cfg.narrow_footprint + 1.0
+            ),
             0.0
         );
     }

@@ -204,7 +204,10 @@ pub fn speed_markdown(
     let _ = writeln!(o, "| part | seconds (sum over runs) | per run | share |");
     let _ = writeln!(o, "|---|---:|---:|---:|");
     for (name, x) in [
-        ("observer: mission generation (MCS or heuristic map, candidates, PDDL)", t.observer),
+        (
+            "observer: mission generation (MCS or heuristic map, candidates, PDDL)",
+            t.observer,
+        ),
         ("planning: grounding, search, validation", t.planning),
         ("simulation: world, sensor, dispatch", t.simulation),
     ] {

@@ -99,7 +99,9 @@ mod tests {
                 origin: "a".into(),
                 destination: "b".into(),
             },
-            points: (0..=10).map(|i| Point::new(i as f64 * 500.0, 0.0)).collect(),
+            points: (0..=10)
+                .map(|i| Point::new(i as f64 * 500.0, 0.0))
+                .collect(),
             bounds: vec![b; 10],
         }
     }

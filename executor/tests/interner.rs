@@ -27,6 +27,7 @@ fn re_planning_keeps_the_symbol_table_flat() {
     let budget = Budget {
         seconds: 30.0,
         first_only: true,
+        max_plans: None,
     };
     let mut counts = Vec::new();
     for seed in 0..40u64 {
@@ -37,11 +38,17 @@ fn re_planning_keeps_the_symbol_table_flat() {
             } else {
                 Distribution::Heuristic
             },
-            lkp: LatLon { lat: 56.0, lon: -3.95 + 0.002 * (seed % 5) as f64 },
+            lkp: LatLon {
+                lat: 56.0,
+                lon: -3.95 + 0.002 * (seed % 5) as f64,
+            },
             bearing_deg: 80.0 + seed as f64,
             seed,
             delay: (seed % 4) as f64 * 30.0,
-            start: LatLon { lat: 56.0, lon: -3.95 },
+            start: LatLon {
+                lat: 56.0,
+                lon: -3.95,
+            },
             strong_wind: false,
         };
         let belief = observer::believe(&map, &req, &cfg, &projection).expect("belief");

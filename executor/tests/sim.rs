@@ -56,6 +56,7 @@ fn routes() -> Vec<RouteSpec> {
 const FIRST: Budget = Budget {
     seconds: 30.0,
     first_only: true,
+    max_plans: None,
 };
 
 fn experiment(runs: usize) -> Experiment {
@@ -159,7 +160,11 @@ fn replay_records_the_run_and_draws_it() {
     panic!("no hybrid run planned on the tiny map");
 }
 
-fn quad(platform: Platform, plan_strong: bool, world_strong: bool) -> executor::quadcopter::QuadSearch {
+fn quad(
+    platform: Platform,
+    plan_strong: bool,
+    world_strong: bool,
+) -> executor::quadcopter::QuadSearch {
     let mut cfg = SimConfig::builtin();
     cfg.mission.particles = 2000;
     if world_strong {
@@ -169,6 +174,7 @@ fn quad(platform: Platform, plan_strong: bool, world_strong: bool) -> executor::
     let budget = Budget {
         seconds: 3.0,
         first_only: false,
+        max_plans: None,
     };
     // A wall-clock budget here: the anytime plans are longer, which is what
     // the battery and confusion checks need; the checks hold for any plan.
@@ -179,10 +185,21 @@ fn quad(platform: Platform, plan_strong: bool, world_strong: bool) -> executor::
 fn valid_quadcopter_plans_never_run_out_of_battery_or_confusion() {
     for platform in [Platform::QuadOperate, Platform::QuadRecharge] {
         let s = quad(platform, false, false);
-        let plan = s.plan.as_ref().unwrap_or_else(|| panic!("{platform:?}: {:?}", s.refusal));
+        let plan = s
+            .plan
+            .as_ref()
+            .unwrap_or_else(|| panic!("{platform:?}: {:?}", s.refusal));
         assert!(s.completed, "{platform:?}: {:?}", s.deviations);
-        assert!(s.deviations.iter().all(|d| !d.kind.is_fatal()), "{:?}", s.deviations);
-        assert!(s.min_battery >= 0.0, "{platform:?}: battery {}", s.min_battery);
+        assert!(
+            s.deviations.iter().all(|d| !d.kind.is_fatal()),
+            "{:?}",
+            s.deviations
+        );
+        assert!(
+            s.min_battery >= 0.0,
+            "{platform:?}: battery {}",
+            s.min_battery
+        );
         let max = s.belief.quad.as_ref().expect("quad numbers").max_confusion;
         assert!(s.max_confusion_at_pattern <= max + 1e-9);
         assert!(!s.final_state.airborne, "the quadcopter lands at the end");
@@ -213,7 +230,12 @@ fn a_plan_that_breaks_a_condition_in_the_world_is_reported() {
             // The plan left enough margin even in strong wind: the world
             // still drew more than in light wind.
             assert!(s.completed);
-            assert!(s.min_battery < light.min_battery, "{} vs {}", s.min_battery, light.min_battery);
+            assert!(
+                s.min_battery < light.min_battery,
+                "{} vs {}",
+                s.min_battery,
+                light.min_battery
+            );
         }
     }
 }
@@ -226,11 +248,17 @@ fn a_vehicle_not_at_the_start_waypoint_is_reported_with_step_and_time() {
     let req = Request {
         platform: Platform::Uav,
         distribution: Distribution::MonteCarlo,
-        lkp: LatLon { lat: 56.0, lon: -3.95 },
+        lkp: LatLon {
+            lat: 56.0,
+            lon: -3.95,
+        },
         bearing_deg: 90.0,
         seed: 1,
         delay: 0.0,
-        start: LatLon { lat: 56.0, lon: -3.95 },
+        start: LatLon {
+            lat: 56.0,
+            lon: -3.95,
+        },
         strong_wind: false,
     };
     let belief = observer::believe(&map, &req, &cfg, &projection).expect("belief");
@@ -261,16 +289,24 @@ fn a_plan_the_validator_rejects_is_never_approved() {
     let req = Request {
         platform: Platform::Uav,
         distribution: Distribution::Heuristic,
-        lkp: LatLon { lat: 56.0, lon: -3.95 },
+        lkp: LatLon {
+            lat: 56.0,
+            lon: -3.95,
+        },
         bearing_deg: 90.0,
         seed: 1,
         delay: 0.0,
-        start: LatLon { lat: 56.0, lon: -3.95 },
+        start: LatLon {
+            lat: 56.0,
+            lon: -3.95,
+        },
         strong_wind: false,
     };
     let belief = observer::believe(&tiny(), &req, &cfg, &projection).expect("belief");
     let pattern = belief.patterns.keys().next().expect("a pattern").clone();
     // A pattern flown from the wrong waypoint: the validator refuses it.
-    let bad = format!("0.000: (fly origin origin) [1.000]\n1.001: (doSpiral origin origin {pattern}) [10.000]\n");
+    let bad = format!(
+        "0.000: (fly origin origin) [1.000]\n1.001: (doSpiral origin origin {pattern}) [10.000]\n"
+    );
     assert!(planning::approve(&belief, &bad).is_err());
 }

@@ -50,6 +50,10 @@ pub struct RunArgs {
     /// (results then do not depend on the machine's speed).
     #[arg(long)]
     pub plan_first: bool,
+    /// Dispatch the K-th plan (or the best before --plan-time runs out): with
+    /// a generous --plan-time, results do not depend on the machine's speed.
+    #[arg(long, value_name = "K")]
+    pub plan_count: Option<usize>,
     /// Runs in parallel (threads).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
@@ -107,8 +111,8 @@ fn settings(path: Option<&PathBuf>) -> anyhow::Result<SimConfig> {
     match path {
         None => Ok(SimConfig::builtin()),
         Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("reading {}", p.display()))?;
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
             SimConfig::parse(&text).with_context(|| p.display().to_string())
         }
     }
@@ -157,19 +161,26 @@ fn experiment_run(args: RunArgs) -> anyhow::Result<ExitCode> {
         budget: Budget {
             seconds: args.plan_time,
             first_only: args.plan_first,
+            max_plans: args.plan_count,
         },
     };
     if let Some(tasks) = args.slurm {
         return slurm(&args, tasks, &out_dir);
     }
     let map = generators::map::scotland().context("the built-in Scotland map")?;
-    let specs: Vec<RouteSpec> = RouteSpec::defaults().into_iter().take(args.routes).collect();
+    let specs: Vec<RouteSpec> = RouteSpec::defaults()
+        .into_iter()
+        .take(args.routes)
+        .collect();
     let (world, routes) = World::build(&map, &specs, &cfg.world)?;
     if let Some(r) = &args.replay {
         return replay(r, &world, &routes, &cfg, &exp, &out_dir);
     }
-    let shard = shard_of(args.shard.as_deref())?;
-    let owns = |i: usize| shard.is_none_or(|(k, n)| i % n == k - 1);
+    let shard: cluster::Shard = match args.shard.as_deref() {
+        Some(s) => s.parse().map_err(|e| anyhow::anyhow!("--shard: {e}"))?,
+        None => cluster::Shard::ALL,
+    };
+    let owns = |i: usize| shard.owns(i);
     let total = experiment::jobs(&exp, routes.len())
         .iter()
         .filter(|j| owns(j.index))
@@ -188,9 +199,8 @@ fn experiment_run(args: RunArgs) -> anyhow::Result<ExitCode> {
         .build()
         .context("starting the worker threads")?;
     let t0 = Instant::now();
-    let outputs = pool.install(|| {
-        experiment::run(&world, &routes, &cfg, &exp, &owns, &|| bar.inc(1))
-    });
+    let outputs =
+        pool.install(|| experiment::run(&world, &routes, &cfg, &exp, &owns, &|| bar.inc(1)));
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
     let results: Vec<_> = outputs.iter().map(|o| o.result.clone()).collect();
@@ -231,17 +241,6 @@ fn experiment_run(args: RunArgs) -> anyhow::Result<ExitCode> {
     }
     writeln!(o, "wrote {}", out_dir.join("speed.md").display())?;
     Ok(ExitCode::SUCCESS)
-}
-
-// Until the shared `cluster` crate lands on main.
-fn shard_of(s: Option<&str>) -> anyhow::Result<Option<(usize, usize)>> {
-    let Some(s) = s else { return Ok(None) };
-    let (a, b) = s.split_once('/').context("--shard wants I/N")?;
-    let (i, n): (usize, usize) = (a.parse()?, b.parse()?);
-    if n == 0 || i == 0 || i > n {
-        bail!("--shard {s}: I must be between 1 and N");
-    }
-    Ok(Some((i, n)))
 }
 
 fn replay(
@@ -335,14 +334,37 @@ fn slurm(args: &RunArgs, tasks: usize, out_dir: &std::path::Path) -> anyhow::Res
     if args.plan_first {
         flags.push_str(" --plan-first");
     }
+    if let Some(k) = args.plan_count {
+        flags.push_str(&format!(" --plan-count {k}"));
+    }
     if let Some(c) = &args.config {
         flags.push_str(&format!(" --config {}", c.display()));
     }
-    let script = format!("{tasks} {flags} {}", out_dir.display());
+    let exe = std::env::current_exe()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|_| "tplan".to_string());
+    let dir = out_dir.display().to_string();
+    let array = cluster::SlurmArray {
+        job_name: "tplan-sim".to_string(),
+        shards: tasks,
+        command: format!("{exe} sim {flags} --shard {{shard}} --out {dir}/shard-{{index}}"),
+        minutes: 120,
+        memory_mb: 4096,
+        cpus: args.jobs.max(1),
+        log_dir: dir.clone(),
+        parallel: None,
+        then: Some(format!("{exe} sim merge {dir}/shard-* --out {dir}/merged")),
+    };
+    let script = array.script();
     std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
     let path = out_dir.join("sim-array.sbatch");
     executor::output::write_atomic(&path, script.as_bytes())?;
-    println!("wrote {} ({} tasks); submit with: sbatch {}", path.display(), tasks, path.display());
+    println!(
+        "wrote {} ({} tasks); submit with: sbatch {}",
+        path.display(),
+        tasks,
+        path.display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 
@@ -352,8 +374,10 @@ fn quadcopter(args: QuadArgs) -> anyhow::Result<ExitCode> {
     let budget = Budget {
         seconds: args.plan_time,
         first_only: false,
+        max_plans: None,
     };
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
     let mut o = std::io::stdout().lock();
     for (name, platform) in [
         ("operate", executor::observer::Platform::QuadOperate),
