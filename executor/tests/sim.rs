@@ -160,31 +160,27 @@ fn replay_records_the_run_and_draws_it() {
     panic!("no hybrid run planned on the tiny map");
 }
 
-fn quad(
-    platform: Platform,
-    plan_strong: bool,
-    world_strong: bool,
-) -> executor::quadcopter::QuadSearch {
+fn quad(platform: Platform, world_wind: Option<f64>) -> executor::quadcopter::QuadSearch {
     let mut cfg = SimConfig::builtin();
     cfg.mission.particles = 2000;
-    if world_strong {
+    if let Some(factor) = world_wind {
         cfg.quadcopter.wind = executor::config::WindSetting::Strong;
+        cfg.quadcopter.strong_wind_factor = factor;
     }
     let map = generators::map::scotland().expect("map");
+    // A wall-clock budget: the checks below hold for any plan found.
     let budget = Budget {
         seconds: 3.0,
         first_only: false,
         max_plans: None,
     };
-    // A wall-clock budget here: the anytime plans are longer, which is what
-    // the battery and confusion checks need; the checks hold for any plan.
-    executor::quadcopter::search(&map, &cfg, platform, 3, budget, plan_strong).expect("mission")
+    executor::quadcopter::search(&map, &cfg, platform, 3, budget, false).expect("mission")
 }
 
 #[test]
 fn valid_quadcopter_plans_never_run_out_of_battery_or_confusion() {
     for platform in [Platform::QuadOperate, Platform::QuadRecharge] {
-        let s = quad(platform, false, false);
+        let s = quad(platform, None);
         let plan = s
             .plan
             .as_ref()
@@ -195,11 +191,7 @@ fn valid_quadcopter_plans_never_run_out_of_battery_or_confusion() {
             "{:?}",
             s.deviations
         );
-        assert!(
-            s.min_battery >= 0.0,
-            "{platform:?}: battery {}",
-            s.min_battery
-        );
+        assert!(s.min_battery >= 0.0, "{platform:?}: battery {}", s.min_battery);
         let max = s.belief.quad.as_ref().expect("quad numbers").max_confusion;
         assert!(s.max_confusion_at_pattern <= max + 1e-9);
         assert!(!s.final_state.airborne, "the quadcopter lands at the end");
@@ -211,33 +203,22 @@ fn valid_quadcopter_plans_never_run_out_of_battery_or_confusion() {
 
 #[test]
 fn a_plan_that_breaks_a_condition_in_the_world_is_reported() {
-    // The plan assumes light wind; the world blows strong wind, so the
-    // battery drains 25 % faster than planned.
-    let s = quad(Platform::QuadOperate, false, true);
-    let light = quad(Platform::QuadOperate, false, false);
-    assert!(s.plan.is_some());
-    let broke = s
+    // The plan assumes light wind; the world's wind drains the battery three
+    // times as fast, so the first pattern (about a third of the charge as
+    // planned) cannot be paid for after the take-off.
+    let s = quad(Platform::QuadOperate, Some(3.0));
+    let plan = s.plan.as_ref().expect("a plan");
+    assert!(!s.completed, "{}", plan.text);
+    let d = s
         .deviations
         .iter()
-        .find(|d| d.kind == DeviationKind::Battery);
-    match broke {
-        Some(d) => {
-            assert!(!s.completed);
-            assert!(d.step >= 1 && d.time > 0.0, "{d:?}");
-            assert!(d.message.contains("battery"), "{}", d.message);
-        }
-        None => {
-            // The plan left enough margin even in strong wind: the world
-            // still drew more than in light wind.
-            assert!(s.completed);
-            assert!(
-                s.min_battery < light.min_battery,
-                "{} vs {}",
-                s.min_battery,
-                light.min_battery
-            );
-        }
-    }
+        .find(|d| d.kind == DeviationKind::Battery)
+        .unwrap_or_else(|| panic!("no battery deviation: {:?}", s.deviations));
+    assert!(d.kind.is_fatal());
+    assert!(d.step >= 2 && d.time > 0.0, "{d:?}");
+    assert!(d.message.contains("battery"), "{}", d.message);
+    // Nothing from the broken step on was flown.
+    assert!(s.flown.iter().all(|m| m.step < d.step));
 }
 
 #[test]
