@@ -13,7 +13,7 @@
 set -euo pipefail
 
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
-out="${1:-$repo/target/sim-slurm}"
+out="$(realpath -m "${1:-$repo/target/sim-slurm}")"
 tasks="${TASKS:-4}"
 routes="${ROUTES:-3}"
 runs="${RUNS:-4}"
@@ -35,7 +35,7 @@ mkdir -p "$out"
 
 # The array script: one shard per task, into $out/array/shard-I.
 "$tplan" sim "${flags[@]}" --slurm "$tasks" --out "$out/array"
-job=$(cd "$out/array" && sbatch --parsable --wait sim-array.sbatch)
+job=$(sbatch --parsable --wait "$out/array/sim-array.sbatch")
 echo "array job $job finished"
 
 "$tplan" sim merge "$out"/array/shard-* --out "$out/merged"

@@ -338,12 +338,18 @@ fn slurm(args: &RunArgs, tasks: usize, out_dir: &std::path::Path) -> anyhow::Res
         flags.push_str(&format!(" --plan-count {k}"));
     }
     if let Some(c) = &args.config {
+        let c = std::fs::canonicalize(c).with_context(|| format!("resolving {}", c.display()))?;
         flags.push_str(&format!(" --config {}", c.display()));
     }
     let exe = std::env::current_exe()
         .map(|p| p.display().to_string())
         .unwrap_or_else(|_| "tplan".to_string());
-    let dir = out_dir.display().to_string();
+    std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
+    // Absolute: the tasks run in whatever directory Slurm starts them.
+    let dir = std::fs::canonicalize(out_dir)
+        .with_context(|| format!("resolving {}", out_dir.display()))?
+        .display()
+        .to_string();
     let array = cluster::SlurmArray {
         job_name: "tplan-sim".to_string(),
         shards: tasks,
