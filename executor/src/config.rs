@@ -187,9 +187,8 @@ impl SimConfig {
         if !(self.world.margin.is_finite() && self.world.margin >= 0.0) {
             return bad("world.margin must be a non-negative number");
         }
-        if !(self.mission.predict_time.is_finite() && self.mission.predict_time >= 0.0)
-            || !(self.mission.acquire_time.is_finite() && self.mission.acquire_time >= 0.0)
-        {
+        let non_negative = |x: f64| x.is_finite() && x >= 0.0;
+        if !(non_negative(self.mission.predict_time) && non_negative(self.mission.acquire_time)) {
             return bad("mission.predict_time and mission.acquire_time must be non-negative");
         }
         if self.mission.particles == 0 || self.mission.checkpoints == 0 {

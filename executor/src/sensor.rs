@@ -58,7 +58,7 @@ pub fn detection_probability(cfg: &SensorConfig, frame: &Frame, frames_per_pass:
         Imager::Narrow => (cfg.narrow_factor, cfg.narrow_footprint),
         Imager::Wide => (cfg.wide_factor, cfg.wide_footprint),
     };
-    if !(frame.distance <= footprint) {
+    if frame.distance.is_nan() || frame.distance > footprint {
         return 0.0;
     }
     let sigma = footprint / 2.0;

@@ -42,8 +42,8 @@ impl Journey {
         let mut enter = Vec::with_capacity(steps + 1);
         let mut t = 0.0;
         enter.push(t);
-        for k in 0..steps {
-            t += route.points[k].dist(route.points[k + 1]) / speed[k].max(0.1);
+        for (k, v) in speed.iter().enumerate() {
+            t += route.points[k].dist(route.points[k + 1]) / v.max(0.1);
             enter.push(t);
         }
         Journey { enter, speed }

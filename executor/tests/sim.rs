@@ -191,7 +191,11 @@ fn valid_quadcopter_plans_never_run_out_of_battery_or_confusion() {
             "{:?}",
             s.deviations
         );
-        assert!(s.min_battery >= 0.0, "{platform:?}: battery {}", s.min_battery);
+        assert!(
+            s.min_battery >= 0.0,
+            "{platform:?}: battery {}",
+            s.min_battery
+        );
         let max = s.belief.quad.as_ref().expect("quad numbers").max_confusion;
         assert!(s.max_confusion_at_pattern <= max + 1e-9);
         assert!(!s.final_state.airborne, "the quadcopter lands at the end");
