@@ -36,6 +36,8 @@ enum Command {
     Gen(cmd::gen::GenArgs),
     /// Planning-competition campaign: planners x suites under limits, validated, scored.
     Bench(cmd::bench::BenchArgs),
+    /// Simulate search-and-tracking missions: track, lose, plan, dispatch (docs/sim.md).
+    Sim(cmd::sim::SimArgs),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Some(Command::Plan(args)) => cmd::plan::run(args),
         Some(Command::Gen(args)) => cmd::gen::run(args),
         Some(Command::Bench(args)) => cmd::bench::run(args),
+        Some(Command::Sim(args)) => cmd::sim::run(args),
         None => cmd::plan::run(cli.plan),
     };
     match result {
