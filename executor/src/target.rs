@@ -93,6 +93,7 @@ mod tests {
         let b = EdgeSpeed {
             vmin: 10.0,
             vmax: 20.0,
+            length: 500.0,
         };
         Route {
             spec: RouteSpec {

@@ -175,6 +175,10 @@ impl World {
                 self.graph.edge(w[0], w[1]).unwrap_or(EdgeSpeed {
                     vmin: 1.0,
                     vmax: 1.0,
+                    length: self
+                        .graph
+                        .node_centre(w[0])
+                        .dist(self.graph.node_centre(w[1])),
                 })
             })
             .collect();

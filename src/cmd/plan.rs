@@ -139,7 +139,10 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
     if loaded {
         eprintln!("{}", pipeline::summary(&outcome, &opts));
     }
-    if matches!(outcome.status, Status::Unsolvable { .. } | Status::Exhausted) {
+    if matches!(
+        outcome.status,
+        Status::Unsolvable { .. } | Status::Exhausted
+    ) {
         // Name the zero-duration actions that can never run (W0211).
         for d in outcome
             .diagnostics
