@@ -16,6 +16,7 @@ mod deadline;
 
 use super::interval::{apply_op, eval_interval, Interval};
 use crate::search::eval::{eval_expr, View};
+use crate::search::limits::{LimitHit, Watch};
 use crate::search::state::State;
 use crate::search::successor::Snap;
 use crate::task::{ActionId, CompOp, Condition, Effects, Formula, NumCond, NumEffect, Task};
@@ -78,8 +79,8 @@ pub struct Trpg<'t> {
     /// Pseudo fact of each durative action.
     started: Vec<Option<u32>>,
     /// Relaxed actions with each (pseudo) fact as a positive / negative precondition.
-    by_pos: Vec<Vec<u32>>,
-    by_neg: Vec<Vec<u32>>,
+    by_pos: FlatLists,
+    by_neg: FlatLists,
     /// Number of fact preconditions of each relaxed action.
     base_count: Vec<u32>,
     /// The relaxed action also has numeric or complex preconditions.
@@ -93,8 +94,92 @@ pub struct Trpg<'t> {
     task_goal_num: usize,
     /// Facts that timed events take away for good (see [`deadline`]).
     deadlines: deadline::Deadlines,
+    /// The add and delete lists of all relaxed actions, flat (the graph's
+    /// inner loop reads them for every reached action: one contiguous run
+    /// each instead of two heap blocks).
+    adds: FlatLists,
+    dels: FlatLists,
+    /// The relaxed action has numeric effects.
+    has_num_effects: Vec<bool>,
+    /// The buffers of the last evaluation, reused by the next: a large
+    /// task's graph takes tens of megabytes, and fresh pages for each
+    /// evaluation cost more than filling them.
+    spare: std::sync::Mutex<Spare>,
 }
 
+#[derive(Debug, Default)]
+struct Spare {
+    graph: Option<Graph>,
+    count: Vec<u32>,
+    order: IndexOrder,
+    chosen: Vec<u32>,
+    fact_done: Vec<bool>,
+    neg_done: Vec<bool>,
+}
+
+/// Clears `v` and fills it with `n` copies of `value`, keeping its allocation.
+fn refill<T: Clone>(v: &mut Vec<T>, n: usize, value: T) {
+    v.clear();
+    v.resize(n, value);
+}
+
+/// Lists of facts stored end to end: list `i` is `items[start[i]..start[i + 1]]`.
+#[derive(Debug, Default)]
+struct FlatLists {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl FlatLists {
+    fn new<'a>(lists: impl Iterator<Item = &'a [u32]>) -> FlatLists {
+        let mut flat = FlatLists {
+            start: vec![0],
+            items: Vec::new(),
+        };
+        for list in lists {
+            flat.items.extend_from_slice(list);
+            flat.start.push(flat.items.len() as u32);
+        }
+        flat
+    }
+
+    /// For each of `n` facts, the (increasing) indices of the lists that
+    /// hold it (`lists` yields facts below `n`).
+    fn inverse<'a>(n: usize, lists: impl Iterator<Item = &'a [u32]> + Clone) -> FlatLists {
+        let mut start = vec![0u32; n + 1];
+        for &f in lists.clone().flatten() {
+            if let Some(c) = start.get_mut(f as usize + 1) {
+                *c += 1;
+            }
+        }
+        for k in 1..start.len() {
+            start[k] += start[k - 1];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; start.last().copied().unwrap_or(0) as usize];
+        for (i, list) in lists.enumerate() {
+            for &f in list {
+                if let Some(at) = fill.get_mut(f as usize) {
+                    if let Some(slot) = items.get_mut(*at as usize) {
+                        *slot = i as u32;
+                    }
+                    *at += 1;
+                }
+            }
+        }
+        FlatLists { start, items }
+    }
+
+    #[inline]
+    fn get(&self, i: usize) -> &[u32] {
+        match (self.start.get(i), self.start.get(i + 1)) {
+            (Some(&a), Some(&b)) => self.items.get(a as usize..b as usize).unwrap_or(&[]),
+            _ => &[],
+        }
+    }
+}
+
+#[derive(Debug, Default)]
 struct Graph {
     fact_layer: Vec<u32>,
     neg_layer: Vec<u32>,
@@ -107,6 +192,17 @@ struct Graph {
 
 impl<'t> Trpg<'t> {
     pub fn new(task: &'t Task) -> Trpg<'t> {
+        match Self::new_watched(task, &Watch::unlimited()) {
+            Ok(t) => t,
+            // An unlimited watch never stops: the graph is complete.
+            Err(_) => Self::new(task),
+        }
+    }
+
+    /// [`Trpg::new`], polling `watch` over the actions (a task with a
+    /// million actions takes about a second): `Err` when a limit is seen.
+    pub fn new_watched(task: &'t Task, watch: &Watch) -> Result<Trpg<'t>, LimitHit> {
+        let stopped = || watch.hit().unwrap_or(LimitHit::Time);
         let n_facts = task.facts.len();
         let mut t = Trpg {
             task,
@@ -116,17 +212,24 @@ impl<'t> Trpg<'t> {
             end_index: Vec::new(),
             event_index: Vec::new(),
             started: Vec::new(),
-            by_pos: Vec::new(),
-            by_neg: Vec::new(),
+            by_pos: FlatLists::default(),
+            by_neg: FlatLists::default(),
             base_count: Vec::new(),
             needs_check: Vec::new(),
             uses_duration: vec![false; task.actions.len()],
             goal_num: task.goal.num.clone(),
             task_goal_num: task.goal.num.len(),
             deadlines: deadline::Deadlines::default(),
+            adds: FlatLists::default(),
+            dels: FlatLists::default(),
+            has_num_effects: Vec::new(),
+            spare: Default::default(),
         };
         let mut next_pseudo = n_facts as u32;
         for (i, a) in task.actions.iter().enumerate() {
+            if watch.tick() {
+                return Err(stopped());
+            }
             let id = ActionId(i as u32);
             let pseudo = if a.durative {
                 next_pseudo += 1;
@@ -194,21 +297,16 @@ impl<'t> Trpg<'t> {
             t.event_index.push((first..t.actions.len()).collect());
         }
         let n_all = t.n_all();
-        t.by_pos = vec![Vec::new(); n_all];
-        t.by_neg = vec![Vec::new(); n_all];
-        for (i, a) in t.actions.iter_mut().enumerate() {
+        for a in t.actions.iter_mut() {
+            if watch.tick() {
+                return Err(stopped());
+            }
             a.pos.sort_unstable();
             a.pos.dedup();
             a.neg.sort_unstable();
             a.neg.dedup();
             a.pos.retain(|&f| (f as usize) < n_all);
             a.neg.retain(|&f| (f as usize) < n_all);
-            for &f in &a.pos {
-                t.by_pos[f as usize].push(i as u32);
-            }
-            for &f in &a.neg {
-                t.by_neg[f as usize].push(i as u32);
-            }
             t.base_count.push((a.pos.len() + a.neg.len()) as u32);
             t.needs_check
                 .push(!a.num.is_empty() || !a.complex.is_empty());
@@ -223,8 +321,16 @@ impl<'t> Trpg<'t> {
                 }
             }
         }
+        t.by_pos = FlatLists::inverse(n_all, t.actions.iter().map(|a| a.pos.as_slice()));
+        t.by_neg = FlatLists::inverse(n_all, t.actions.iter().map(|a| a.neg.as_slice()));
         t.deadlines = deadline::Deadlines::new(&t);
-        t
+        t.adds = FlatLists::new(t.actions.iter().map(|a| a.add.as_slice()));
+        t.dels = FlatLists::new(t.actions.iter().map(|a| a.del.as_slice()));
+        t.has_num_effects = t.actions.iter().map(|a| !a.effects.is_empty()).collect();
+        match watch.poll() {
+            Some(hit) => Err(hit),
+            None => Ok(t),
+        }
     }
 
     /// Pushes a relaxed action and its conditional effects; returns its index.
@@ -299,8 +405,29 @@ impl<'t> Trpg<'t> {
     /// The relaxed plan estimate of `s`; `None` when the relaxation cannot
     /// reach the goal (and the bound, if set).
     pub fn estimate(&self, s: &State) -> Option<Estimate> {
-        let g = self.build(s)?;
-        Some(self.extract(s, &g))
+        self.estimate_watched(s, &Watch::unlimited())
+            .ok()
+            .flatten()
+    }
+
+    /// [`Trpg::estimate`], stopping with the limit `watch` sees (it is
+    /// polled inside the graph's loops).
+    pub fn estimate_watched(&self, s: &State, watch: &Watch) -> Result<Option<Estimate>, LimitHit> {
+        let mut spare = std::mem::take(
+            &mut *self.spare.lock().unwrap_or_else(|e| e.into_inner()),
+        );
+        let built = self.build(s, watch, &mut spare);
+        let result = match built {
+            Ok(Some(g)) => {
+                let e = self.extract(s, &g, &mut spare);
+                spare.graph = Some(g);
+                Ok(Some(e))
+            }
+            Ok(None) => Ok(None),
+            Err(hit) => Err(hit),
+        };
+        *self.spare.lock().unwrap_or_else(|e| e.into_inner()) = spare;
+        result
     }
 
     /// False for events already applied and starts of open actions.
@@ -353,16 +480,47 @@ impl<'t> Trpg<'t> {
         Interval { lo, hi: hi.max(lo) }
     }
 
-    fn build(&self, s: &State) -> Option<Graph> {
+    /// Marks the relaxed actions that cannot happen in `s`: the starts of
+    /// open actions (with their conditional effects) and the events already
+    /// applied (as [`Trpg::live`] says, without visiting every action).
+    fn mark_dead(&self, s: &State, count: &mut [u32]) {
+        for o in &s.open {
+            let id = o.action.index();
+            let (Some(&first), Some(&Some(end))) =
+                (self.start_index.get(id), self.end_index.get(id))
+            else {
+                continue;
+            };
+            for c in count.iter_mut().take(end).skip(first) {
+                *c = u32::MAX;
+            }
+        }
+        for list in self.event_index.iter().take(s.next_event as usize) {
+            for &i in list {
+                if let Some(c) = count.get_mut(i) {
+                    *c = u32::MAX;
+                }
+            }
+        }
+    }
+
+    fn build(
+        &self,
+        s: &State,
+        watch: &Watch,
+        spare: &mut Spare,
+    ) -> Result<Option<Graph>, LimitHit> {
+        let stopped = || watch.hit().unwrap_or(LimitHit::Time);
         let n = self.n_all();
-        let mut g = Graph {
-            fact_layer: vec![INF; n],
-            neg_layer: vec![INF; n],
-            fact_achiever: vec![usize::MAX; n],
-            neg_achiever: vec![usize::MAX; n],
-            action_layer: vec![INF; self.actions.len()],
-            vars: vec![s.values.iter().map(|v| v.map(Interval::point)).collect()],
-        };
+        let mut g = spare.graph.take().unwrap_or_default();
+        refill(&mut g.fact_layer, n, INF);
+        refill(&mut g.neg_layer, n, INF);
+        refill(&mut g.fact_achiever, n, usize::MAX);
+        refill(&mut g.neg_achiever, n, usize::MAX);
+        refill(&mut g.action_layer, self.actions.len(), INF);
+        g.vars.clear();
+        g.vars
+            .push(s.values.iter().map(|v| v.map(Interval::point)).collect());
         for f in 0..self.n_facts {
             let derived = self.task.facts.get(f).is_some_and(|x| x.derived);
             if s.facts.contains(crate::task::FactId(f as u32)) {
@@ -385,23 +543,31 @@ impl<'t> Trpg<'t> {
                 }
             }
         }
-        let mut count = self.base_count.clone();
+        let count = &mut spare.count;
+        count.clear();
+        count.extend_from_slice(&self.base_count);
+        self.mark_dead(s, count);
         let late = self.too_late(s);
-        for (i, a) in self.actions.iter().enumerate() {
-            if !self.live(a, s) || late.get(i).copied().unwrap_or(false) {
+        for (i, &is_late) in late.iter().enumerate() {
+            if is_late {
                 count[i] = u32::MAX;
             }
+        }
+        if watch.poll().is_some() {
+            return Err(stopped());
         }
         // Actions whose fact preconditions all hold: `ready` fire at once,
         // `checklist` wait for their numeric/complex conditions.
         let mut ready: Vec<usize> = Vec::new();
         let mut checklist: Vec<usize> = Vec::new();
         let mut reached_facts: Vec<(u32, bool)> = Vec::new();
+        // Only facts some action reads count down anything (most of a large
+        // task's facts are the pseudo facts of starts, false and unread).
         for f in 0..g.fact_layer.len() {
-            if g.fact_layer[f] == 0 {
+            if g.fact_layer[f] == 0 && !self.by_pos.get(f).is_empty() {
                 reached_facts.push((f as u32, true));
             }
-            if g.neg_layer[f] == 0 {
+            if g.neg_layer[f] == 0 && !self.by_neg.get(f).is_empty() {
                 reached_facts.push((f as u32, false));
             }
         }
@@ -414,7 +580,7 @@ impl<'t> Trpg<'t> {
                 }
             }
         }
-        self.release(&reached_facts, &mut count, &mut ready, &mut checklist);
+        self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
         let durations: Vec<Interval> = self
             .uses_duration
             .iter()
@@ -433,13 +599,18 @@ impl<'t> Trpg<'t> {
                 .unwrap_or(Interval::point(0.0))
         };
         let mut numeric_active: Vec<usize> = Vec::new();
+        let order = &mut spare.order;
+        order.reset(self.actions.len());
         let mut layer = 0u32;
         loop {
+            if watch.poll().is_some() {
+                return Err(stopped());
+            }
             if self.goal_reached(s, &g, layer) {
-                return Some(g);
+                return Ok(Some(g));
             }
             if layer >= MAX_LAYERS {
-                return None;
+                return Ok(None);
             }
             let cur = g.vars.last().cloned().unwrap_or_default();
             let mut newly = std::mem::take(&mut ready);
@@ -452,13 +623,15 @@ impl<'t> Trpg<'t> {
                     true
                 }
             });
-            newly.sort_unstable();
+            order.sort(&mut newly);
             let mut changed = !newly.is_empty();
             reached_facts.clear();
             for &i in &newly {
+                if watch.tick() {
+                    return Err(stopped());
+                }
                 g.action_layer[i] = layer;
-                let a = &self.actions[i];
-                for &f in &a.add {
+                for &f in self.adds.get(i) {
                     if let Some(l) = g.fact_layer.get_mut(f as usize) {
                         if *l == INF {
                             *l = layer + 1;
@@ -467,7 +640,7 @@ impl<'t> Trpg<'t> {
                         }
                     }
                 }
-                for &f in &a.del {
+                for &f in self.dels.get(i) {
                     if let Some(l) = g.neg_layer.get_mut(f as usize) {
                         if *l == INF {
                             *l = layer + 1;
@@ -476,7 +649,7 @@ impl<'t> Trpg<'t> {
                         }
                     }
                 }
-                if !a.effects.is_empty() {
+                if self.has_num_effects[i] {
                     numeric_active.push(i);
                 }
             }
@@ -531,9 +704,9 @@ impl<'t> Trpg<'t> {
                 }
             }
             let fact_change = !reached_facts.is_empty();
-            self.release(&reached_facts, &mut count, &mut ready, &mut checklist);
+            self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
             if !changed && !fact_change {
-                return None;
+                return Ok(None);
             }
             // A layer where only unbounded numeric growth happens and nothing
             // new becomes applicable: stop once no pending condition moves.
@@ -541,7 +714,7 @@ impl<'t> Trpg<'t> {
                 && !fact_change
                 && !self.numeric_progress(s, &checklist, &cur, &next, &dur)
             {
-                return None;
+                return Ok(None);
             }
             g.vars.push(next);
             layer += 1;
@@ -557,14 +730,18 @@ impl<'t> Trpg<'t> {
         count: &mut [u32],
         ready: &mut Vec<usize>,
         checklist: &mut Vec<usize>,
-    ) {
+        watch: &Watch,
+    ) -> Result<(), LimitHit> {
         for &(f, positive) in facts {
+            if watch.tick() {
+                return Err(watch.hit().unwrap_or(LimitHit::Time));
+            }
             let users = if positive {
                 self.by_pos.get(f as usize)
             } else {
                 self.by_neg.get(f as usize)
             };
-            for &i in users.into_iter().flatten() {
+            for &i in users {
                 let i = i as usize;
                 let Some(c) = count.get_mut(i) else { continue };
                 if *c == u32::MAX || *c == 0 {
@@ -580,6 +757,7 @@ impl<'t> Trpg<'t> {
                 }
             }
         }
+        Ok(())
     }
 
     /// True when some pending action's (or the goal's) unsatisfied numeric
@@ -681,15 +859,18 @@ impl<'t> Trpg<'t> {
                 .all(|f| formula_holds(f, g, vars, d, layer))
     }
 
-    fn extract(&self, s: &State, g: &Graph) -> Estimate {
+    fn extract(&self, s: &State, g: &Graph, spare: &mut Spare) -> Estimate {
         let top = (g.vars.len() as u32).saturating_sub(1);
+        refill(&mut spare.chosen, self.actions.len(), 0u32);
+        refill(&mut spare.fact_done, g.fact_layer.len(), false);
+        refill(&mut spare.neg_done, g.neg_layer.len(), false);
         let mut ex = Extraction {
             t: self,
             s,
             g,
-            chosen: vec![0u32; self.actions.len()],
-            fact_done: vec![false; g.fact_layer.len()],
-            neg_done: vec![false; g.neg_layer.len()],
+            chosen: std::mem::take(&mut spare.chosen),
+            fact_done: std::mem::take(&mut spare.fact_done),
+            neg_done: std::mem::take(&mut spare.neg_done),
             agenda: vec![Vec::new(); top as usize + 2],
         };
         let goal = &self.task.goal;
@@ -729,6 +910,9 @@ impl<'t> Trpg<'t> {
         }
         helpful.sort_unstable();
         helpful.dedup();
+        spare.chosen = ex.chosen;
+        spare.fact_done = ex.fact_done;
+        spare.neg_done = ex.neg_done;
         Estimate { h, helpful }
     }
 }
@@ -978,6 +1162,43 @@ impl Extraction<'_, '_> {
         if let Some((gain, _, i)) = best {
             let reps = (deficit / gain).ceil().clamp(1.0, MAX_REPEAT) as u32;
             self.choose(i, reps);
+        }
+    }
+}
+
+/// Puts the action indices reached in one layer in increasing order (the
+/// first achiever of a fact is the lowest index): by sorting when they are
+/// few, by a bitmap pass when they are many (a layer of a large task can
+/// reach a million actions, and sorting them cost more than the rest of the
+/// layer).
+#[derive(Debug, Default)]
+struct IndexOrder {
+    bits: Vec<u64>,
+}
+
+impl IndexOrder {
+    /// Room for indices below `n` (the bitmap is all zeros between uses).
+    fn reset(&mut self, n: usize) {
+        self.bits.resize(n.div_ceil(64), 0);
+    }
+
+    fn sort(&mut self, indices: &mut Vec<usize>) {
+        if indices.len() < self.bits.len() {
+            indices.sort_unstable();
+            return;
+        }
+        for &i in indices.iter() {
+            if let Some(w) = self.bits.get_mut(i / 64) {
+                *w |= 1 << (i % 64);
+            }
+        }
+        indices.clear();
+        for (k, w) in self.bits.iter_mut().enumerate() {
+            let mut word = std::mem::take(w);
+            while word != 0 {
+                indices.push(k * 64 + word.trailing_zeros() as usize);
+                word &= word - 1;
+            }
         }
     }
 }

@@ -76,6 +76,20 @@ pub struct AnytimeResult {
 }
 
 impl AnytimeResult {
+    /// A run stopped by `hit` before its search began (while the search
+    /// structures of `task` were built).
+    pub fn stopped_early(task: &crate::task::Task, hit: LimitHit, t0: Instant) -> AnytimeResult {
+        AnytimeResult {
+            first: Outcome::Limit(hit),
+            plans: Vec::new(),
+            stop: None,
+            criterion: Criterion::new(task).kind(),
+            stats: SearchStats::default(),
+            rounds: 0,
+            elapsed: t0.elapsed(),
+        }
+    }
+
     /// The best (last) plan.
     pub fn best(&self) -> Option<&Found> {
         self.plans.last()
@@ -193,7 +207,7 @@ fn improve(
     if let Some(plan) = engine.goal(&init) {
         return Ok((plan, false));
     }
-    let Some(est) = engine.evaluate(&init) else {
+    let Some(est) = engine.evaluate(&init)? else {
         return Err(NoPlan::Exhausted);
     };
     if *use_ehc {

@@ -19,11 +19,11 @@ pub fn weighted_astar(engine: &mut Engine<'_, '_>, start: Node, w: u64) -> Resul
         if let Some(hit) = engine.limit(stored + closed.bytes()) {
             return Err(NoPlan::Limit(hit));
         }
-        for (_, next) in engine.expand(&node, false, &mut closed) {
+        for (_, next) in engine.expand(&node, false, &mut closed)? {
             if let Some(goal) = engine.goal(&next) {
                 return Ok(goal);
             }
-            let Some(est) = engine.evaluate(&next) else {
+            let Some(est) = engine.evaluate(&next)? else {
                 continue;
             };
             let child = Node { state: next, est };

@@ -23,11 +23,11 @@ pub fn ehc(engine: &mut Engine<'_, '_>, start: Node) -> Result<Plan, NoPlan> {
             if let Some(hit) = engine.limit(stored + closed.bytes()) {
                 return Err(NoPlan::Limit(hit));
             }
-            for (_, next) in engine.expand(&node, true, &mut closed) {
+            for (_, next) in engine.expand(&node, true, &mut closed)? {
                 if let Some(goal) = engine.goal(&next) {
                     return Ok(goal);
                 }
-                let Some(est) = engine.evaluate(&next) else {
+                let Some(est) = engine.evaluate(&next)? else {
                     continue;
                 };
                 let child = Node { state: next, est };

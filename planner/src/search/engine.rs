@@ -3,7 +3,7 @@
 
 use super::closed::Closed;
 use super::criterion::{Criterion, MakespanPrune};
-use super::limits::{LimitHit, Limits};
+use super::limits::{LimitHit, Limits, Watch};
 use super::plan::Plan;
 use super::state::{trace_iter, State, StepKind};
 use super::successor::{action_makespan, Snap, Successors};
@@ -77,6 +77,12 @@ pub enum NoPlan {
     Limit(LimitHit),
 }
 
+impl From<LimitHit> for NoPlan {
+    fn from(hit: LimitHit) -> NoPlan {
+        NoPlan::Limit(hit)
+    }
+}
+
 /// Successors, heuristic, limits and statistics for one run.
 pub struct Engine<'a, 't> {
     pub succ: &'a Successors<'t>,
@@ -87,6 +93,8 @@ pub struct Engine<'a, 't> {
     pub lossy: bool,
     /// Only plans beating this count as goals (anytime improvement).
     pub bound: Option<Bound>,
+    /// Polled inside successor generation and evaluation.
+    watch: Watch,
     scratch: Vec<Snap>,
 }
 
@@ -95,6 +103,7 @@ impl<'a, 't> Engine<'a, 't> {
         Engine {
             succ,
             trpg,
+            watch: Watch::new(&limits),
             limits,
             stats: SearchStats::default(),
             lossy: false,
@@ -139,34 +148,40 @@ impl<'a, 't> Engine<'a, 't> {
     }
 
     /// Heuristic estimate; `None` for a dead end (or, with a bound, a state
-    /// that cannot lead to a better plan).
-    pub fn evaluate(&mut self, s: &State) -> Option<Estimate> {
+    /// that cannot lead to a better plan); `Err` when the time limit passes
+    /// or the run is cancelled during the evaluation.
+    pub fn evaluate(&mut self, s: &State) -> Result<Option<Estimate>, LimitHit> {
         self.stats.evaluated += 1;
         if self.beaten(s) {
             self.stats.pruned_by_bound += 1;
-            return None;
+            return Ok(None);
         }
-        let e = self.trpg.estimate(s);
+        let e = self.trpg.estimate_watched(s, &self.watch)?;
         if e.is_none() {
             self.stats.dead_ends += 1;
         }
-        e
+        Ok(e)
     }
 
     /// The successors of `n` (only helpful ones, ends and events when
-    /// `helpful_only`), with the snap that made each, duplicates removed.
+    /// `helpful_only`), with the snap that made each, duplicates removed;
+    /// `Err` when the time limit passes or the run is cancelled meanwhile.
     pub fn expand(
         &mut self,
         n: &Node,
         helpful_only: bool,
         closed: &mut Closed,
-    ) -> Vec<(Snap, State)> {
+    ) -> Result<Vec<(Snap, State)>, LimitHit> {
         self.stats.expanded += 1;
         let mut snaps = std::mem::take(&mut self.scratch);
         snaps.clear();
-        self.succ.applicable(&n.state, &mut snaps);
+        self.succ
+            .applicable_watched(&n.state, &mut snaps, &self.watch)?;
         let mut out = Vec::new();
         for &snap in &snaps {
+            if let Some(hit) = self.watch.poll() {
+                return Err(hit);
+            }
             if helpful_only
                 && !matches!(snap, Snap::End(_) | Snap::Event)
                 && n.est.helpful.binary_search(&snap).is_err()
@@ -189,7 +204,7 @@ impl<'a, 't> Engine<'a, 't> {
             }
         }
         self.scratch = snaps;
-        out
+        Ok(out)
     }
 
     /// True when temporal constraints can make otherwise equal states differ.
@@ -200,6 +215,11 @@ impl<'a, 't> Engine<'a, 't> {
 
     /// The first limit reached, counting `stored` bytes of states kept.
     pub fn limit(&self, stored: usize) -> Option<LimitHit> {
-        self.limits.check(stored)
+        self.watch.hit().or_else(|| self.limits.check(stored))
+    }
+
+    /// The watch the engine's loops poll.
+    pub fn watch(&self) -> &Watch {
+        &self.watch
     }
 }

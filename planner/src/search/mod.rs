@@ -32,7 +32,7 @@ pub mod successor;
 pub use anytime::{AnytimeResult, Found, Stop};
 pub use criterion::CriterionKind;
 pub use engine::{NoPlan, SearchStats};
-pub use limits::{LimitHit, Limits};
+pub use limits::{LimitHit, Limits, Watch};
 pub use plan::{plan_json, print_ipc, print_numbered, Plan, PlanStep};
 
 use crate::heuristic::Trpg;
@@ -118,9 +118,18 @@ pub fn solve_anytime(
 ) -> Result<AnytimeResult, SearchError> {
     let t0 = Instant::now();
     check_supported(task)?;
-    let table = SnapTable::new(task)?;
+    // Building the tables of a large task takes a second or more: the
+    // limits are watched there too.
+    let watch = Watch::new(&opts.limits);
+    let table = match SnapTable::new_watched(task, &watch)? {
+        Ok(table) => table,
+        Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
+    };
     let succ = Successors::new(table);
-    let mut trpg = Trpg::new(task);
+    let mut trpg = match Trpg::new_watched(task, &watch) {
+        Ok(trpg) => trpg,
+        Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
+    };
     trpg.use_deadlines(opts.til_deadlines);
     Ok(anytime::run(
         &succ, &mut trpg, opts, first_only, t0, on_plan,
@@ -151,10 +160,14 @@ fn first_plan(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
     if let Some(plan) = engine.goal(&init) {
         return Outcome::Solved(plan);
     }
-    let Some(est) = engine.evaluate(&init) else {
-        return Outcome::Unsolvable(
-            "the goal is unreachable even in the relaxation (ignoring deletes and time)".into(),
-        );
+    let est = match engine.evaluate(&init) {
+        Ok(Some(est)) => est,
+        Ok(None) => {
+            return Outcome::Unsolvable(
+                "the goal is unreachable even in the relaxation (ignoring deletes and time)".into(),
+            )
+        }
+        Err(hit) => return Outcome::Limit(hit),
     };
     if opts.ehc {
         let start = Node {

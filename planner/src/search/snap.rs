@@ -3,6 +3,7 @@
 //! the timeline in ticks, and which timed events touch each fact and variable.
 
 use super::eval::{condition_uses_duration, effects_use_duration, Touch};
+use super::limits::{LimitHit, Watch};
 use crate::schedule::{to_ticks, Ticks};
 use crate::task::{ActionId, AssignOp, Condition, Effects, Optimization, Task};
 
@@ -58,6 +59,19 @@ pub struct BadEventTime(pub f64);
 
 impl<'t> SnapTable<'t> {
     pub fn new(task: &'t Task) -> Result<SnapTable<'t>, BadEventTime> {
+        match Self::new_watched(task, &Watch::unlimited())? {
+            Ok(table) => Ok(table),
+            // An unlimited watch never stops: the table is complete.
+            Err(_) => Self::new(task),
+        }
+    }
+
+    /// [`SnapTable::new`], polling `watch` over the actions: `Ok(Err(hit))`
+    /// when a limit (or a cancel) is seen first.
+    pub fn new_watched(
+        task: &'t Task,
+        watch: &Watch,
+    ) -> Result<Result<SnapTable<'t>, LimitHit>, BadEventTime> {
         let derived_deps = derived_dependencies(task);
         let mut table = SnapTable {
             task,
@@ -70,6 +84,9 @@ impl<'t> SnapTable<'t> {
             derived_deps,
         };
         for a in &task.actions {
+            if watch.tick() {
+                return Ok(Err(watch.hit().unwrap_or(LimitHit::Time)));
+            }
             let mut start = SnapTouch::default();
             start.reads.condition(&a.start_cond);
             start.reads.effect_reads(&a.start_eff);
@@ -113,7 +130,7 @@ impl<'t> SnapTable<'t> {
             }
             table.events.push(EventInfo { time, touch });
         }
-        Ok(table)
+        Ok(Ok(table))
     }
 
     /// Replaces derived facts by their dependencies and normalises.

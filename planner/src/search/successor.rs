@@ -11,6 +11,7 @@
 use super::axioms::apply_axioms;
 use super::bitset::FactSet;
 use super::eval::{eval_expr, Touch, View};
+use super::limits::{LimitHit, Watch};
 use super::snap::{SnapTable, SnapTouch};
 use super::state::{trace_iter, OpenAction, State, StepKind, TraceNode, NO_MAX};
 use crate::schedule::{Stn, Ticks, EPSILON, TICKS_PER_UNIT};
@@ -83,6 +84,17 @@ impl<'t> Successors<'t> {
     /// The snap actions whose conditions hold in `s`, in a fixed order
     /// (ends of open actions, the next event, then actions by id).
     pub fn applicable(&self, s: &State, out: &mut Vec<Snap>) {
+        let _ = self.applicable_watched(s, out, &Watch::unlimited());
+    }
+
+    /// [`Successors::applicable`], polling `watch` while it scans the
+    /// actions; `Err` (with `out` incomplete) when a limit is seen.
+    pub fn applicable_watched(
+        &self,
+        s: &State,
+        out: &mut Vec<Snap>,
+        watch: &Watch,
+    ) -> Result<(), LimitHit> {
         let task = self.task();
         for o in &s.open {
             if let Some(a) = task.actions.get(o.action.index()) {
@@ -105,6 +117,9 @@ impl<'t> Successors<'t> {
             duration: 0.0,
         };
         for (i, a) in task.actions.iter().enumerate() {
+            if watch.tick() {
+                return Err(watch.hit().unwrap_or(LimitHit::Time));
+            }
             let id = ActionId(i as u32);
             if a.durative {
                 if s.open.iter().any(|o| o.action == id) {
@@ -120,6 +135,7 @@ impl<'t> Successors<'t> {
                 out.push(Snap::Instant(id));
             }
         }
+        Ok(())
     }
 
     /// The state after `snap`, or `None` when it does not apply (conditions,

@@ -178,7 +178,7 @@ impl Trpg<'_> {
                         continue;
                     }
                     done[fi] = true;
-                    for &i in self.by_pos.get(fi).into_iter().flatten() {
+                    for &i in self.by_pos.get(fi) {
                         let Some(c) = count.get_mut(i as usize) else {
                             continue;
                         };
