@@ -7,9 +7,16 @@
 //!
 //! Exit codes (docs/exit-codes.md): 0 plan found, 3 input error,
 //! 4 unsupported feature, 10 proved unsolvable, 11 no plan within the limits.
+//!
+//! SIGINT and SIGTERM end the run as the time limit does: they raise the
+//! pipeline's cancel token, grounding or search stops at its next check,
+//! the best plan stays on stdout and in `-o FILE`, the summary is printed,
+//! and the exit code is 0 with a plan, 11 without. A second signal of either
+//! kind ends the process at once (130 for SIGINT, 143 for SIGTERM).
 
 use crate::exit::Code;
 use clap::Args;
+use planner::cancel::CancelToken;
 use planner::pipeline::{self, Input, Options, Outcome, PlanEvent, Status};
 use planner::search::{plan_json, print_numbered, LimitHit, SearchOptions};
 use std::io::Write;
@@ -71,7 +78,10 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
     if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
         anyhow::bail!("--time-limit must be a positive number of seconds");
     }
+    let cancel = CancelToken::new();
+    cancel_on_signals(&cancel)?;
     let opts = Options {
+        cancel: Some(cancel),
         time_limit: Some(Duration::from_secs_f64(args.time_limit.min(1e9))),
         memory_bytes: Some((args.memory_limit as usize).saturating_mul(1 << 20)),
         first_only: args.first,
@@ -135,6 +145,18 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
         eprintln!("{}", pipeline::summary(&outcome, &opts));
     }
     Ok(Code::from(outcome.exit_kind()).into())
+}
+
+/// Raises `cancel` on the first SIGINT or SIGTERM; a second one (the token
+/// already raised) exits at once with the shell's code for the signal.
+fn cancel_on_signals(cancel: &CancelToken) -> anyhow::Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    for (signal, code) in [(SIGINT, 130), (SIGTERM, 143)] {
+        // Registered first, so it sees the flag as the previous signal left it.
+        signal_hook::flag::register_conditional_shutdown(signal, code, cancel.flag())?;
+        signal_hook::flag::register(signal, cancel.flag())?;
+    }
+    Ok(())
 }
 
 /// The `--json` document: status, every plan, statistics and timings.
