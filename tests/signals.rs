@@ -98,9 +98,13 @@ fn check_output(file: &Path, what: &str) -> bool {
     let problem = loaded.problem.as_ref().expect("the problem loads");
     let plans = &loaded.plans[0].1;
     assert_eq!(plans.len(), 1, "{what}: the output holds one plan\n{text}");
-    let report =
-        validator::validate_plan(&loaded.domain, problem, &plans[0], &validator::Options::default())
-            .unwrap_or_else(|e| panic!("{what}: validator error: {e}"));
+    let report = validator::validate_plan(
+        &loaded.domain,
+        problem,
+        &plans[0],
+        &validator::Options::default(),
+    )
+    .unwrap_or_else(|e| panic!("{what}: validator error: {e}"));
     assert!(
         report.is_valid(),
         "{what}: the output plan is invalid: {:?}\n{text}",

@@ -44,7 +44,11 @@ fn passed() -> Limits {
 #[test]
 fn a_passed_deadline_stops_evaluation_and_successor_generation_at_the_first_poll() {
     let task = large_task(150);
-    assert!(task.actions.len() > 20_000, "{} actions", task.actions.len());
+    assert!(
+        task.actions.len() > 20_000,
+        "{} actions",
+        task.actions.len()
+    );
     let succ = Successors::new(SnapTable::new(&task).expect("table"));
     let trpg = Trpg::new(&task);
     let init = succ.initial();
@@ -92,7 +96,9 @@ fn a_cancelled_token_stops_the_evaluation_as_the_deadline_does() {
     };
     let watch = Watch::new(&limits);
     let init = succ.initial();
-    assert!(trpg.estimate_watched(&init, &watch).is_ok_and(|e| e.is_some()));
+    assert!(trpg
+        .estimate_watched(&init, &watch)
+        .is_ok_and(|e| e.is_some()));
     token.cancel();
     assert_eq!(
         trpg.estimate_watched(&init, &watch),

@@ -405,17 +405,13 @@ impl<'t> Trpg<'t> {
     /// The relaxed plan estimate of `s`; `None` when the relaxation cannot
     /// reach the goal (and the bound, if set).
     pub fn estimate(&self, s: &State) -> Option<Estimate> {
-        self.estimate_watched(s, &Watch::unlimited())
-            .ok()
-            .flatten()
+        self.estimate_watched(s, &Watch::unlimited()).ok().flatten()
     }
 
     /// [`Trpg::estimate`], stopping with the limit `watch` sees (it is
     /// polled inside the graph's loops).
     pub fn estimate_watched(&self, s: &State, watch: &Watch) -> Result<Option<Estimate>, LimitHit> {
-        let mut spare = std::mem::take(
-            &mut *self.spare.lock().unwrap_or_else(|e| e.into_inner()),
-        );
+        let mut spare = std::mem::take(&mut *self.spare.lock().unwrap_or_else(|e| e.into_inner()));
         let built = self.build(s, watch, &mut spare);
         let result = match built {
             Ok(Some(g)) => {
