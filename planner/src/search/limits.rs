@@ -95,7 +95,7 @@ impl Watch {
         }
         let n = self.ticks.get().wrapping_add(1);
         self.ticks.set(n);
-        n % Self::EVERY == 0 && self.poll().is_some()
+        n.is_multiple_of(Self::EVERY) && self.poll().is_some()
     }
 
     /// Reads the clock and the token now.
