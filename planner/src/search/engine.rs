@@ -4,7 +4,6 @@
 use super::closed::Closed;
 use super::criterion::{Criterion, MakespanPrune};
 use super::dominance::Monotone;
-use super::limits::{LimitHit, Limits};
 use super::limits::{LimitHit, Limits, Watch};
 use super::plan::Plan;
 use super::state::{trace_iter, State, StepKind};
