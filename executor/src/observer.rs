@@ -14,7 +14,7 @@
 use crate::config::SimConfig;
 use generators::geom::{Point, Projection};
 use generators::map::{LatLon, Map};
-use generators::sat::emit::{domain_text, problem_text};
+use generators::sat::emit;
 use generators::sat::mission::{generate, Mission, MissionConfig, PdSource, Vehicle};
 use generators::sat::patterns::{self, PatternKind};
 use pddl::ast::{Domain, Problem};
@@ -205,9 +205,15 @@ pub fn believe(
     if !shift(&mut mission, req.delay, start) {
         return Err(ObserverError::NothingActive);
     }
-    let text = problem_text(&mission, "tplan sim");
-    let text = rename_problem(&text);
-    let (domain, problem) = parse(domain_text(mcfg.vehicle), &text)?;
+    // The mission as trees, no text round trip; checked before planning.
+    let domain = emit::domain(mcfg.vehicle).clone();
+    let problem = emit::problem_named(&mission, PROBLEM_NAME);
+    check(&domain, &problem)?;
+    let text = format!(
+        "{}{}",
+        emit::header(&mission, "tplan sim"),
+        pddl::print::problem_to_string(&problem)
+    );
     let world = |p: Point| {
         let (lat, lon) = plane.inverse(p);
         to_world.forward(lat, lon)
@@ -263,31 +269,25 @@ pub fn believe(
     })
 }
 
-fn rename_problem(text: &str) -> String {
-    let key = "(define (problem ";
-    match text.find(key) {
-        Some(i) => {
-            let rest = &text[i + key.len()..];
-            let end = rest.find(')').unwrap_or(0);
-            format!("{}{key}{PROBLEM_NAME}{}", &text[..i], &rest[end..])
-        }
-        None => text.to_string(),
-    }
-}
-
-/// Parses and checks a domain and problem text (one place, so the switch to
-/// missions as ASTs is made here).
+/// Parses and checks a domain and problem text (a mission read back from
+/// its files).
 pub fn parse(domain: &str, problem: &str) -> Result<(Domain, Problem), ObserverError> {
     let d = pddl::parse::parse_domain(domain, FileId(0))
         .map_err(|e| ObserverError::Pddl(first_message(&e)))?;
     let p = pddl::parse::parse_problem(problem, FileId(1))
         .map_err(|e| ObserverError::Pddl(first_message(&e)))?;
-    let mut diags = pddl::check::check_domain(&d);
-    diags.extend(pddl::check::check_problem(&d, &p));
+    check(&d, &p)?;
+    Ok((d, p))
+}
+
+/// The checker's errors on a domain and problem, as an observer error.
+fn check(d: &Domain, p: &Problem) -> Result<(), ObserverError> {
+    let mut diags = pddl::check::check_domain(d);
+    diags.extend(pddl::check::check_problem(d, p));
     if diags.has_errors() {
         return Err(ObserverError::Pddl(first_message(&diags)));
     }
-    Ok((d, p))
+    Ok(())
 }
 
 fn first_message(d: &pddl::Diagnostics) -> String {
@@ -357,18 +357,4 @@ pub fn fixed_patterns(lkp: Point, bearing_deg: f64, cfg: &SimConfig) -> Vec<Vec<
         spiral.exit(),
     );
     vec![spiral.path, mower.path]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn problem_name_is_replaced() {
-        let t = "; c\n(define (problem uav-seed7)\n  (:domain uav)";
-        assert_eq!(
-            rename_problem(t),
-            "; c\n(define (problem sat-mission)\n  (:domain uav)"
-        );
-    }
 }

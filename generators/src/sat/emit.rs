@@ -158,6 +158,14 @@ fn round4(x: f64) -> f64 {
 /// entry and exit, battery and confusion, reward steps (TIFs) and active
 /// window (TILs), the flight times, the goal and the metric.
 pub fn problem(m: &Mission) -> Problem {
+    let cfg = &m.config;
+    problem_named(m, &format!("{}-seed{}", domain_name(cfg.vehicle), cfg.seed))
+}
+
+/// [`problem`] under the given problem name (a caller that generates many
+/// missions in one process, such as the simulator, names them all alike so
+/// the global symbol table stays flat).
+pub fn problem_named(m: &Mission, problem_name: &str) -> Problem {
     use build::*;
     let cfg = &m.config;
     let v = cfg.vehicle;
@@ -279,7 +287,7 @@ pub fn problem(m: &Mission) -> Problem {
         reward()
     };
     Problem {
-        name: name(&format!("{}-seed{}", domain_name(v), cfg.seed)),
+        name: name(problem_name),
         domain: name(domain_name(v)),
         requirements: Vec::new(),
         objects,
