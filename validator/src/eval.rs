@@ -87,6 +87,26 @@ pub struct Eval<'c, 'a> {
 }
 
 impl<'c, 'a> Eval<'c, 'a> {
+    /// The bindings of a derived-predicate rule for `args`, when the rule's
+    /// parameters take them (same arity, every object of its parameter's type).
+    fn rule_env(&self, r: &pddl::ast::DerivedPredicate, args: &[ObjId]) -> Option<Env> {
+        let fits = r.params.len() == args.len()
+            && r.params
+                .iter()
+                .zip(args)
+                .all(|(p, &o)| self.w.has_type(o, &p.ty));
+        fits.then(|| Env {
+            vars: r
+                .params
+                .iter()
+                .map(|p| p.name.sym)
+                .zip(args.iter().copied())
+                .collect(),
+            duration: None,
+            ct: None,
+        })
+    }
+
     pub fn new(
         w: &'c mut World<'a>,
         state: &'c State,
@@ -218,26 +238,8 @@ impl<'c, 'a> Eval<'c, 'a> {
         self.depth += 1;
         let mut result = Ok(false);
         for r in rules {
-            if r.params.len() != args.len() {
+            let Some(env) = self.rule_env(r, &args) else {
                 continue;
-            }
-            if !r
-                .params
-                .iter()
-                .zip(&args)
-                .all(|(p, &o)| self.w.has_type(o, &p.ty))
-            {
-                continue;
-            }
-            let env = Env {
-                vars: r
-                    .params
-                    .iter()
-                    .map(|p| p.name.sym)
-                    .zip(args.iter().copied())
-                    .collect(),
-                duration: None,
-                ct: None,
             };
             match self.gd(&r.body, &env) {
                 Ok(true) => {
@@ -372,24 +374,8 @@ impl<'c, 'a> Eval<'c, 'a> {
         let args: Vec<ObjId> = key[1..].iter().map(|&o| ObjId(o)).collect();
         let rules = self.w.derived.get(&pred).cloned().unwrap_or_default();
         for r in rules {
-            if r.params.len() != args.len()
-                || !r
-                    .params
-                    .iter()
-                    .zip(&args)
-                    .all(|(p, &o)| self.w.has_type(o, &p.ty))
-            {
+            let Some(env) = self.rule_env(r, &args) else {
                 continue;
-            }
-            let env = Env {
-                vars: r
-                    .params
-                    .iter()
-                    .map(|p| p.name.sym)
-                    .zip(args.iter().copied())
-                    .collect(),
-                duration: None,
-                ct: None,
             };
             self.mentions(&r.body, &env, out, seen)?;
         }
