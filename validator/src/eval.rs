@@ -89,7 +89,7 @@ pub struct Eval<'c, 'a> {
 impl<'c, 'a> Eval<'c, 'a> {
     /// The bindings of a derived-predicate rule for `args`, when the rule's
     /// parameters take them (same arity, every object of its parameter's type).
-    fn rule_env(&self, r: &pddl::ast::DerivedPredicate, args: &[ObjId]) -> Option<Env> {
+    pub(crate) fn rule_env(&self, r: &pddl::ast::DerivedPredicate, args: &[ObjId]) -> Option<Env> {
         let fits = r.params.len() == args.len()
             && r.params
                 .iter()

@@ -96,24 +96,11 @@ pub fn culprits(
                     .map(|&o| crate::world::ObjId(o))
                     .collect();
                 let rules = ev.w.derived.get(&a.pred.sym).cloned().unwrap_or_default();
-                if let Some(r) = rules.iter().find(|r| {
-                    r.params.len() == args.len()
-                        && r.params
-                            .iter()
-                            .zip(&args)
-                            .all(|(p, &o)| ev.w.has_type(o, &p.ty))
-                }) {
+                if let Some((r, env2)) = rules
+                    .iter()
+                    .find_map(|r| ev.rule_env(r, &args).map(|env| (r, env)))
+                {
                     if ev.depth_left() {
-                        let env2 = Env {
-                            vars: r
-                                .params
-                                .iter()
-                                .map(|p| p.name.sym)
-                                .zip(args.iter().copied())
-                                .collect(),
-                            duration: None,
-                            ct: None,
-                        };
                         culprits(ev, &r.body, &env2, want, out)?;
                     }
                 }
