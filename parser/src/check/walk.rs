@@ -562,19 +562,32 @@ impl<'a> Walker<'a> {
         }
     }
 
-    /// Checks an instantaneous effect (also the inside of `at start` / `at end`).
-    pub fn effect(&mut self, e: &Effect) {
+    /// Walks the structure of an effect (`and`, `forall`, `when`) and hands
+    /// every other effect to `leaf`: the grammars of action and process
+    /// effects share their structure and differ in their leaves.
+    fn effect_tree(&mut self, e: &Effect, leaf: fn(&mut Self, &Effect)) {
         match &e.kind {
-            EffectKind::And(v) => v.iter().for_each(|x| self.effect(x)),
+            EffectKind::And(v) => v.iter().for_each(|x| self.effect_tree(x, leaf)),
             EffectKind::Forall(vars, x) => {
                 self.used.mark(Requirement::ConditionalEffects, e.span);
-                self.with_vars(vars, |w| w.effect(x));
+                self.with_vars(vars, |w| w.effect_tree(x, leaf));
             }
             EffectKind::When(c, x) => {
                 self.used.mark(Requirement::ConditionalEffects, e.span);
                 self.gd(c);
-                self.effect(x);
+                self.effect_tree(x, leaf);
             }
+            _ => leaf(self, e),
+        }
+    }
+
+    /// Checks an instantaneous effect (also the inside of `at start` / `at end`).
+    pub fn effect(&mut self, e: &Effect) {
+        self.effect_tree(e, Self::effect_leaf);
+    }
+
+    fn effect_leaf(&mut self, e: &Effect) {
+        match &e.kind {
             EffectKind::Add(a) | EffectKind::Del(a) => self.atom(a, true),
             EffectKind::Assign(_, f, x) => {
                 self.assign_target(f);
@@ -583,6 +596,8 @@ impl<'a> Walker<'a> {
             EffectKind::AssignObject(f, value) => {
                 self.object_assign(f, value.as_ref());
             }
+            // Structure: walked by `effect_tree`, never a leaf.
+            EffectKind::And(_) | EffectKind::Forall(..) | EffectKind::When(..) => {}
         }
     }
 
@@ -590,17 +605,11 @@ impl<'a> Walker<'a> {
     /// `(increase|decrease (f ...) (* #t e))` (Fox & Long 2006), possibly
     /// under `and`, `forall` and `when`.
     pub fn process_effect(&mut self, e: &Effect) {
+        self.effect_tree(e, Self::process_effect_leaf);
+    }
+
+    fn process_effect_leaf(&mut self, e: &Effect) {
         match &e.kind {
-            EffectKind::And(v) => v.iter().for_each(|x| self.process_effect(x)),
-            EffectKind::Forall(vars, x) => {
-                self.used.mark(Requirement::ConditionalEffects, e.span);
-                self.with_vars(vars, |w| w.process_effect(x));
-            }
-            EffectKind::When(c, x) => {
-                self.used.mark(Requirement::ConditionalEffects, e.span);
-                self.gd(c);
-                self.process_effect(x);
-            }
             EffectKind::Assign(AssignOp::Increase | AssignOp::Decrease, f, rate)
                 if mentions_continuous_time(rate) =>
             {
