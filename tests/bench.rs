@@ -224,6 +224,19 @@ fn scores_match_a_hand_checked_example() {
     // Agile: a first plan at 3 s of 9: 1 - ln 3 / ln 9 = 0.5; within 1 s: 1.
     assert!((fast.agile - 0.5).abs() < 1e-9, "{}", fast.agile);
     assert!((slow.agile - 2.0).abs() < 1e-9, "{}", slow.agile);
+    // Anytime curves: fast's one plan at 3 s; slow's two at 0.01 s.
+    let summary = &outcome.summary;
+    let fast_curves = benchmarks::score::curves(&summary.rows, &summary.best, "fast");
+    assert_eq!(fast_curves.coverage, vec![(3.0, 1.0)]);
+    assert_eq!(fast_curves.quality, vec![(3.0, 1.0)]);
+    assert_eq!(fast_curves.first_plan_times, vec![3.0]);
+    let slow_curves = benchmarks::score::curves(&summary.rows, &summary.best, "slow");
+    assert_eq!(slow_curves.coverage, vec![(0.01, 1.0), (0.01, 2.0)]);
+    let (t, q) = *slow_curves.quality.last().unwrap();
+    assert!(
+        t == 0.01 && (q - (2.0 / 4.001 + 1.0)).abs() < 1e-9,
+        "{t} {q}"
+    );
     let p01 = outcome
         .records
         .iter()
@@ -373,4 +386,223 @@ fn builtin_tplan_runs_as_a_child_of_the_cli() {
     }
     let stdout = String::from_utf8_lossy(&status.stdout);
     assert!(stdout.contains("| tplan | 1 | 1 |"), "{stdout}");
+}
+
+/// LPG-td's interface (`-o DOMAIN -f PROBLEM -n N -out PLAN`) and output: numbered
+/// files `PLAN_1.SOL`, `PLAN_2.SOL`, ..., upper-case steps with a stray `)` after the
+/// duration. The first plan is sequential (makespan 4.001), the second parallel (2).
+const FAKE_LPG: &str = r#"
+while [ $# -gt 0 ]; do
+  case "$1" in -o) d=$2; shift ;; -f) p=$2; shift ;; -out) out=$2; shift ;; esac
+  shift
+done
+[ -n "$d" ] && [ -n "$p" ] && [ -n "$out" ] || exit 2
+printf '; Version LPG-td-1.4\n; Time 0.05\n\n0.0000:   (WORK A) [2.0000])\n2.0010:   (WORK B) [2.0000])\n' > "${out}_1.SOL"
+printf '; Version LPG-td-1.4\n; Time 0.20\n\n0.0000:   (WORK A) [2.0000])\n0.0000:   (WORK B) [2.0000])\n' > "${out}_2.SOL"
+"#;
+
+#[test]
+fn lpg_style_plan_files_are_collected_and_checked_by_an_external_validator() {
+    let tmp = tempfile::tempdir().unwrap();
+    let suite = make_suite(tmp.path(), &[("d", &[&["a", "b"]])]);
+    let script = tmp.path().join("lpg.sh");
+    std::fs::write(&script, FAKE_LPG).unwrap();
+    let lpg = PlannerSpec::parse(&format!(
+        "lpg=sh {} -o {{domain}} -f {{problem}} -n 1000 -out {{plan}}",
+        script.display()
+    ))
+    .unwrap();
+    assert!(lpg.writes_plan_files());
+    // A VAL stand-in (domain, problem and plan appended) that rejects the sequential plan.
+    let val = tmp.path().join("val.sh");
+    std::fs::write(
+        &val,
+        "if grep -q '^2.0010' \"$3\"; then echo 'Plan failed to execute'; else echo 'Plan valid'; echo 'Final value: 2'; fi\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let mut opts = options(&suite, vec![lpg], &out, 5.0);
+    opts.validator = Some(format!("sh {}", val.display()));
+    let outcome = benchmarks::run_campaign(&opts).unwrap();
+    let run = &outcome.records[0];
+    assert_eq!(run.plans.len(), 2, "{run:?}");
+    assert_eq!(run.plans[0].found_s, Some(0.05));
+    assert_eq!(run.plans[1].found_s, Some(0.2));
+    // The built-in validator accepts both (the stray parenthesis is gone) ...
+    assert!(run.plans.iter().all(|p| p.builtin.valid == Some(true)));
+    // ... the external one rejects the first: one invalid plan, reported.
+    assert!(run.plans[0].is_invalid() && !run.plans[1].is_invalid());
+    assert_eq!((run.valid_plans, run.invalid_plans), (1, 1));
+    assert_eq!(run.status, Status::Solved);
+    assert_eq!(run.best_value, Some(2.0));
+    assert_eq!(outcome.summary.invalid.len(), 1);
+    assert!(
+        outcome.summary.invalid[0].reason.contains("Plan failed"),
+        "{:?}",
+        outcome.summary.invalid[0]
+    );
+    let found = std::fs::read_to_string(out.join(&run.plans[1].file)).unwrap();
+    assert_eq!(
+        found,
+        "0.0000:   (WORK A) [2.0000]\n0.0000:   (WORK B) [2.0000]\n"
+    );
+}
+
+#[test]
+fn interrupting_a_campaign_kills_the_running_planners_and_keeps_finished_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let suite = make_suite(tmp.path(), &[("d", &[&["a"], &["b"]])]);
+    let pid_file = tmp.path().join("sleeper.pid");
+    let script = tmp.path().join("sleeper.sh");
+    // p01 is solved at once; p02 sleeps (its pid written first) until it is killed.
+    std::fs::write(
+        &script,
+        format!(
+            "if grep -q '(:objects a' \"$2\"; then echo '0: (work a) [2]'; exit 0; fi\necho $$ > {}\nexec sleep 60\n",
+            pid_file.display()
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_tplan"))
+        .args(["bench", suite.to_str().unwrap(), "--planner"])
+        .arg(format!(
+            "sleeper=sh {} {{domain}} {{problem}}",
+            script.display()
+        ))
+        .args(["--time-limit", "50", "--quiet", "--out"])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while !pid_file.is_file()
+        || std::fs::read_to_string(&pid_file)
+            .unwrap()
+            .trim()
+            .is_empty()
+    {
+        assert!(
+            started.elapsed().as_secs() < 30,
+            "the sleeper never started"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let sleeper: i32 = std::fs::read_to_string(&pid_file)
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    let term = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(term.success());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(128 + 15), "{output:?}");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("interrupted by signal"), "{stderr}");
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let state = std::fs::read_to_string(format!("/proc/{sleeper}/stat")).unwrap_or_default();
+    assert!(
+        state.is_empty() || state.contains(") Z"),
+        "sleeper alive: {state}"
+    );
+    // The finished run is kept, the interrupted one is not: --resume redoes only it.
+    let records = benchmarks::record::read_jsonl(&out.join("runs.jsonl")).unwrap();
+    assert_eq!(records.len(), 1, "{records:?}");
+    assert_eq!(records[0].problem, "p01.pddl");
+}
+
+#[test]
+fn results_md_is_regenerated_from_an_existing_campaign_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let suite = make_suite(tmp.path(), &[("d", &[&["a", "b"], &["c"]])]);
+    // Names its problem on stderr (an absolute path, as planners' errors do).
+    let noisy = fake(
+        tmp.path(),
+        "noisy",
+        &format!("echo \"reading $2\" >&2\n{PLAN_ALL}"),
+    );
+    let out = tmp.path().join("campaign");
+    benchmarks::run_campaign(&options(&suite, vec![noisy], &out, 5.0)).unwrap();
+    // Criterion's output: one figure of the recorded run, one older.
+    let criterion = tmp.path().join("criterion");
+    let figure = |group: &str, function: &str| {
+        let new = criterion.join(group).join(function).join("new");
+        std::fs::create_dir_all(&new).unwrap();
+        std::fs::write(
+            new.join("benchmark.json"),
+            format!(r#"{{"full_id":"{group}/{function}","throughput":{{"Elements":1000}}}}"#),
+        )
+        .unwrap();
+        std::fs::write(
+            new.join("estimates.json"),
+            r#"{"mean":{"point_estimate":2000000.0,"confidence_interval":{"lower_bound":1900000.0,"upper_bound":2100000.0}}}"#,
+        )
+        .unwrap();
+    };
+    figure("stale", "gone");
+    // The run starts over a second later (the stamp has whole seconds).
+    std::thread::sleep(std::time::Duration::from_millis(1100));
+    let since = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_secs();
+    figure("validate-chain", "1000");
+    std::fs::write(
+        criterion.join(benchmarks::criterion_figures::STAMP),
+        format!("started={since}\ndate=2026-12-17 16:00 UTC\ncommit=abc1234\nrustc=rustc 1.95.0\ncriterion_args=--warm-up-time 1\nload_start=1.0 1.0 1.0\nload_end=2.0 2.0 2.0\n"),
+    )
+    .unwrap();
+    let results = tmp.path().join("RESULTS.md");
+    std::fs::write(
+        &results,
+        "# Results\n\nintro\n\n<!-- generated:campaign:begin (tplan bench; edit the generator, not this block) -->\nOLD CAMPAIGN\n<!-- generated:campaign:end -->\n\n## Parser\n\nhand-written\n\n<!-- generated:criterion:begin (tplan bench; edit the generator, not this block) -->\nOLD CRITERION\n<!-- generated:criterion:end -->\n",
+    )
+    .unwrap();
+    let runs_csv = tmp.path().join("campaign.csv");
+    benchmarks::results_md::regenerate(&benchmarks::results_md::Regenerate {
+        campaign: Some(out.clone()),
+        criterion: Some(criterion),
+        results: results.clone(),
+        runs_csv: Some(runs_csv.clone()),
+        command: "benchmarks/regenerate-results.sh".into(),
+        note: "commit abc1234, 2 runs at a time".into(),
+        criterion_command: "benchmarks/criterion.sh".into(),
+        relative: benchmarks::results_md::relative_prefixes(tmp.path()),
+        ..Default::default()
+    })
+    .unwrap();
+    let text = std::fs::read_to_string(&results).unwrap();
+    assert!(
+        !text.contains("OLD CAMPAIGN") && !text.contains("OLD CRITERION"),
+        "{text}"
+    );
+    assert!(
+        text.contains("intro\n\n<!-- generated:campaign:begin"),
+        "{text}"
+    );
+    assert!(text.contains("## Parser\n\nhand-written\n"), "{text}");
+    assert!(text.contains("| noisy | 2 | 2 | 2.00 |"), "{text}");
+    assert!(text.contains("commit abc1234, 2 runs at a time"), "{text}");
+    assert!(
+        text.contains("| validation | validate-chain/1000 | 2.000 ms |"),
+        "{text}"
+    );
+    assert!(text.contains("500.0 k elements/s"), "{text}");
+    assert!(!text.contains("stale/gone"), "{text}");
+    assert!(
+        text.contains("load average 1.0 1.0 1.0 at the start, 2.0 2.0 2.0 at the end"),
+        "{text}"
+    );
+    assert!(text.contains("Not measured by this run: parse"), "{text}");
+    assert!(text.contains("LP solve"), "{text}");
+    // The copied rows name the problem relative to the repository (here: tmp).
+    let csv = std::fs::read_to_string(&runs_csv).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.contains("reading suite/d/p01.pddl"), "{csv}");
+    let tmp_path = tmp.path().canonicalize().unwrap();
+    assert!(!csv.contains(tmp_path.to_str().unwrap()), "{csv}");
+    assert!(!text.contains(tmp_path.to_str().unwrap()), "{text}");
 }

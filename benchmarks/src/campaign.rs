@@ -12,8 +12,8 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// Everything `tplan bench` was asked to do.
 #[derive(Clone, Debug)]
@@ -138,11 +138,13 @@ pub fn run_campaign(opts: &CampaignOptions) -> Result<CampaignOutcome, BenchErro
     };
     crate::output::write_campaign_file(&opts.out, &file)?;
 
+    let interrupt = Interrupt::catch().map_err(|e| BenchError::io(&opts.out, e))?;
     let settings = RunSettings {
         limits: opts.limits,
         tplan: opts.tplan.clone(),
         validator: opts.validator.clone(),
         out: opts.out.clone(),
+        stop: interrupt.stop.clone(),
     };
     let bar = if opts.progress {
         indicatif::ProgressBar::new(todo.len() as u64)
@@ -167,11 +169,19 @@ pub fn run_campaign(opts: &CampaignOptions) -> Result<CampaignOutcome, BenchErro
     std::thread::scope(|scope| {
         for _ in 0..opts.jobs.max(1) {
             scope.spawn(|| loop {
+                if interrupt.raised().is_some() {
+                    break;
+                }
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(task) = todo.get(i) else { break };
                 let spec = &opts.planners[task.planner];
                 let instance = &instances[task.instance];
                 let record = run_one(spec, instance, &settings);
+                if interrupt.raised().is_some() {
+                    // Killed by the interruption, or ended as it came: not recorded,
+                    // so `--resume` runs it again.
+                    break;
+                }
                 if record.invalid_plans > 0 {
                     bar.println(format!(
                         "INVALID PLAN: {} on {}: {}",
@@ -207,8 +217,18 @@ pub fn run_campaign(opts: &CampaignOptions) -> Result<CampaignOutcome, BenchErro
         }
     });
     bar.finish_and_clear();
+    let raised = interrupt.raised();
+    drop(interrupt);
     if let Some(e) = write_error.into_inner().ok().flatten() {
         return Err(e);
+    }
+    if let Some(signal) = raised {
+        let recorded = records.len() + fresh.lock().map(|f| f.len()).unwrap_or(0);
+        return Err(BenchError::Interrupted {
+            signal,
+            recorded,
+            jsonl,
+        });
     }
     let mut fresh = fresh.into_inner().unwrap_or_default();
     fresh.sort_by_key(|(i, _)| *i);
@@ -221,6 +241,52 @@ pub fn run_campaign(opts: &CampaignOptions) -> Result<CampaignOutcome, BenchErro
         resumed,
         summary,
     })
+}
+
+/// SIGINT and SIGTERM caught for the length of a campaign: the running process
+/// trees are killed (they run in their own process groups, so a terminal's Ctrl-C or
+/// Slurm's SIGTERM would not reach them), no new run starts, and the runs recorded
+/// so far stay for `--resume`. The default handling comes back on drop.
+struct Interrupt {
+    stop: Arc<AtomicBool>,
+    signal: Arc<AtomicUsize>,
+    ids: Vec<signal_hook::SigId>,
+}
+
+impl Interrupt {
+    fn catch() -> std::io::Result<Interrupt> {
+        let mut interrupt = Interrupt {
+            stop: Arc::new(AtomicBool::new(false)),
+            signal: Arc::new(AtomicUsize::new(0)),
+            ids: Vec::new(),
+        };
+        for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+            interrupt.ids.push(signal_hook::flag::register_usize(
+                sig,
+                interrupt.signal.clone(),
+                sig as usize,
+            )?);
+            interrupt
+                .ids
+                .push(signal_hook::flag::register(sig, interrupt.stop.clone())?);
+        }
+        Ok(interrupt)
+    }
+
+    /// The signal that interrupted the campaign, if one came.
+    fn raised(&self) -> Option<i32> {
+        self.stop
+            .load(Ordering::SeqCst)
+            .then(|| self.signal.load(Ordering::SeqCst) as i32)
+    }
+}
+
+impl Drop for Interrupt {
+    fn drop(&mut self) {
+        for id in self.ids.drain(..) {
+            signal_hook::low_level::unregister(id);
+        }
+    }
 }
 
 impl Provenance {

@@ -8,6 +8,9 @@
 //! clock passes the time limit, the group gets SIGTERM, and SIGKILL one second later.
 //! When the direct child ends, whatever is left of the group is killed too.
 //!
+//! When `stop` is raised (the campaign got SIGINT or SIGTERM) the group is killed at
+//! once and the outcome marked `interrupted`.
+//!
 //! Recorded: wall time, CPU time of the child and the descendants it waited for,
 //! peak memory (the larger of the group's polled resident sum and `ru_maxrss`).
 
@@ -15,6 +18,7 @@ use std::io::{BufRead, BufReader, Write};
 use std::os::unix::process::CommandExt;
 use std::path::Path;
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -48,6 +52,8 @@ pub struct ChildOutcome {
     pub stdout: Vec<(f64, String)>,
     /// The last lines of standard error.
     pub stderr_tail: String,
+    /// Killed because the campaign was interrupted (not a result of the planner).
+    pub interrupted: bool,
 }
 
 /// Keeps at most this much of standard output in memory (the log file gets all).
@@ -57,14 +63,15 @@ const MEMORY_POLL: Duration = Duration::from_millis(100);
 const TERM_GRACE: Duration = Duration::from_secs(1);
 
 /// Runs `program args` in `dir` under `limits`; standard output goes to `stdout_log`
-/// (and is returned line by line), standard error to `stderr_log`.
+/// (and is returned line by line), standard error to `stderr_log`. Raising `stop`
+/// kills the process tree at once.
 pub fn run_limited(
     program: &Path,
     args: &[String],
     dir: &Path,
     limits: Limits,
-    stdout_log: &Path,
-    stderr_log: &Path,
+    (stdout_log, stderr_log): (&Path, &Path),
+    stop: &AtomicBool,
 ) -> std::io::Result<ChildOutcome> {
     let stderr_file = std::fs::File::create(stderr_log)?;
     let mut log = std::io::BufWriter::new(std::fs::File::create(stdout_log)?);
@@ -137,6 +144,11 @@ pub fn run_limited(
             break done;
         }
         keep(&mut outcome, &mut log);
+        if !outcome.interrupted && stop.load(Ordering::SeqCst) {
+            outcome.interrupted = true;
+            kill_group(pid, libc::SIGKILL);
+            term_sent.get_or_insert_with(Instant::now);
+        }
         if last_memory_poll.elapsed() >= MEMORY_POLL {
             last_memory_poll = Instant::now();
             let sample = sample_group(pid);

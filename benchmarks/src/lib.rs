@@ -52,6 +52,14 @@ pub enum BenchError {
     },
     #[error("{0}")]
     Usage(String),
+    /// SIGINT or SIGTERM came: the running planners were killed, `recorded` runs are
+    /// in `jsonl`.
+    #[error("interrupted by signal {signal}: the running planners were killed; {recorded} finished runs are in `{}` (--resume continues)", jsonl.display())]
+    Interrupted {
+        signal: i32,
+        recorded: usize,
+        jsonl: std::path::PathBuf,
+    },
 }
 
 impl BenchError {

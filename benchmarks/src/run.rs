@@ -7,6 +7,8 @@ use crate::record::{PlanRecord, RunRecord, Status};
 use crate::suite::Instance;
 use crate::validate;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use std::time::SystemTime;
 
 /// What every run of a campaign shares.
@@ -19,6 +21,8 @@ pub struct RunSettings {
     pub validator: Option<String>,
     /// The campaign's output folder; run files go under `runs/`.
     pub out: PathBuf,
+    /// Raised on SIGINT / SIGTERM: the running process trees are killed.
+    pub stop: Arc<AtomicBool>,
 }
 
 /// `runs/PLANNER/FOLDER/PROBLEM-STEM`, relative to the output folder.
@@ -91,8 +95,8 @@ pub fn run_one(spec: &PlannerSpec, instance: &Instance, settings: &RunSettings) 
         &args,
         &dir,
         settings.limits,
-        &dir.join("stdout.log"),
-        &dir.join("stderr.log"),
+        (&dir.join("stdout.log"), &dir.join("stderr.log")),
+        &settings.stop,
     ) {
         Ok(c) => c,
         Err(e) => {

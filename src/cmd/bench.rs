@@ -148,7 +148,15 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             &command.join(" "),
         ),
     };
-    let outcome = benchmarks::run_campaign(&opts)?;
+    let outcome = match benchmarks::run_campaign(&opts) {
+        Ok(outcome) => outcome,
+        // Killed by a signal, as the shell reports it (128 + the signal's number).
+        Err(e @ benchmarks::BenchError::Interrupted { signal, .. }) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from((128 + signal.clamp(0, 127)) as u8));
+        }
+        Err(e) => return Err(e.into()),
+    };
     eprintln!(
         "{} runs now, {} from before (--resume)",
         outcome.ran, outcome.resumed

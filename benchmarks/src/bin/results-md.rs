@@ -2,15 +2,14 @@
 //! `tplan bench` output folder and criterion's output (see `benchmarks/regenerate-results.sh`).
 
 use anyhow::Context;
-use benchmarks::output::{read_campaign_file, write_outputs};
-use benchmarks::record::read_jsonl;
+use benchmarks::results_md::{regenerate, relative_prefixes, Regenerate};
 use clap::Parser;
 use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(about = "Rewrite the generated blocks of benchmarks/RESULTS.md")]
 struct Args {
-    /// The `tplan bench` output folder.
+    /// An existing `tplan bench` output folder (nothing is run).
     #[arg(long)]
     campaign: Option<PathBuf>,
     /// Criterion's output folder (target/criterion).
@@ -35,46 +34,34 @@ struct Args {
     /// The command that reran the criterion benches.
     #[arg(long, default_value = "benchmarks/criterion.sh")]
     criterion_command: String,
+    /// Paths under this folder (the repository) and under its `../shared` are written
+    /// relative to it.
+    #[arg(long, default_value = ".")]
+    repository: PathBuf,
 }
 
 fn main() -> anyhow::Result<()> {
     let args = Args::parse();
-    let mut text = std::fs::read_to_string(&args.results)
-        .with_context(|| format!("cannot read `{}`", args.results.display()))?;
-    if let Some(dir) = &args.campaign {
-        let file = read_campaign_file(dir)?;
-        let records = read_jsonl(&dir.join("runs.jsonl"))?;
-        let baselines = args
-            .baselines
-            .iter()
-            .map(|b| benchmarks::baseline::parse_baseline_arg(b))
-            .collect::<Result<Vec<_>, _>>()?;
-        let inputs = benchmarks::ReportInputs {
-            references: args.references.clone(),
+    let baselines = args
+        .baselines
+        .iter()
+        .map(|b| benchmarks::baseline::parse_baseline_arg(b))
+        .collect::<Result<Vec<_>, _>>()?;
+    let request = Regenerate {
+        campaign: args.campaign,
+        criterion: args.criterion,
+        results: args.results.clone(),
+        runs_csv: args.runs_csv,
+        inputs: benchmarks::ReportInputs {
+            references: args.references,
             baselines,
-        };
-        let summary = write_outputs(dir, &records, &file, &inputs)?;
-        let block =
-            benchmarks::results_md::campaign_block(&summary, &file, &args.command, &args.note);
-        text = benchmarks::results_md::replace_block(&text, "campaign", &block);
-        if let Some(csv) = &args.runs_csv {
-            std::fs::copy(dir.join("runs.csv"), csv)
-                .with_context(|| format!("cannot write `{}`", csv.display()))?;
-        }
-    }
-    if let Some(dir) = &args.criterion {
-        let figures = benchmarks::criterion_figures::read_figures(dir);
-        let block = benchmarks::results_md::criterion_block(
-            &figures,
-            &args.criterion_command,
-            &benchmarks::campaign::utc_now(),
-            &benchmarks::campaign::machine_description(),
-        );
-        text = benchmarks::results_md::replace_block(&text, "criterion", &block);
-    }
-    let tmp = args.results.with_extension("md.tmp");
-    std::fs::write(&tmp, &text).with_context(|| format!("cannot write `{}`", tmp.display()))?;
-    std::fs::rename(&tmp, &args.results)?;
+        },
+        command: args.command,
+        note: args.note,
+        criterion_command: args.criterion_command,
+        relative: relative_prefixes(&args.repository),
+    };
+    regenerate(&request).with_context(|| format!("regenerating `{}`", args.results.display()))?;
     println!("rewrote {}", args.results.display());
     Ok(())
 }
