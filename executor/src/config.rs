@@ -26,6 +26,27 @@ pub struct WorldConfig {
     pub cell: f64,
     pub margin: f64,
     pub segment: f64,
+    pub target_path: TargetPath,
+}
+
+/// What the target drives along.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum TargetPath {
+    /// The map's roads (the paper's target follows a real road route).
+    Roads,
+    /// The road graph's cell centres (the observer's abstraction; a staircase on diagonal roads).
+    Cells,
+}
+
+/// Where the narrow imager points while tracking.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum TrackView {
+    /// The anticipated position: the last detection dead-reckoned.
+    Predicted,
+    /// The true target (a diagnostic: no anticipation error).
+    Target,
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -52,6 +73,7 @@ pub struct SensorConfig {
     pub speed_ref: f64,
     pub loss_timeout: f64,
     pub velocity_window: f64,
+    pub track_view: TrackView,
 }
 
 impl SensorConfig {
@@ -226,6 +248,8 @@ mod tests {
         assert_eq!(c.sensor.terrain(Terrain::Rough), 0.8);
         assert_eq!(c.mission.predict_time, 180.0);
         assert_eq!(c.fixed.lawnmower_side, 20_000.0);
+        assert_eq!(c.world.target_path, TargetPath::Roads);
+        assert_eq!(c.sensor.track_view, TrackView::Predicted);
     }
 
     #[test]

@@ -79,7 +79,7 @@ pub fn run(
 }
 
 /// The header of `results.csv`.
-pub const CSV_HEADER: &str = "strategy,route_index,route,run,seed,discarded,success,journey_s,tracked_s,last_loss_s,losses,plans,patterns,deviations,refusals";
+pub const CSV_HEADER: &str = "strategy,route_index,route,run,seed,discarded,success,journey_s,tracked_s,last_loss_s,losses,plans,patterns,deviations,refusals,refound_predict,refound_search";
 
 fn flag(b: bool) -> &'static str {
     if b {
@@ -92,7 +92,7 @@ fn flag(b: bool) -> &'static str {
 /// One CSV row (no newline).
 pub fn csv_row(r: &RunResult) -> String {
     format!(
-        "{},{},{},{},{},{},{},{:.1},{:.1},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{:.1},{:.1},{},{},{},{},{},{},{},{}",
         r.strategy.name(),
         r.route_index,
         r.route,
@@ -107,7 +107,9 @@ pub fn csv_row(r: &RunResult) -> String {
         r.plans,
         r.patterns,
         r.deviations,
-        r.refusals
+        r.refusals,
+        r.refound_predict,
+        r.refound_search
     )
 }
 
@@ -157,8 +159,8 @@ pub fn from_csv(text: &str, file: &str) -> Result<Vec<RunResult>, CsvError> {
             message,
         };
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 15 {
-            return Err(row(format!("{} fields, expected 15", f.len())));
+        if f.len() != 17 {
+            return Err(row(format!("{} fields, expected 17", f.len())));
         }
         let int = |k: usize| -> Result<u64, CsvError> {
             f[k].parse::<u64>()
@@ -190,6 +192,8 @@ pub fn from_csv(text: &str, file: &str) -> Result<Vec<RunResult>, CsvError> {
             patterns: int(12)? as usize,
             deviations: int(13)? as usize,
             refusals: int(14)? as usize,
+            refound_predict: int(15)? as usize,
+            refound_search: int(16)? as usize,
         });
     }
     Ok(out)

@@ -3,6 +3,7 @@
 //!
 //! - [`config`]: the settings file (`executor/sim.toml`);
 //! - [`world`]: the area of operations, its road graph and the target's routes;
+//! - [`roads`]: the target's true path along the map's roads;
 //! - [`target`]: the target's journey (speeds drawn per road segment);
 //! - [`sensor`]: the imager's detection model;
 //! - [`vehicle`]: the UAV and quadcopter state and motion;
@@ -23,6 +24,7 @@ pub mod observer;
 pub mod output;
 pub mod planning;
 pub mod quadcopter;
+pub mod roads;
 pub mod sensor;
 pub mod stats;
 pub mod target;

@@ -5,7 +5,7 @@
 //! target reaches its destination (success if it is being tracked then) or
 //! a search ends without finding it (failure).
 
-use crate::config::SimConfig;
+use crate::config::{SimConfig, TrackView};
 use crate::dispatch::{complete, Dispatcher, Next};
 use crate::observer::{self, Distribution, Platform, Request};
 use crate::planning::{self, Budget};
@@ -75,6 +75,10 @@ pub struct RunResult {
     pub deviations: usize,
     /// Searches without a plan to dispatch (no candidate, no plan, or the validator refused it).
     pub refusals: usize,
+    /// Losses recovered while tracking the predicted position (before any search).
+    pub refound_predict: usize,
+    /// Losses recovered by a search (the fixed patterns or a plan).
+    pub refound_search: usize,
 }
 
 /// Where the time of a run went (wall clock, not part of the results).
@@ -284,7 +288,10 @@ impl Run<'_> {
                 return Phase::Arrived;
             }
             self.tick();
-            let view = self.predicted();
+            let view = match self.cfg.sensor.track_view {
+                TrackView::Predicted => self.predicted(),
+                TrackView::Target => self.target(),
+            };
             let seen = self.look(view, Imager::Narrow);
             let orbit = orbit_position(
                 self.target(),
@@ -396,6 +403,8 @@ pub fn run(world: &World, routes: &[Route], cfg: &SimConfig, spec: &RunSpec) -> 
         patterns: 0,
         deviations: 0,
         refusals: 0,
+        refound_predict: 0,
+        refound_search: 0,
     };
     let mut timings = RunTimings::default();
     if !r.acquire() {
@@ -416,13 +425,19 @@ pub fn run(world: &World, routes: &[Route], cfg: &SimConfig, spec: &RunSpec) -> 
         let until = r.t + cfg.mission.predict_time;
         let (phase, vehicle_pos) = r.predict(until);
         match phase {
-            Phase::Refound => continue,
+            Phase::Refound => {
+                result.refound_predict += 1;
+                continue;
+            }
             Phase::Arrived => break,
             _ => {}
         }
         let outcome = search(&mut r, spec, vehicle_pos, &mut result, &mut timings);
         match outcome {
-            Phase::Refound => continue,
+            Phase::Refound => {
+                result.refound_search += 1;
+                continue;
+            }
             _ => break,
         }
     }

@@ -120,7 +120,8 @@ pub enum ObserverError {
 /// add a symbol to the global interner at every re-plan.
 const PROBLEM_NAME: &str = "sat-mission";
 
-fn mission_config(req: &Request, cfg: &SimConfig) -> MissionConfig {
+/// The `generators` settings of a request.
+pub fn mission_config(req: &Request, cfg: &SimConfig) -> MissionConfig {
     let vehicle = match req.platform {
         Platform::Uav => Vehicle::Uav,
         Platform::QuadOperate => Vehicle::QuadOperate,

@@ -54,6 +54,8 @@ pub struct Group {
     pub plans: f64,
     pub refusals: usize,
     pub deviations: usize,
+    /// Share of losses re-found, `(overall, while tracking the predicted position, by a search)`.
+    pub recovered: (f64, f64, f64),
 }
 
 /// Statistics of `runs` (discarded runs are counted, not used).
@@ -77,6 +79,19 @@ pub fn group(runs: &[&RunResult]) -> Group {
         plans: per(kept.iter().map(|r| r.plans).sum()),
         refusals: kept.iter().map(|r| r.refusals).sum(),
         deviations: kept.iter().map(|r| r.deviations).sum(),
+        recovered: {
+            let losses: usize = kept.iter().map(|r| r.losses).sum();
+            let share = |x: usize| {
+                if losses == 0 {
+                    0.0
+                } else {
+                    x as f64 / losses as f64
+                }
+            };
+            let predict: usize = kept.iter().map(|r| r.refound_predict).sum();
+            let search: usize = kept.iter().map(|r| r.refound_search).sum();
+            (share(predict + search), share(predict), share(search))
+        },
     }
 }
 
@@ -130,13 +145,16 @@ pub fn summary_markdown(results: &[RunResult], title: &str) -> String {
     let _ = writeln!(o, "## Overall\n");
     let _ = writeln!(
         o,
-        "| strategy | runs | discarded | success % | 95 % CI | tracked (min) | last loss (min) | losses/run | plans/run | no plan | deviations |"
+        "| strategy | runs | discarded | success % | 95 % CI | tracked (min) | last loss (min) | losses/run | recovered % (predicted / search) | plans/run | no plan | deviations |"
     );
-    let _ = writeln!(o, "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(
+        o,
+        "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|"
+    );
     for (s, g) in &overall {
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {}-{} | {} | {} | {:.2} | {:.2} | {} | {} |",
+            "| {} | {} | {} | {} | {}-{} | {} | {} | {:.2} | {} ({} / {}) | {:.2} | {} | {} |",
             s.name(),
             g.runs,
             g.discarded,
@@ -146,6 +164,9 @@ pub fn summary_markdown(results: &[RunResult], title: &str) -> String {
             minutes(g.tracked),
             minutes(g.last_loss),
             g.losses,
+            pct(g.recovered.0),
+            pct(g.recovered.1),
+            pct(g.recovered.2),
             g.plans,
             g.refusals,
             g.deviations

@@ -26,7 +26,11 @@ impl Journey {
         for k in 0..steps {
             let b = route.bounds[k];
             let len = route.points[k].dist(route.points[k + 1]);
-            let same_road = k > 0 && route.bounds[k - 1] == b;
+            // The same road: the same speed bounds (an edge's length is no part of it).
+            let same_road = k > 0 && {
+                let prev = route.bounds[k - 1];
+                (prev.vmin, prev.vmax) == (b.vmin, b.vmax)
+            };
             if current.is_none() || !same_road || run >= segment {
                 let v = if b.vmax > b.vmin {
                     rng.random_range(b.vmin..=b.vmax)
@@ -105,6 +109,21 @@ mod tests {
                 .collect(),
             bounds: vec![b; 10],
         }
+    }
+
+    #[test]
+    fn one_speed_per_segment_whatever_the_step_lengths() {
+        // Steps of unequal length on one road (the graph's edges carry
+        // their own lengths): still one speed per `segment` metres.
+        let mut r = line();
+        for (k, b) in r.bounds.iter_mut().enumerate() {
+            b.length = 400.0 + 20.0 * k as f64;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let j = Journey::draw(&r, 2000.0, &mut rng);
+        assert_eq!(j.speed[0], j.speed[3]);
+        assert_eq!(j.speed[4], j.speed[7]);
+        assert_ne!(j.speed[3], j.speed[4]);
     }
 
     #[test]

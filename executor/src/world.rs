@@ -6,7 +6,8 @@
 //! origin to its destination, as a route planner would give it); the
 //! observer never sees it, only its own Monte Carlo belief.
 
-use crate::config::WorldConfig;
+use crate::config::{TargetPath, WorldConfig};
+use crate::roads::RoadGeometry;
 use generators::geom::{Point, Projection};
 use generators::map::{Map, PlaneMap, Terrain};
 use generators::sat::grid::{EdgeSpeed, RoadGraph, Sector};
@@ -135,9 +136,13 @@ impl World {
             graph,
             terrain,
         };
+        let geometry = match cfg.target_path {
+            TargetPath::Roads => Some(RoadGeometry::build(&world.plane, &world.graph)),
+            TargetPath::Cells => None,
+        };
         let routes = specs
             .iter()
-            .map(|s| world.route(s))
+            .map(|s| world.route(s, geometry.as_ref()))
             .collect::<Result<Vec<_>, _>>()?;
         Ok((world, routes))
     }
@@ -151,7 +156,14 @@ impl World {
         Ok(self.projection.forward(p.pos.lat, p.pos.lon))
     }
 
-    fn route(&self, spec: &RouteSpec) -> Result<Route, WorldError> {
+    /// The fastest road route of `spec` on the graph; driven along the
+    /// roads' own geometry when `geometry` is given, else cell centre to
+    /// cell centre.
+    fn route(
+        &self,
+        spec: &RouteSpec,
+        geometry: Option<&RoadGeometry>,
+    ) -> Result<Route, WorldError> {
         let snap = 5.0 * self.graph.grid.delta;
         let node = |name: &str| -> Result<u32, WorldError> {
             let pos = self.place_pos(name)?;
@@ -167,6 +179,15 @@ impl World {
                 spec.origin.clone(),
                 spec.destination.clone(),
             ));
+        }
+        if let Some((points, bounds)) =
+            geometry.and_then(|g| g.follow(&self.plane, &self.graph, &path))
+        {
+            return Ok(Route {
+                spec: spec.clone(),
+                points,
+                bounds,
+            });
         }
         let points = path.iter().map(|&n| self.graph.node_centre(n)).collect();
         let bounds = path

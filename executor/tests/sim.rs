@@ -96,6 +96,12 @@ fn each_strategy_flies_on_a_tiny_map() {
             if r.success {
                 assert!(!r.discarded);
             }
+            // Every loss of a success was re-found; a failure ends on the one loss not re-found.
+            let refound = r.refound_predict + r.refound_search;
+            if !r.discarded {
+                let expected = if r.success { r.losses } else { r.losses - 1 };
+                assert_eq!(refound, expected, "{r:?}");
+            }
         }
         let searched: usize = mine.iter().map(|r| r.patterns).sum();
         assert!(searched > 0, "{s:?} never flew a pattern: {mine:?}");
@@ -294,4 +300,53 @@ fn a_plan_the_validator_rejects_is_never_approved() {
         "0.000: (fly origin origin) [1.000]\n1.001: (doSpiral origin origin {pattern}) [10.000]\n"
     );
     assert!(planning::approve(&belief, &bad).is_err());
+}
+
+/// The least distance from `p` to any of the plane map's roads.
+fn off_road(world: &World, p: generators::geom::Point) -> f64 {
+    world
+        .plane
+        .roads
+        .iter()
+        .flat_map(|r| r.points.windows(2))
+        .map(|w| generators::geom::dist_to_segment(p, w[0], w[1]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn the_target_drives_the_roads_not_the_grid_cells() {
+    use executor::config::TargetPath;
+    use executor::target::Journey;
+    use rand::SeedableRng;
+    let mut cfg = settings();
+    let map = tiny();
+    // A2 runs diagonally from Alpha to Charlie: on the grid, a staircase.
+    let (world, built) = World::build(&map, &routes(), &cfg.world).expect("world");
+    let route = &built[0];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let journey = Journey::draw(route, cfg.world.segment, &mut rng);
+    let worst = (0..200)
+        .map(|i| journey.position(route, journey.arrival() * i as f64 / 200.0))
+        .map(|p| off_road(&world, p))
+        .fold(0.0, f64::max);
+    // On the road everywhere but where it changes roads inside one junction cell.
+    let on_road = (0..200)
+        .map(|i| journey.position(route, journey.arrival() * i as f64 / 200.0))
+        .filter(|&p| off_road(&world, p) < 1.0)
+        .count();
+    assert!(on_road >= 190, "{on_road} of 200 positions on a road");
+    assert!(worst < cfg.world.cell, "{worst:.0} m off the road");
+    // Its length is the road's, within the junction jumps.
+    cfg.world.target_path = TargetPath::Cells;
+    let (cell_world, cell_routes) = World::build(&map, &routes(), &cfg.world).expect("world");
+    let cells = &cell_routes[0];
+    let off_cells = cells
+        .points
+        .iter()
+        .map(|&p| off_road(&cell_world, p))
+        .fold(0.0, f64::max);
+    assert!(
+        off_cells > 100.0,
+        "cell centres stay within {off_cells:.0} m of the road"
+    );
 }
