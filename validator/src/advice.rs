@@ -15,6 +15,7 @@ fn simple_effects(ex: &mut Exec<'_, '_>, e: &Event, add: bool) -> Vec<AtomId> {
     let mut out = Vec::new();
     let mut effs: Vec<&Effect> = Vec::new();
     match e.kind {
+        EventKind::Natural => return out,
         EventKind::Timed => {
             let env = Env::default();
             let Some((_, timed)) = ex.timed.get(e.index) else {
@@ -150,7 +151,9 @@ pub fn for_culprits(
                 }
                 if kind == FailureKind::Invariant {
                     if let Some(c) = ex.atom_change.get(id.0 as usize).copied().flatten() {
-                        if c.event.kind != EventKind::Timed && c.event.index != step {
+                        if !matches!(c.event.kind, EventKind::Timed | EventKind::Natural)
+                            && c.event.index != step
+                        {
                             let end = ex.steps.get(step).map(|s| s.info.end()).unwrap_or(t);
                             advice.push(format!(
                                 "{} must not run during step {n}: move it to {} or later (after step {n} ends at {}), or schedule step {n} to end before {}",

@@ -13,7 +13,9 @@ use crate::effects::{self, EffBuf};
 use crate::error::ValidateError;
 use crate::eval::{DerivedCache, Env, Eval, EvalError, Extra, Reads};
 use crate::explain::{self, Culprit};
+use crate::flow::{self, Flow, Owner, Traj};
 use crate::happening::{self, Event, EventKind, Happening, Step, Timed};
+use crate::process::Plus;
 use crate::report::{Failure, FailureKind, TraceHappening};
 use crate::split::{CondPart, DurSplit};
 use crate::state::State;
@@ -83,6 +85,8 @@ pub struct Exec<'a, 'o> {
     pub changed_fluents: Vec<FluentId>,
     /// `(at 50 (not (open yard)))` for each timed element.
     pub timed_text: Vec<String>,
+    /// PDDL+ processes and events, when the domain has any.
+    pub plus: Option<Plus<'a>>,
 }
 
 pub fn eval_stop(e: EvalError, time: Option<f64>, steps: Vec<usize>, during: &str) -> Stop {
@@ -148,8 +152,10 @@ impl<'a, 'o> Exec<'a, 'o> {
             changed_atoms: Vec::new(),
             changed_fluents: Vec::new(),
             timed_text: Vec::new(),
+            plus: None,
         };
         ex.init()?;
+        ex.plus = crate::process::ground(&mut ex.w)?;
         Ok(ex)
     }
 
@@ -193,6 +199,7 @@ impl<'a, 'o> Exec<'a, 'o> {
     /// Text of an event: `step 3 (fly uav a b) start`.
     pub fn event_text(&self, e: &Event) -> String {
         match e.kind {
+            EventKind::Natural => self.natural_text(e.index),
             EventKind::Timed => match self.timed_text.get(e.index) {
                 Some(t) => format!("the timed literal {t}"),
                 None => "a timed literal".into(),
@@ -242,6 +249,10 @@ impl<'a, 'o> Exec<'a, 'o> {
     pub fn run(&mut self, after: &mut dyn FnMut(&mut Self, usize) -> R<()>) -> R<()> {
         let mut bufs: Vec<EffBuf> = Vec::new();
         let mut reads: Vec<Reads> = Vec::new();
+        if self.plus.is_some() {
+            self.plus_initial()?;
+            self.refresh_rates(0.0)?;
+        }
         for hi in 0..self.haps.len() {
             self.current = hi;
             self.changed_atoms.clear();
@@ -279,7 +290,7 @@ impl<'a, 'o> Exec<'a, 'o> {
                     start_memo.push(self.start_conds(e.index, &env, t)?);
                 }
             }
-            self.apply(&events, &bufs[..events.len()], t)?;
+            self.apply_happening(&events, &bufs[..events.len()], t)?;
             let mut start_memo = start_memo.into_iter();
             for e in &events {
                 match e.kind {
@@ -301,6 +312,7 @@ impl<'a, 'o> Exec<'a, 'o> {
                     _ => {}
                 }
             }
+            self.cascade(t)?;
             self.refresh_rates(t)?;
             self.prev_time = t;
             after(self, hi)?;
@@ -332,10 +344,11 @@ impl<'a, 'o> Exec<'a, 'o> {
         Ok(out)
     }
 
-    /// Recomputes the rates of continuous effects of running actions.
-    fn refresh_rates(&mut self, t: f64) -> R<()> {
+    /// Every active continuous effect: of running durative steps and of
+    /// active PDDL+ processes, with its fluent resolved.
+    fn flows(&mut self, t: f64) -> R<Vec<Flow<'a>>> {
+        let mut out: Vec<Flow<'a>> = Vec::new();
         let keys: Vec<usize> = self.open.keys().copied().collect();
-        let mut rate_reads = Reads::default();
         for i in keys {
             let Some(split) = self.split(i) else { continue };
             if split.cont.is_empty() {
@@ -343,105 +356,175 @@ impl<'a, 'o> Exec<'a, 'o> {
             }
             let cont = split.cont.clone();
             let env = self.open.get(&i).map(|o| o.env.clone()).unwrap_or_default();
-            let mut rates = Vec::new();
             for c in cont {
-                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra)
-                    .with_reads(&mut rate_reads);
-                let mut e = env.clone();
-                let mut out: Vec<(FluentId, f64)> = Vec::new();
-                ev.for_each_binding(&c.vars, &mut e, &mut |ev, e| {
-                    let f = ev.fluent_id(c.fluent, e)?;
-                    let at = |x: f64, ev: &mut Eval<'_, '_>| {
-                        let mut e2 = e.clone();
-                        e2.ct = Some(x);
-                        ev.num(c.expr, &e2)
-                    };
-                    let v0 = at(0.0, ev)?;
-                    let v1 = at(1.0, ev)?;
-                    let v2 = at(2.0, ev)?;
-                    if !crate::tol::eq(v2 - v1, v1 - v0) {
-                        return Err(EvalError::Unsupported(format!(
-                            "non-linear continuous effect on {}",
-                            ev.w.fluent_text(f)
-                        )));
+                let sign = match c.op {
+                    AssignOp::Increase => 1.0,
+                    AssignOp::Decrease => -1.0,
+                    _ => {
+                        return Err(ValidateError::unsupported(format!(
+                            "continuous {} (only increase/decrease)",
+                            c.op.keyword()
+                        ))
+                        .into())
                     }
-                    let rate = v1 - v0;
-                    let signed = match c.op {
-                        AssignOp::Increase => rate,
-                        AssignOp::Decrease => -rate,
-                        _ => {
-                            return Err(EvalError::Unsupported(format!(
-                                "continuous {} (only increase/decrease)",
-                                c.op.keyword()
-                            )))
-                        }
-                    };
-                    out.push((f, signed));
+                };
+                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                let mut e = env.clone();
+                ev.for_each_binding(&c.vars, &mut e, &mut |ev, e| {
+                    let fluent = ev.fluent_id(c.fluent, e)?;
+                    out.push(Flow {
+                        owner: Owner::Step(i),
+                        fluent,
+                        sign,
+                        expr: c.expr,
+                        env: e.clone(),
+                    });
                     Ok(true)
                 })
                 .map_err(|e| eval_stop(e, Some(t), vec![i + 1], "continuous effect"))?;
-                rates.extend(out);
-            }
-            if let Some(o) = self.open.get_mut(&i) {
-                o.rates = rates;
             }
         }
-        // A rate that reads a continuously changing fluent makes the change
-        // non-linear (exponential or worse): not supported.
-        for f in &rate_reads.fluents {
-            if self
-                .open
-                .values()
-                .any(|o| o.rates.iter().any(|(g, _)| g == f))
-            {
-                return Err(ValidateError::unsupported(format!(
-                    "non-linear continuous change: a rate reads {}, which itself changes continuously",
-                    self.w.fluent_text(*f)
-                ))
-                .into());
+        let procs: Vec<(usize, crate::process::Ground<'a>)> = match self.plus.as_ref() {
+            Some(p) => p
+                .processes
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| p.active[*k])
+                .map(|(k, g)| (k, g.clone()))
+                .collect(),
+            None => Vec::new(),
+        };
+        for (k, g) in procs {
+            if let Some(eff) = &g.action.effect {
+                let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+                let mut env = g.env.clone();
+                process_flows(&mut ev, eff, &mut env, k, &mut out)
+                    .map_err(|e| eval_stop(e, Some(t), vec![], &format!("process {}", g.text)))?;
+            }
+        }
+        Ok(out)
+    }
+
+    /// The trajectories of the changing fluents from the current state.
+    fn solve(&mut self, flows: &[Flow<'a>], t: f64) -> R<(Traj, Vec<crate::poly::Poly>)> {
+        let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+        flow::trajectories(&mut ev, flows).map_err(|e| {
+            let steps = flows
+                .iter()
+                .filter_map(|f| match f.owner {
+                    Owner::Step(i) => Some(i + 1),
+                    Owner::Process(_) => None,
+                })
+                .take(1)
+                .collect();
+            eval_stop(e, Some(t), steps, "continuous effect")
+        })
+    }
+
+    /// Recomputes the continuous change after a happening (and refuses what
+    /// is not polynomial there); keeps each running step's rates at the
+    /// start of the interval for explanations.
+    fn refresh_rates(&mut self, t: f64) -> R<()> {
+        for o in self.open.values_mut() {
+            o.rates.clear();
+        }
+        let flows = self.flows(t)?;
+        if flows.is_empty() {
+            return Ok(());
+        }
+        let (_, rates) = self.solve(&flows, t)?;
+        for (f, r) in flows.iter().zip(rates) {
+            if let Owner::Step(i) = f.owner {
+                if let Some(o) = self.open.get_mut(&i) {
+                    o.rates.push((f.fluent, r.value_at(0.0)));
+                }
             }
         }
         Ok(())
     }
 
-    /// Continuous change and invariant checks over `(prev_time, t)`.
+    /// Continuous change and invariant checks over `(prev_time, t)`; with
+    /// PDDL+, processes and events that trigger on the way.
     fn advance(&mut self, t: f64) -> R<()> {
-        let dt = t - self.prev_time;
-        let rates: Vec<(FluentId, f64)> = self
-            .open
-            .values()
-            .flat_map(|o| o.rates.iter().copied())
-            .collect();
-        if rates.is_empty() || dt <= 0.0 {
-            return self.check_invariants(t, false);
+        loop {
+            let dt = t - self.prev_time;
+            let flows = if dt > 0.0 {
+                self.flows(self.prev_time)?
+            } else {
+                Vec::new()
+            };
+            if flows.is_empty() {
+                return self.check_invariants(t, false);
+            }
+            let (traj, _) = self.solve(&flows, self.prev_time)?;
+            let trigger = self.plus_trigger(&traj, dt)?;
+            let end = trigger.as_ref().map_or(dt, |(tau, _)| *tau);
+            let t_end = if trigger.is_some() {
+                self.prev_time + end
+            } else {
+                t
+            };
+            self.check_interval(&traj, end, t_end)?;
+            let Some((_, toggles)) = trigger else {
+                return Ok(());
+            };
+            // A happening of processes and events between plan happenings.
+            self.prev_time = t_end;
+            self.natural_happening(t_end, &toggles)?;
+            self.refresh_rates(t_end)?;
         }
-        // Linear change: check both end points (non-strict, the interval is open)
-        // and the midpoint (strict).
-        self.check_invariants(t, true)?;
-        let start = self.state.clone();
-        self.shift_values(&rates, dt / 2.0)?;
-        self.check_invariants(t, false)?;
-        self.state = start;
-        self.shift_values(&rates, dt)?;
-        self.check_invariants(t, true)?;
-        Ok(())
     }
 
-    fn shift_values(&mut self, rates: &[(FluentId, f64)], dt: f64) -> R<()> {
-        for &(f, r) in rates {
-            let Some(v) = self.state.value(f) else {
-                return Err(eval_stop(
-                    EvalError::Undefined(self.w.fluent_text(f)),
-                    Some(self.prev_time),
-                    vec![],
-                    "continuous effect",
-                ));
-            };
-            self.state.set_value(f, Some(v + r * dt));
-            self.changed_fluents.push(f);
+    /// Invariants over `(0, end)` of the interval from `prev_time` (checked
+    /// exactly: at every root of every invariant comparison's polynomial, at
+    /// its extreme points, and between them), then the values at `end`.
+    fn check_interval(&mut self, traj: &Traj, end: f64, t_end: f64) -> R<()> {
+        let start = self.state.clone();
+        if end > 0.0 {
+            let polys = self.invariant_polys(traj)?;
+            let pts = flow::critical_points(&polys, end);
+            let mut samples: Vec<(f64, f64)> = Vec::with_capacity(2 * pts.len() + 1);
+            let mut last = 0.0;
+            for &x in pts.iter().chain(std::iter::once(&end)) {
+                samples.push((0.5 * (last + x), last));
+                if x < end {
+                    samples.push((x, last));
+                }
+                last = x;
+            }
+            for (tau, since) in samples {
+                self.set_values_at(traj, &start, tau);
+                if let Err(e) = self.check_invariants(t_end, false) {
+                    self.state = start;
+                    self.cache.clear();
+                    return Err(with_onset(e, self.prev_time + since, pts.is_empty()));
+                }
+            }
         }
-        self.cache.clear();
-        Ok(())
+        self.set_values_at(traj, &start, end);
+        self.changed_fluents.extend(traj.keys().copied());
+        self.check_invariants(t_end, true)
+    }
+
+    /// The polynomials of every comparison in the running steps' invariants.
+    fn invariant_polys(&mut self, traj: &Traj) -> R<Vec<crate::poly::Poly>> {
+        let mut polys = Vec::new();
+        let keys: Vec<usize> = self.open.keys().copied().collect();
+        for i in keys {
+            let Some(split) = self.split(i) else { continue };
+            let parts = split.over_all.clone();
+            let env = self.open.get(&i).map(|o| o.env.clone()).unwrap_or_default();
+            let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
+            for p in parts {
+                let mut e = env.clone();
+                ev.for_each_binding(&p.vars, &mut e, &mut |ev, e| {
+                    flow::comparison_polys(ev, p.gd, e, traj, &mut polys)?;
+                    Ok(true)
+                })
+                .map_err(|e| eval_stop(e, None, vec![i + 1], "checking an invariant"))?;
+            }
+        }
+        Ok(polys)
     }
 
     fn check_invariants(&mut self, t: f64, relax: bool) -> R<()> {
@@ -518,7 +601,7 @@ impl<'a, 'o> Exec<'a, 'o> {
     fn check_event(&mut self, e: &Event, t: f64, mut reads: Option<&mut Reads>) -> R<()> {
         let i = e.index;
         match e.kind {
-            EventKind::Timed => Ok(()),
+            EventKind::Timed | EventKind::Natural => Ok(()),
             EventKind::Instant => {
                 let env = self.step_env(i);
                 let Some(step) = self.steps.get(i) else {
@@ -648,6 +731,7 @@ impl<'a, 'o> Exec<'a, 'o> {
         let mut dummy = Reads::default();
         let reads = reads.unwrap_or(&mut dummy);
         match e.kind {
+            EventKind::Natural => Ok(()),
             EventKind::Timed => {
                 let Some((_, timed)) = self.timed.get(i) else {
                     return Ok(());
@@ -758,7 +842,7 @@ impl<'a, 'o> Exec<'a, 'o> {
     }
 
     /// Applies the collected effects of a happening.
-    fn apply(&mut self, events: &[Event], bufs: &[EffBuf], t: f64) -> R<()> {
+    pub(crate) fn apply_happening(&mut self, events: &[Event], bufs: &[EffBuf], t: f64) -> R<()> {
         let mut changes: Vec<String> = Vec::new();
         let verbose = self.opts.verbose_trace;
         for (e, b) in events.iter().zip(bufs) {
@@ -964,6 +1048,68 @@ impl<'a, 'o> Exec<'a, 'o> {
         explain::culprits(&mut ev, g, &Env::default(), true, &mut cs)
             .map_err(|e| eval_stop(e, None, vec![], "checking the goal"))?;
         Ok(cs)
+    }
+}
+
+/// Adds when an invariant failure found inside an interval starts.
+fn with_onset(e: Stop, from: f64, linear_only: bool) -> Stop {
+    match e {
+        Stop::Fail(mut f) if f.kind == FailureKind::Invariant => {
+            if !linear_only {
+                f.details.insert(
+                    0,
+                    format!(
+                        "the condition first fails just after {} (found exactly on the trajectories of the continuously changing values)",
+                        time(from)
+                    ),
+                );
+            }
+            Stop::Fail(f)
+        }
+        other => other,
+    }
+}
+
+/// The continuous effects of an active process, under its bindings.
+fn process_flows<'a>(
+    ev: &mut Eval<'_, 'a>,
+    e: &'a pddl::ast::Effect,
+    env: &mut Env,
+    k: usize,
+    out: &mut Vec<Flow<'a>>,
+) -> Result<(), EvalError> {
+    use pddl::ast::EffectKind;
+    match &e.kind {
+        EffectKind::And(es) => {
+            for x in es {
+                process_flows(ev, x, env, k, out)?;
+            }
+            Ok(())
+        }
+        EffectKind::Forall(vars, body) => {
+            ev.for_each_binding(vars, env, &mut |ev, env| {
+                process_flows(ev, body, env, k, out)?;
+                Ok(true)
+            })?;
+            Ok(())
+        }
+        EffectKind::Assign(op @ (AssignOp::Increase | AssignOp::Decrease), f, rhs) => {
+            let fluent = ev.fluent_id(f, env)?;
+            out.push(Flow {
+                owner: Owner::Process(k),
+                fluent,
+                sign: if *op == AssignOp::Increase { 1.0 } else { -1.0 },
+                expr: rhs,
+                env: env.clone(),
+            });
+            Ok(())
+        }
+        EffectKind::When(_, _) => Err(EvalError::Unsupported(
+            "conditional effects (when) in a PDDL+ process".into(),
+        )),
+        _ => Err(EvalError::Unsupported(
+            "a PDDL+ process effect other than continuous increase/decrease".into(),
+        )),
     }
 }
 

@@ -35,6 +35,8 @@ pub enum EventKind {
     Start,
     End,
     Timed,
+    /// A PDDL+ event that fired (`index` into the ground events).
+    Natural,
 }
 
 /// One event; `index` is a step index (0-based) or, for `Timed`, a timed index.

@@ -41,6 +41,9 @@ pub enum FailureKind {
     Goal,
     /// A PDDL3 trajectory constraint is violated.
     Constraint,
+    /// A PDDL+ event broke one of VAL's rules (enabled in the initial state,
+    /// fired twice at one time, did not falsify its own precondition).
+    Event,
 }
 
 /// One step of the plan as the validator read it (numbers are 1-based, in file order).

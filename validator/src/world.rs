@@ -203,16 +203,6 @@ impl<'a> World<'a> {
         for d in &domain.derived {
             w.derived.entry(d.pred.sym).or_default().push(d);
         }
-        if let Some(a) = domain.processes.first() {
-            return Err(ValidateError::Unsupported {
-                feature: format!("PDDL+ processes (`{}`)", a.name),
-            });
-        }
-        if let Some(a) = domain.events.first() {
-            return Err(ValidateError::Unsupported {
-                feature: format!("PDDL+ events (`{}`)", a.name),
-            });
-        }
         for f in &domain.functions {
             if let FunctionType::Object(_) = f.ty {
                 return Err(ValidateError::Unsupported {
