@@ -41,6 +41,10 @@ impl From<ValidateError> for Stop {
 
 pub type R<T> = Result<T, Stop>;
 
+/// Most process and event happenings between two plan happenings before
+/// the validator gives up (an event sequence with a finite limit point).
+pub const MAX_NATURAL_HAPPENINGS: usize = 10_000;
+
 /// Who last changed an atom or a fluent.
 #[derive(Clone, Copy, Debug)]
 pub struct Change {
@@ -87,6 +91,9 @@ pub struct Exec<'a, 'o> {
     pub timed_text: Vec<String>,
     /// PDDL+ processes and events, when the domain has any.
     pub plus: Option<Plus<'a>>,
+    /// `(fluent, rate at the last happening, ground process)` of the active
+    /// processes' continuous effects (for explanations).
+    pub process_rates: Vec<(FluentId, f64, usize)>,
 }
 
 pub fn eval_stop(e: EvalError, time: Option<f64>, steps: Vec<usize>, during: &str) -> Stop {
@@ -153,6 +160,7 @@ impl<'a, 'o> Exec<'a, 'o> {
             changed_fluents: Vec::new(),
             timed_text: Vec::new(),
             plus: None,
+            process_rates: Vec::new(),
         };
         ex.init()?;
         ex.plus = crate::process::ground(&mut ex.w)?;
@@ -428,16 +436,20 @@ impl<'a, 'o> Exec<'a, 'o> {
         for o in self.open.values_mut() {
             o.rates.clear();
         }
+        self.process_rates.clear();
         let flows = self.flows(t)?;
         if flows.is_empty() {
             return Ok(());
         }
         let (_, rates) = self.solve(&flows, t)?;
         for (f, r) in flows.iter().zip(rates) {
-            if let Owner::Step(i) = f.owner {
-                if let Some(o) = self.open.get_mut(&i) {
-                    o.rates.push((f.fluent, r.value_at(0.0)));
+            match f.owner {
+                Owner::Step(i) => {
+                    if let Some(o) = self.open.get_mut(&i) {
+                        o.rates.push((f.fluent, r.value_at(0.0)));
+                    }
                 }
+                Owner::Process(k) => self.process_rates.push((f.fluent, r.value_at(0.0), k)),
             }
         }
         Ok(())
@@ -446,6 +458,7 @@ impl<'a, 'o> Exec<'a, 'o> {
     /// Continuous change and invariant checks over `(prev_time, t)`; with
     /// PDDL+, processes and events that trigger on the way.
     fn advance(&mut self, t: f64) -> R<()> {
+        let mut natural = 0usize;
         loop {
             let dt = t - self.prev_time;
             let flows = if dt > 0.0 {
@@ -469,6 +482,15 @@ impl<'a, 'o> Exec<'a, 'o> {
                 return Ok(());
             };
             // A happening of processes and events between plan happenings.
+            natural += 1;
+            if natural > MAX_NATURAL_HAPPENINGS {
+                return Err(ValidateError::unsupported(format!(
+                    "more than {MAX_NATURAL_HAPPENINGS} process and event happenings between {} and {} (Zeno behaviour: events closer and closer in time)",
+                    time(self.prev_time),
+                    time(t)
+                ))
+                .into());
+            }
             self.prev_time = t_end;
             self.natural_happening(t_end, &toggles)?;
             self.refresh_rates(t_end)?;
@@ -1029,6 +1051,18 @@ impl<'a, 'o> Exec<'a, 'o> {
                     i + 1
                 );
             }
+        }
+        if let Some((_, r, k)) = self.process_rates.iter().find(|(g, _, _)| *g == f) {
+            let name = self
+                .plus
+                .as_ref()
+                .and_then(|p| p.processes.get(*k))
+                .map(|g| g.text.clone())
+                .unwrap_or_default();
+            return format!(
+                "changing continuously under process {name} (rate {} per time unit at the last happening)",
+                num(*r)
+            );
         }
         match self.fluent_change.get(f.0 as usize).copied().flatten() {
             Some(c) => format!(

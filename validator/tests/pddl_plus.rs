@@ -172,3 +172,41 @@ fn plans_name_actions_only() {
     let r = check(TANK, TANK_P, "0: (pump-on)\n5: (fill)\n");
     assert_eq!(r.failure.expect("invalid").kind, FailureKind::UnknownAction);
 }
+
+#[test]
+fn a_process_active_in_the_initial_state_runs_before_the_first_action() {
+    // A leak drains the tank from time 0; `check` needs at least 5 left.
+    let d = "(define (domain leak) (:requirements :fluents :time)
+      (:predicates (checked))
+      (:functions (level))
+      (:action check :parameters () :precondition (>= (level) 5) :effect (checked))
+      (:process leak :parameters () :precondition (> (level) 0)
+        :effect (decrease (level) (* #t 2))))";
+    let p = "(define (problem l) (:domain leak) (:init (= (level) 10)) (:goal (checked)))";
+    assert!(check(d, p, "2: (check)\n").is_valid());
+    let f = check(d, p, "3: (check)\n")
+        .failure
+        .expect("level is 4 at 3");
+    assert_eq!(f.kind, FailureKind::Precondition);
+    assert_eq!(f.time, Some(3.0));
+}
+
+#[test]
+fn a_ball_bouncing_to_rest_stops_at_the_limit_point_not_in_a_loop() {
+    // Each bounce keeps 0.8 of the speed: infinitely many bounces before
+    // 0.5 + 9·√(20/9.8) ≈ 13.357 s (Zeno). Close to that point the speed is
+    // within the comparison tolerance of 0, so the bounce no longer
+    // falsifies `(> (velocity) 0)` and the plan fails there, by VAL's rule,
+    // instead of looping (a hard limit of 10,000 event happenings between
+    // two plan happenings stands behind it).
+    let p = BALL_P.replace("(and (held) (>= (bounces) 1))", "(>= (bounces) 1)");
+    let d = BALL.replace(
+        "(:action catch",
+        "(:action look :parameters () :precondition (and) :effect (and))\n  (:action catch",
+    );
+    let r = check(&d, &p, "0.5: (drop)\n20: (look)\n");
+    let f = r.failure.expect("invalid");
+    assert_eq!(f.kind, FailureKind::Event);
+    let t = f.time.expect("timed");
+    assert!(t > 13.0 && t < 0.5 + 9.0 * (20.0f64 / 9.8).sqrt(), "{t}");
+}
