@@ -16,6 +16,7 @@ from fractions import Fraction
 import pytest
 
 import up_tplan
+import up_tplan.engine as engine_module
 import unified_planning.test.examples as examples
 from unified_planning.engines import PlanGenerationResultStatus as Status
 from unified_planning.engines import ValidationResultStatus
@@ -81,8 +82,9 @@ def test_the_engine_is_registered_with_the_factory():
 
 def test_claimed_examples_cover_uses_of_every_claimed_family():
     # The claim is exercised: dozens of UP examples fall inside it, temporal
-    # and classical, with and without metrics.
-    assert len(CLAIMED) >= 40, CLAIMED
+    # and classical, with and without metrics (36 of UP 1.3's 66 once
+    # GENERAL_NUMERIC_PLANNING is no longer claimed).
+    assert len(CLAIMED) >= 30, CLAIMED
     kinds = [EXAMPLES[n].problem.kind for n in CLAIMED]
     assert any(k.has_continuous_time() for k in kinds)
     assert any(k.has_timed_effects() for k in kinds)
@@ -226,8 +228,9 @@ def test_exit_codes_map_to_statuses():
     problem.add_goal(q)
     with OneshotPlanner(name="tplan") as planner:
         assert planner.solve(problem, timeout=10).status == Status.UNSOLVABLE_PROVEN
-    # Unsupported (exit 4): a non-linear condition, inside UP's
-    # GENERAL_NUMERIC_PLANNING but outside tplan's linear fragment.
+    # A non-linear condition makes the problem GENERAL_NUMERIC_PLANNING,
+    # which the planner does not claim: UP refuses it before tplan runs. The
+    # validator's wider kind covers it.
     problem = Problem("nonlinear")
     x, y = Fluent("x", RealType()), Fluent("y", RealType())
     problem.add_fluent(x, default_initial_value=2)
@@ -241,11 +244,47 @@ def test_exit_codes_map_to_statuses():
     b.add_decrease_effect(y, 1)
     problem.add_action(b)
     problem.add_goal(done)
-    assert up_tplan.TPlanEngine.supports(problem.kind)
-    with OneshotPlanner(name="tplan") as planner:
-        result = planner.solve(problem, timeout=10)
-    assert result.status == Status.UNSUPPORTED_PROBLEM
-    assert any("non-linear" in m.message or "nonlinear" in m.message.lower() for m in result.log_messages)
+    assert not up_tplan.TPlanEngine.supports(problem.kind)
+    assert up_tplan.TPlanEngine.supports_validation(problem.kind)
+    # Unsupported (exit 4) maps to UNSUPPORTED_PROBLEM.
+    assert engine_module._status(4, "", False, False) == Status.UNSUPPORTED_PROBLEM
+
+
+#: UP examples that tplan validates but does not plan: general numeric,
+#: continuous change (linear and polynomial) and PDDL+ processes and events.
+VALIDATION_ONLY = sorted(
+    n
+    for n, c in EXAMPLES.items()
+    if up_tplan.TPlanEngine.supports_validation(c.problem.kind) and not up_tplan.TPlanEngine.supports(c.problem.kind)
+)
+
+
+def test_the_validator_claims_continuous_change_and_pddl_plus():
+    kinds = [EXAMPLES[n].problem.kind for n in VALIDATION_ONLY]
+    assert any(k.has_processes() for k in kinds), VALIDATION_ONLY
+    assert any(k.has_non_linear_continuous_effects() for k in kinds), VALIDATION_ONLY
+
+
+@pytest.mark.parametrize(
+    "name,which,index",
+    [
+        (name, kind, i)
+        for name in VALIDATION_ONLY
+        for kind, plans in (("valid", EXAMPLES[name].valid_plans), ("invalid", EXAMPLES[name].invalid_plans))
+        for i in range(len(plans))
+    ],
+)
+def test_validator_judges_examples_it_validates_but_does_not_plan(name, which, index):
+    case = EXAMPLES[name]
+    plan = (case.valid_plans if which == "valid" else case.invalid_plans)[index]
+    with PlanValidator(name="tplan") as validator:
+        got = validator.validate(case.problem, plan)
+    if got.status == ValidationResultStatus.UNKNOWN:
+        # Refused by name (e.g. exponential change): say which feature.
+        assert any("exponential" in m.message or "unsupported" in m.message.lower() for m in got.log_messages), got
+        return
+    want = ValidationResultStatus.VALID if which == "valid" else ValidationResultStatus.INVALID
+    assert got.status == want, got.log_messages
 
 
 VALIDATION_CASES = [

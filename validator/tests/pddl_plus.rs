@@ -210,3 +210,74 @@ fn a_ball_bouncing_to_rest_stops_at_the_limit_point_not_in_a_loop() {
     let t = f.time.expect("timed");
     assert!(t > 13.0 && t < 0.5 + 9.0 * (20.0f64 / 9.8).sqrt(), "{t}");
 }
+
+/// Unified Planning's `boiling_water` example, as UP's `PDDLWriter` writes it.
+const BOILING: &str = "(define (domain boiling_water-domain)
+ (:requirements :strips :negative-preconditions :numeric-fluents :continuous-effects :time)
+ (:predicates 
+             (boiler_on)
+             (chimney_vent_open)
+ )
+ (:functions 
+             (temperature)
+             (water_level)
+ )
+ (:action turn_on_boiler
+  :parameters ()
+  :precondition (and (not (boiler_on)))
+  :effect (and (boiler_on)))
+ (:process water_heating
+  :parameters ()
+  :precondition (and (boiler_on) (<= (temperature) 100))
+  :effect (and (increase (temperature) (* #t 1 ))))
+ (:process water_boiling
+  :parameters ()
+  :precondition (and (boiler_on) (<= 100 (temperature)))
+  :effect (and (decrease (water_level) (* #t 1 ))))
+ (:event open_chimney_vent_auto
+  :parameters ()
+  :precondition (and (not (chimney_vent_open)) (<= 100 (temperature)))
+  :effect (and (chimney_vent_open)))
+ (:event turn_off_boiler_auto
+  :parameters ()
+  :precondition (and (<= (water_level) 0) (boiler_on))
+  :effect (and (not (boiler_on))))
+)";
+
+const BOILING_P: &str = "(define (problem boiling_water-problem)
+ (:domain boiling_water-domain)
+ (:init
+              (= (temperature) 20)
+              (= (water_level) 10)
+ )
+ (:goal (and 
+           (not (boiler_on))
+           (chimney_vent_open)
+           (<= (water_level) 2)
+        )
+ )
+)";
+
+#[test]
+fn up_boiling_water_example_matches_val() {
+    // VAL: the vent opens at 80, the boiler turns itself off at 90 and again
+    // at 95 right after the plan turns it on: valid. Without the second step
+    // the plan ends at 0, before anything boils: the goal fails.
+    let r = run(
+        BOILING,
+        BOILING_P,
+        "0: (turn_on_boiler)\n95: (turn_on_boiler)\n",
+        true,
+    )
+    .expect("judged");
+    assert!(r.is_valid(), "{:?}", r.failure);
+    let times: Vec<f64> = r
+        .trace
+        .iter()
+        .filter(|h| h.events.iter().any(|e| e.starts_with("event")))
+        .map(|h| h.time)
+        .collect();
+    assert_eq!(times, vec![80.0, 90.0, 95.0]);
+    let r = check(BOILING, BOILING_P, "0: (turn_on_boiler)\n");
+    assert_eq!(r.failure.expect("invalid").kind, FailureKind::Goal);
+}

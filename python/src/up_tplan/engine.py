@@ -19,6 +19,7 @@ import tempfile
 import threading
 import time
 from dataclasses import dataclass, field
+from warnings import warn
 from fractions import Fraction
 from pathlib import Path
 from typing import IO, Callable, Dict, Iterator, List, Optional, Tuple
@@ -39,7 +40,7 @@ from unified_planning.engines.mixins import (
     PlanValidatorMixin,
 )
 from unified_planning.engines.mixins.anytime_planner import AnytimeGuarantee
-from unified_planning.exceptions import UPException
+from unified_planning.exceptions import UPException, UPUsageError
 from unified_planning.io import PDDLReader, PDDLWriter
 from unified_planning.model import ProblemKind
 from unified_planning.plans import PlanKind, SequentialPlan, TimeTriggeredPlan
@@ -86,16 +87,18 @@ def tplan_binary() -> str:
 
 
 def supported_kind() -> ProblemKind:
-    """Exactly what tplan plans and validates from UP problems (written by
+    """Exactly what tplan *plans* from UP problems (written by
     ``PDDLWriter``). Bounded numeric types are compiled away with UP's
-    ``BoundedTypesRemover`` before writing. Numeric conditions and effects
-    must be linear: tplan refuses a non-linear one by name (status
-    ``UNSUPPORTED_PROBLEM``), which UP's ``GENERAL_NUMERIC_PLANNING`` does
-    not distinguish."""
+    ``BoundedTypesRemover`` before writing. tplan plans linear numeric
+    conditions and effects only; UP 1.3 has no feature for "linear", and its
+    ``GENERAL_NUMERIC_PLANNING`` also covers non-linear conditions and
+    effects (which tplan refuses), so only ``SIMPLE_NUMERIC_PLANNING`` (linear
+    conditions, constant increments) is claimed. Continuous change and
+    PDDL+ are not planned (the validator's kind, :func:`validation_kind`,
+    claims them)."""
     kind = ProblemKind(version=2)
     kind.set_problem_class("ACTION_BASED")
     kind.set_problem_type("SIMPLE_NUMERIC_PLANNING")
-    kind.set_problem_type("GENERAL_NUMERIC_PLANNING")
     kind.set_typing("FLAT_TYPING")
     kind.set_typing("HIERARCHICAL_TYPING")
     kind.set_numbers("CONTINUOUS_NUMBERS")
@@ -139,6 +142,24 @@ def supported_kind() -> ProblemKind:
     # and reading it is an error (PDDL 2.1, VAL, tplan). Undefined booleans
     # are not claimed: PDDL reads them as false (closed world).
     kind.set_initial_state("UNDEFINED_INITIAL_NUMERIC")
+    return kind
+
+
+def validation_kind() -> ProblemKind:
+    """What ``tplan validate`` checks: everything tplan plans, plus general
+    (non-linear) numeric conditions and effects, continuous effects with
+    polynomial change (rates that read continuously changing fluents, which
+    UP calls ``NON_LINEAR_CONTINUOUS_EFFECTS``) and PDDL+ processes and
+    events. Not validated although inside this kind: exponential change (a
+    rate that reads the fluent it changes, e.g. ``dx/dt = x``), which tplan
+    refuses by name (exit 4, status ``UNKNOWN``); see ``docs/semantics.md``."""
+    # Continuous effects are features of ProblemKind version 3.
+    kind = ProblemKind(supported_kind().features, version=3)
+    kind.set_problem_type("GENERAL_NUMERIC_PLANNING")
+    for e in ["INCREASE_CONTINUOUS_EFFECTS", "DECREASE_CONTINUOUS_EFFECTS", "NON_LINEAR_CONTINUOUS_EFFECTS"]:
+        kind.set_effects_kind(e)
+    kind.set_time("PROCESSES")
+    kind.set_time("EVENTS")
     return kind
 
 
@@ -370,9 +391,43 @@ class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidato
 
     # ----- validation ---------------------------------------------------
 
+    @staticmethod
+    def supports_validation(problem_kind: ProblemKind) -> bool:
+        """Whether ``tplan validate`` checks problems of this kind (wider than
+        :meth:`supports`, which is what tplan plans)."""
+        return problem_kind <= validation_kind()
+
+    def validate(self, problem: "up.model.AbstractProblem", plan: "up.plans.Plan") -> ValidationResult:
+        # UP's mixin checks the planner's kind (`supports`); the validator
+        # checks a wider one, so the kind check is done here against it.
+        if not self.skip_checks and not self.supports_validation(problem.kind):
+            msg = f"We cannot establish whether {self.name} can validate this problem!"
+            if self.error_on_failed_checks:
+                raise UPUsageError(msg)
+            warn(msg)
+        if not self.skip_checks and not self.supports_plan(plan.kind):
+            msg = f"{self.name} cannot validate this kind of plan!"
+            if self.error_on_failed_checks:
+                raise UPUsageError(msg)
+            warn(msg)
+        return self._validate(problem, plan)
+
     def _validate(self, problem: "up.model.AbstractProblem", plan: "up.plans.Plan") -> ValidationResult:
         # Bounded types become conditions (as for planning), so a plan that
         # leaves a bound is invalid; the compiled actions keep their names.
+        if problem.kind.has_bounded_types():
+            from unified_planning.engines.compilers import BoundedTypesRemover
+
+            if not BoundedTypesRemover.supports(problem.kind):
+                # E.g. bounded types with continuous change: the compiler
+                # would drop the continuous effects, so nothing is checked.
+                msg = (
+                    "unsupported: bounded numeric types in a problem outside what UP's BoundedTypesRemover "
+                    "compiles (continuous change, PDDL+ or general numeric effects); bounds cannot be written to PDDL"
+                )
+                return ValidationResult(
+                    ValidationResultStatus.UNKNOWN, self.name, log_messages=[LogMessage(LogLevel.ERROR, msg)]
+                )
         compiled, _ = _compile_bounded_types(problem)
         writer = PDDLWriter(compiled, rewrite_bool_assignments=True)
         with tempfile.TemporaryDirectory(prefix="up-tplan-") as tmp:
