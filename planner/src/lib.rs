@@ -1,12 +1,14 @@
 //! `planner`: the grounder ([`ground`]) that turns PDDL into a ground temporal
 //! [`task::Task`], and the OPTIC-like forward-chaining temporal planner over it
-//! ([`search`], [`heuristic`], [`schedule`]).
+//! ([`search`], [`heuristic`], [`schedule`]), whose plans [`post`] deorders,
+//! reschedules and shortens.
 
 pub mod cancel;
 pub mod constraints;
 pub mod ground;
 pub mod heuristic;
 pub mod pipeline;
+pub mod post;
 pub mod schedule;
 pub mod search;
 pub mod task;

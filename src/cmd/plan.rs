@@ -72,6 +72,11 @@ pub struct PlanArgs {
     /// per thread, merged deterministically (0: one per core).
     #[arg(long, default_value_t = 0, value_name = "N")]
     pub threads: usize,
+    /// Print every plan as the search finds it, without post-processing
+    /// (deordering, rescheduling for the earliest makespan, removing
+    /// redundant steps).
+    #[arg(long)]
+    pub no_post: bool,
 }
 
 pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
@@ -94,6 +99,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             ehc: !args.no_ehc,
             til_deadlines: args.til_deadlines,
             threads: args.threads,
+            post: !args.no_post,
             ..SearchOptions::default()
         },
         ..Options::default()

@@ -17,6 +17,9 @@
 //! space: then no better plan exists, unless duplicate pruning (which
 //! ignores temporal constraints) may have hidden one, which the result says.
 //!
+//! Every plan is post-processed ([`crate::post`]) before it is recorded,
+//! unless [`SearchOptions::post`] is off.
+//!
 //! Every search of the run prunes states dominated in a monotone metric
 //! variable ([`super::dominance`]) unless [`SearchOptions::dominance`] is off.
 
@@ -145,6 +148,13 @@ pub(crate) fn run(
         return result;
     };
     let mut record = |plan: Plan, result: &mut AnytimeResult| -> Option<f64> {
+        // Deorder, reschedule and shorten the plan before anyone sees it;
+        // the bound of the next round is the improved cost.
+        let plan = if opts.post {
+            crate::post::improve(succ, &criterion, &opts.limits, plan).0
+        } else {
+            plan
+        };
         let found = Found {
             cost: criterion.cost(&plan),
             plan,

@@ -66,6 +66,9 @@ pub struct SearchOptions {
     /// differently configured searches ([`portfolio`]); 0 means one per
     /// available core.
     pub threads: usize,
+    /// Post-process every plan found: deorder, reschedule, remove redundant
+    /// steps ([`crate::post`]).
+    pub post: bool,
 }
 
 impl SearchOptions {
@@ -88,6 +91,7 @@ impl Default for SearchOptions {
             til_deadlines: false,
             dominance: true,
             threads: 1,
+            post: true,
         }
     }
 }
