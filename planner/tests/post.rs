@@ -46,7 +46,12 @@ fn plan_valid(domain: &Path, problem: &Path, opts: &Options) -> (Outcome, Vec<Op
 fn first_plan_no_worse(domain: &Path, problem: &Path) {
     let (raw, raw_values) = plan_valid(domain, problem, &options(false, true));
     let (post, post_values) = plan_valid(domain, problem, &options(true, true));
-    assert_eq!(raw.plans.is_empty(), post.plans.is_empty(), "{}", problem.display());
+    assert_eq!(
+        raw.plans.is_empty(),
+        post.plans.is_empty(),
+        "{}",
+        problem.display()
+    );
     let (Some(r), Some(p)) = (raw.best(), post.best()) else {
         return;
     };
@@ -54,9 +59,16 @@ fn first_plan_no_worse(domain: &Path, problem: &Path) {
         .unwrap_or_default()
         .to_lowercase()
         .contains("maximize");
-    match (raw_values.last().copied().flatten(), post_values.last().copied().flatten()) {
+    match (
+        raw_values.last().copied().flatten(),
+        post_values.last().copied().flatten(),
+    ) {
         (Some(a), Some(b)) => {
-            let no_worse = if minimise { b <= a + 1e-6 } else { b >= a - 1e-6 };
+            let no_worse = if minimise {
+                b <= a + 1e-6
+            } else {
+                b >= a - 1e-6
+            };
             assert!(no_worse, "{}: {b} worse than {a}", problem.display());
         }
         _ => assert!(p.plan.makespan <= r.plan.makespan, "{}", problem.display()),
@@ -106,7 +118,10 @@ fn anytime_runs_with_post_processing_are_valid() {
 fn corpus_sample_first_plans_are_valid_and_no_worse() {
     let root = pddl::corpus::benchmarks_dir();
     if !root.exists() {
-        eprintln!("corpus not found at {}: skipping the corpus sample", root.display());
+        eprintln!(
+            "corpus not found at {}: skipping the corpus sample",
+            root.display()
+        );
         return;
     }
     for (folder, problem) in [

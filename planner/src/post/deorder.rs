@@ -245,7 +245,11 @@ fn parts<'t>(
     Some(match kind {
         Kind::Instant(a) => {
             let act = task.actions.get(a.index())?;
-            (vec![&act.start_cond], table.start.get(a.index())?, &act.start_eff)
+            (
+                vec![&act.start_cond],
+                table.start.get(a.index())?,
+                &act.start_eff,
+            )
         }
         Kind::Start(a) => {
             let act = task.actions.get(a.index())?;
@@ -265,7 +269,11 @@ fn parts<'t>(
         }
         Kind::Event(k) => {
             let ev = task.timeline.get(k as usize)?;
-            (Vec::new(), &table.events.get(k as usize)?.touch, &ev.effects)
+            (
+                Vec::new(),
+                &table.events.get(k as usize)?.touch,
+                &ev.effects,
+            )
         }
     })
 }
@@ -280,7 +288,12 @@ fn accesses(succ: &Successors<'_>, kind: Kind) -> Vec<(Item, Access)> {
     let mut needs: Vec<(u32, Need)> = Vec::new();
     for c in &conds {
         needs.extend(c.pos.iter().filter(|f| basic(f)).map(|f| (f.0, Need::True)));
-        needs.extend(c.neg.iter().filter(|f| basic(f)).map(|f| (f.0, Need::False)));
+        needs.extend(
+            c.neg
+                .iter()
+                .filter(|f| basic(f))
+                .map(|f| (f.0, Need::False)),
+        );
     }
     needs.sort_unstable_by_key(|&(f, _)| f);
     needs.dedup_by(|b, a| {
@@ -369,13 +382,25 @@ fn accesses(succ: &Successors<'_>, kind: Kind) -> Vec<(Item, Access)> {
     var_reads.dedup();
 
     let mut out: Vec<(Item, Access)> = Vec::new();
-    out.extend(needs.into_iter().map(|(f, n)| (Item::Fact(f), Access::Read(n))));
+    out.extend(
+        needs
+            .into_iter()
+            .map(|(f, n)| (Item::Fact(f), Access::Read(n))),
+    );
     out.extend(
         var_reads
             .into_iter()
             .map(|v| (Item::Var(v), Access::Read(Need::Exact))),
     );
-    out.extend(writes.into_iter().map(|(f, w)| (Item::Fact(f), Access::Write(w))));
-    out.extend(var_writes.into_iter().map(|(v, w)| (Item::Var(v), Access::Write(w))));
+    out.extend(
+        writes
+            .into_iter()
+            .map(|(f, w)| (Item::Fact(f), Access::Write(w))),
+    );
+    out.extend(
+        var_writes
+            .into_iter()
+            .map(|(v, w)| (Item::Var(v), Access::Write(w))),
+    );
     out
 }

@@ -66,7 +66,12 @@ fn plan_of(succ: &Successors<'_>, names: &[&str]) -> Plan {
 fn post(task: &Task, names: &[&str]) -> (Plan, Plan, PostStats) {
     let succ = Successors::new(SnapTable::new(task).expect("table"));
     let before = plan_of(&succ, names);
-    let (after, stats) = improve(&succ, &Criterion::new(task), &Limits::default(), before.clone());
+    let (after, stats) = improve(
+        &succ,
+        &Criterion::new(task),
+        &Limits::default(),
+        before.clone(),
+    );
     (before, after, stats)
 }
 
@@ -112,7 +117,12 @@ fn a_plan_that_does_not_replay_is_left_alone() {
     let mut plan = plan_of(&succ, &["(a)", "(c)"]);
     // c before a's end: its condition fails.
     plan.steps[1].start = 0;
-    let (after, stats) = improve(&succ, &Criterion::new(&task), &Limits::default(), plan.clone());
+    let (after, stats) = improve(
+        &succ,
+        &Criterion::new(&task),
+        &Limits::default(),
+        plan.clone(),
+    );
     assert_eq!(after, plan);
     assert_eq!(stats.replays, 1);
 }
