@@ -1,11 +1,12 @@
 //! Criterion benches: heuristic evaluation and state expansion on feature
-//! domains (and corpus problems when the corpus is present).
+//! domains (and corpus problems when the corpus is present); the heuristic
+//! with the counting graph (`heuristic`) and the timed one (`heuristic-timed`).
 //!
 //! `CARGO_TARGET_DIR=... cargo bench -p planner --bench search`
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use planner::ground::{ground, GroundOptions};
-use planner::heuristic::Trpg;
+use planner::heuristic::{Relaxation, Trpg};
 use planner::search::snap::SnapTable;
 use planner::search::successor::{Snap, Successors};
 use planner::task::Task;
@@ -56,11 +57,15 @@ fn instances() -> Vec<(String, Task)> {
 fn bench(c: &mut Criterion) {
     for (name, task) in instances() {
         let succ = Successors::new(SnapTable::new(&task).expect("timeline"));
-        let trpg = Trpg::new(&task);
+        let mut trpg = Trpg::new(&task);
+        let mut timed = Trpg::new(&task);
+        trpg.set_relaxation(Relaxation::Counting);
+        timed.set_relaxation(Relaxation::Timed);
         let s0 = succ.initial();
         let mut group = c.benchmark_group(name);
         group.throughput(Throughput::Elements(1));
         group.bench_function("heuristic", |b| b.iter(|| trpg.estimate(&s0)));
+        group.bench_function("heuristic-timed", |b| b.iter(|| timed.estimate(&s0)));
         group.bench_function("expand", |b| {
             b.iter(|| {
                 let mut snaps: Vec<Snap> = Vec::new();

@@ -7,12 +7,13 @@
 //! Grounds the problem, builds the snap table, the successor generator and
 //! the relaxed planning graph, evaluates the initial state, then evaluates
 //! up to STATES (default 20) successors of the initial state, and prints the
-//! time of each phase and the mean time per evaluation: CPU time of this
+//! time of each phase and the mean time per evaluation, for the counting
+//! and the timed relaxation (`Relaxation`) in turn: CPU time of this
 //! thread (from `/proc/thread-self/schedstat`, so that a busy machine does
 //! not inflate it), with wall time when the file is missing.
 
 use planner::ground::{ground, GroundOptions};
-use planner::heuristic::Trpg;
+use planner::heuristic::{Relaxation, Trpg};
 use planner::search::snap::SnapTable;
 use planner::search::successor::Successors;
 
@@ -83,16 +84,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .filter_map(|&s| succ.apply(&init, s))
         .take(states)
         .collect();
-    let t = Instant::now();
-    for c in &children {
-        std::hint::black_box(trpg.estimate(c));
+    let mut trpg = trpg;
+    for relaxation in [Relaxation::Counting, Relaxation::Timed] {
+        trpg.set_relaxation(relaxation);
+        let t = Instant::now();
+        let mut dead = 0;
+        for c in &children {
+            dead += usize::from(std::hint::black_box(trpg.estimate(c)).is_none());
+        }
+        let n = children.len().max(1);
+        println!(
+            "{relaxation:?}: {} successors evaluated ({dead} dead ends): {:.3} s, {:.3} ms per evaluation",
+            children.len(),
+            t.elapsed().as_secs_f64(),
+            t.elapsed().as_secs_f64() * 1e3 / n as f64
+        );
     }
-    let n = children.len().max(1);
-    println!(
-        "{} successors evaluated: {:.3} s, {:.1} ms per evaluation",
-        children.len(),
-        t.elapsed().as_secs_f64(),
-        t.elapsed().as_secs_f64() * 1e3 / n as f64
-    );
     Ok(())
 }

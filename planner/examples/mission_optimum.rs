@@ -3,6 +3,7 @@
 //!
 //!     cargo run --release -p planner --example mission_optimum -- \
 //!         [--sizes 6-17] [--seeds 1-10] [--limit SECONDS] [--csv FILE] [--no-dominance] [--threads N]
+//!         [--relaxation auto|counting|timed]
 //!
 //! Each mission is `tplan gen uav --seed S --max-patterns N --modes 2`
 //! (more modes when two do not give N candidates). One anytime run of
@@ -10,7 +11,8 @@
 //! within 1 s and within the limit. The best plan is checked with the
 //! validator, whose value must equal the planner's. Prints one line per
 //! mission and a table per size (mean and worst fraction). `--no-dominance`
-//! switches off the dominance pruning (`SearchOptions::dominance`).
+//! switches off the dominance pruning (`SearchOptions::dominance`);
+//! `--relaxation` forces the heuristic's graph (`SearchOptions::relaxation`).
 
 #[path = "../tests/support/uav_optimum.rs"]
 mod uav_optimum;
@@ -19,6 +21,7 @@ use generators::map::scotland;
 use generators::sat::emit::{domain_text, problem_text};
 use generators::sat::mission::{generate, MissionConfig, Vehicle};
 use planner::ground::{ground, GroundOptions};
+use planner::heuristic::Relaxation;
 use planner::search::{print_ipc, solve_anytime, SearchOptions};
 use std::collections::BTreeMap;
 use std::io::Write as _;
@@ -59,6 +62,7 @@ fn main() {
     let mut csv: Option<String> = None;
     let mut dominance = true;
     let mut threads = 1usize;
+    let mut relaxation = Relaxation::Auto;
     let mut i = 0;
     while i < args.len() {
         if args[i] == "--no-dominance" {
@@ -76,6 +80,14 @@ fn main() {
             "--limit" => limit = val.parse().unwrap_or(10.0),
             "--csv" => csv = Some(val),
             "--threads" => threads = val.parse().unwrap_or(1),
+            "--relaxation" => {
+                relaxation = match val.as_str() {
+                    "auto" => Relaxation::Auto,
+                    "counting" => Relaxation::Counting,
+                    "timed" => Relaxation::Timed,
+                    other => panic!("unknown relaxation {other} (auto, counting, timed)"),
+                }
+            }
             other => panic!("unknown argument {other}"),
         }
         i += 2;
@@ -110,6 +122,7 @@ fn main() {
             let mut opts = SearchOptions {
                 dominance,
                 threads,
+                relaxation,
                 ..SearchOptions::default()
             };
             let start = Instant::now();

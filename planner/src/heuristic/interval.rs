@@ -1,7 +1,7 @@
 //! Interval arithmetic for the numeric relaxation (Metric-FF style): each
 //! variable's reachable values are over-approximated by `[lo, hi]`.
 
-use crate::search::eval::NUM_TOLERANCE;
+use crate::numeric::NUM_TOLERANCE;
 use crate::task::{AssignOp, CompOp, LinExpr};
 
 /// A closed interval; bounds may be infinite.

@@ -3,5 +3,10 @@
 
 pub mod interval;
 pub mod trpg;
+pub mod view;
 
-pub use trpg::{Estimate, Trpg};
+pub use trpg::{Estimate, Relaxation, Trpg};
+pub use view::{OpenStep, StateView};
+
+#[cfg(test)]
+mod tests;

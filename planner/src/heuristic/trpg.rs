@@ -13,12 +13,14 @@
 //! Helpful actions are the relaxed plan's actions applicable in the state.
 
 mod deadline;
+mod timed;
 
 use super::interval::{apply_op, eval_interval, Interval};
-use crate::search::eval::{eval_expr, View};
-use crate::search::limits::{LimitHit, Watch};
-use crate::search::state::State;
-use crate::search::successor::Snap;
+use super::view::{holds, OpenStep, StateView};
+use crate::limits::{LimitHit, Watch};
+use crate::numeric::{compare_zero, eval_expr};
+use crate::schedule::{to_units, Ticks};
+use crate::step::Snap;
 use crate::task::{ActionId, CompOp, Condition, Effects, Formula, NumCond, NumEffect, Task};
 
 const INF: u32 = u32::MAX;
@@ -63,6 +65,36 @@ pub struct Estimate {
     pub h: u32,
     /// Relaxed-plan snap actions applicable now, in a fixed order.
     pub helpful: Vec<Snap>,
+    /// The timed relaxation's earliest time (in time units, absolute) at
+    /// which the goal (and the bound) holds and every open action has
+    /// ended; `None` from the counting relaxation, which ignores time.
+    pub makespan: Option<f64>,
+}
+
+/// Which relaxed planning graph [`Trpg`] builds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Relaxation {
+    /// Choose by the task's features ([`Relaxation::for_task`]).
+    #[default]
+    Auto,
+    /// Layers count steps and ignore time; timed events are free at once.
+    Counting,
+    /// Layers are points in time ([`timed`](self)): durations, event
+    /// times and deadlines shape the graph.
+    Timed,
+}
+
+impl Relaxation {
+    /// `Auto` resolved for `task`: the timed graph when the task has timed
+    /// initial literals or fluents (there time decides what is reachable),
+    /// the counting graph otherwise (cheaper per state).
+    pub fn for_task(self, task: &Task) -> Relaxation {
+        match self {
+            Relaxation::Auto if task.timeline.is_empty() => Relaxation::Counting,
+            Relaxation::Auto => Relaxation::Timed,
+            r => r,
+        }
+    }
 }
 
 /// The relaxed planning graph builder for one task.
@@ -101,14 +133,27 @@ pub struct Trpg<'t> {
     dels: FlatLists,
     /// The relaxed action has numeric effects.
     has_num_effects: Vec<bool>,
+    /// The graph built per state (never `Auto`).
+    relaxation: Relaxation,
     /// The buffers of the last evaluation, reused by the next: a large
     /// task's graph takes tens of megabytes, and fresh pages for each
     /// evaluation cost more than filling them.
     spare: std::sync::Mutex<Spare>,
 }
 
+/// The state being evaluated, read once through its view.
+pub(super) struct Now<'a> {
+    pub(super) facts: &'a [u64],
+    pub(super) values: &'a [Option<f64>],
+    pub(super) next_event: u32,
+    /// Sorted by action.
+    pub(super) open: Vec<OpenStep>,
+    pub(super) view: &'a dyn StateView,
+}
+
 #[derive(Debug, Default)]
 struct Spare {
+    open: Vec<OpenStep>,
     graph: Option<Graph>,
     count: Vec<u32>,
     order: IndexOrder,
@@ -188,6 +233,13 @@ struct Graph {
     action_layer: Vec<u32>,
     /// Interval of each variable per layer.
     vars: Vec<Vec<Option<Interval>>>,
+    /// The timed graph ([`timed`]) built it: layers are points in time.
+    timed: bool,
+    /// The time of each layer (timed graph only).
+    times: Vec<Ticks>,
+    /// Per (pseudo) fact: true / false in the state (timed graph only).
+    now_pos: Vec<bool>,
+    now_neg: Vec<bool>,
 }
 
 impl<'t> Trpg<'t> {
@@ -223,6 +275,7 @@ impl<'t> Trpg<'t> {
             adds: FlatLists::default(),
             dels: FlatLists::default(),
             has_num_effects: Vec::new(),
+            relaxation: Relaxation::Counting,
             spare: Default::default(),
         };
         let mut next_pseudo = n_facts as u32;
@@ -394,6 +447,16 @@ impl<'t> Trpg<'t> {
         self.deadlines.enabled = on;
     }
 
+    /// Chooses the graph ([`Relaxation::Auto`] resolves by the task).
+    pub fn set_relaxation(&mut self, r: Relaxation) {
+        self.relaxation = r.for_task(self.task);
+    }
+
+    /// The graph this heuristic builds.
+    pub fn relaxation(&self) -> Relaxation {
+        self.relaxation
+    }
+
     /// Adds `bound` (e.g. "the metric beats the incumbent") to the goal of
     /// the relaxation, replacing any previous bound; `None` removes it. A
     /// state whose relaxation cannot meet the bound is a dead end.
@@ -404,15 +467,33 @@ impl<'t> Trpg<'t> {
 
     /// The relaxed plan estimate of `s`; `None` when the relaxation cannot
     /// reach the goal (and the bound, if set).
-    pub fn estimate(&self, s: &State) -> Option<Estimate> {
+    pub fn estimate(&self, s: &dyn StateView) -> Option<Estimate> {
         self.estimate_watched(s, &Watch::unlimited()).ok().flatten()
     }
 
     /// [`Trpg::estimate`], stopping with the limit `watch` sees (it is
     /// polled inside the graph's loops).
-    pub fn estimate_watched(&self, s: &State, watch: &Watch) -> Result<Option<Estimate>, LimitHit> {
+    pub fn estimate_watched(
+        &self,
+        view: &dyn StateView,
+        watch: &Watch,
+    ) -> Result<Option<Estimate>, LimitHit> {
         let mut spare = std::mem::take(&mut *self.spare.lock().unwrap_or_else(|e| e.into_inner()));
-        let built = self.build(s, watch, &mut spare);
+        let mut open = std::mem::take(&mut spare.open);
+        open.clear();
+        view.open_steps(&mut open);
+        let now = Now {
+            facts: view.fact_words(),
+            values: view.values(),
+            next_event: view.next_event(),
+            open,
+            view,
+        };
+        let s = &now;
+        let built = match self.relaxation {
+            Relaxation::Timed => self.build_timed(s, watch, &mut spare),
+            _ => self.build(s, watch, &mut spare),
+        };
         let result = match built {
             Ok(Some(g)) => {
                 let e = self.extract(s, &g, &mut spare);
@@ -422,12 +503,13 @@ impl<'t> Trpg<'t> {
             Ok(None) => Ok(None),
             Err(hit) => Err(hit),
         };
+        spare.open = now.open;
         *self.spare.lock().unwrap_or_else(|e| e.into_inner()) = spare;
         result
     }
 
     /// False for events already applied and starts of open actions.
-    fn live(&self, a: &RelaxedAction, s: &State) -> bool {
+    fn live(&self, a: &RelaxedAction, s: &Now<'_>) -> bool {
         match a.origin {
             Origin::Event(k) => k >= s.next_event,
             Origin::Snap(Snap::Start(id)) => !s.open.iter().any(|o| o.action == id),
@@ -439,12 +521,12 @@ impl<'t> Trpg<'t> {
         self.n_facts + self.started.iter().flatten().count()
     }
 
-    fn duration_of(&self, s: &State, a: Option<ActionId>) -> Interval {
+    fn duration_of(&self, s: &Now<'_>, a: Option<ActionId>) -> Interval {
         let Some(id) = a else {
             return Interval::point(0.0);
         };
         if let Some(o) = s.open.iter().find(|o| o.action == id) {
-            return Interval::point(o.value);
+            return Interval::point(o.duration);
         }
         let Some(act) = self.task.actions.get(id.index()) else {
             return Interval::point(0.0);
@@ -452,7 +534,7 @@ impl<'t> Trpg<'t> {
         let mut lo = 0.0f64;
         let mut hi = f64::INFINITY;
         for e in &act.duration.min {
-            match eval_expr(e, &s.values, 0.0) {
+            match eval_expr(e, s.values, 0.0) {
                 Some(v) => lo = lo.max(v),
                 None => {
                     return Interval {
@@ -463,7 +545,7 @@ impl<'t> Trpg<'t> {
             }
         }
         for e in &act.duration.max {
-            match eval_expr(e, &s.values, 0.0) {
+            match eval_expr(e, s.values, 0.0) {
                 Some(v) => hi = hi.min(v),
                 None => {
                     return Interval {
@@ -479,7 +561,7 @@ impl<'t> Trpg<'t> {
     /// Marks the relaxed actions that cannot happen in `s`: the starts of
     /// open actions (with their conditional effects) and the events already
     /// applied (as [`Trpg::live`] says, without visiting every action).
-    fn mark_dead(&self, s: &State, count: &mut [u32]) {
+    fn mark_dead(&self, s: &Now<'_>, count: &mut [u32]) {
         for o in &s.open {
             let id = o.action.index();
             let (Some(&first), Some(&Some(end))) =
@@ -502,13 +584,14 @@ impl<'t> Trpg<'t> {
 
     fn build(
         &self,
-        s: &State,
+        s: &Now<'_>,
         watch: &Watch,
         spare: &mut Spare,
     ) -> Result<Option<Graph>, LimitHit> {
         let stopped = || watch.hit().unwrap_or(LimitHit::Time);
         let n = self.n_all();
         let mut g = spare.graph.take().unwrap_or_default();
+        g.timed = false;
         refill(&mut g.fact_layer, n, INF);
         refill(&mut g.neg_layer, n, INF);
         refill(&mut g.fact_achiever, n, usize::MAX);
@@ -519,7 +602,7 @@ impl<'t> Trpg<'t> {
             .push(s.values.iter().map(|v| v.map(Interval::point)).collect());
         for f in 0..self.n_facts {
             let derived = self.task.facts.get(f).is_some_and(|x| x.derived);
-            if s.facts.contains(crate::task::FactId(f as u32)) {
+            if holds(s.facts, crate::task::FactId(f as u32)) {
                 g.fact_layer[f] = 0;
                 if derived {
                     // Derived facts may turn false when what they read changes.
@@ -760,7 +843,7 @@ impl<'t> Trpg<'t> {
     /// condition is closer to holding in `next` than in `cur`.
     fn numeric_progress(
         &self,
-        _s: &State,
+        _s: &Now<'_>,
         pending: &[usize],
         cur: &[Option<Interval>],
         next: &[Option<Interval>],
@@ -804,7 +887,7 @@ impl<'t> Trpg<'t> {
         })
     }
 
-    fn goal_reached(&self, s: &State, g: &Graph, layer: u32) -> bool {
+    fn goal_reached(&self, s: &Now<'_>, g: &Graph, layer: u32) -> bool {
         let vars = g.vars.last().map(Vec::as_slice).unwrap_or(&[]);
         let goal = &self.task.goal;
         let facts_ok = goal
@@ -831,7 +914,7 @@ impl<'t> Trpg<'t> {
                     .copied()
                     .flatten()
                     .and_then(|e| self.actions.get(e))
-                    .is_some_and(|a| self.pre_holds(a, g, vars, Interval::point(o.value)))
+                    .is_some_and(|a| self.pre_holds(a, g, vars, Interval::point(o.duration)))
             })
     }
 
@@ -855,7 +938,7 @@ impl<'t> Trpg<'t> {
                 .all(|f| formula_holds(f, g, vars, d, layer))
     }
 
-    fn extract(&self, s: &State, g: &Graph, spare: &mut Spare) -> Estimate {
+    fn extract(&self, s: &Now<'_>, g: &Graph, spare: &mut Spare) -> Estimate {
         let top = (g.vars.len() as u32).saturating_sub(1);
         refill(&mut spare.chosen, self.actions.len(), 0u32);
         refill(&mut spare.fact_done, g.fact_layer.len(), false);
@@ -896,7 +979,12 @@ impl<'t> Trpg<'t> {
             }
             let a = &self.actions[i];
             h = h.saturating_add(a.cost.saturating_mul(count));
-            if g.action_layer.get(i) == Some(&0) {
+            let now = if g.timed {
+                self.applicable_now(a, g)
+            } else {
+                g.action_layer.get(i) == Some(&0)
+            };
+            if now {
                 match a.origin {
                     Origin::Snap(sn) => helpful.push(sn),
                     Origin::Event(_) => helpful.push(Snap::Event),
@@ -909,7 +997,28 @@ impl<'t> Trpg<'t> {
         spare.chosen = ex.chosen;
         spare.fact_done = ex.fact_done;
         spare.neg_done = ex.neg_done;
-        Estimate { h, helpful }
+        let makespan = g
+            .timed
+            .then(|| to_units(g.times.get(top as usize).copied().unwrap_or(0)));
+        Estimate {
+            h,
+            helpful,
+            makespan,
+        }
+    }
+
+    /// In the timed graph: the relaxed action's conditions hold in the state.
+    fn applicable_now(&self, a: &RelaxedAction, g: &Graph) -> bool {
+        let vars = g.vars.first().map(Vec::as_slice).unwrap_or(&[]);
+        let d = Interval::point(0.0);
+        a.pos
+            .iter()
+            .all(|&f| g.now_pos.get(f as usize) == Some(&true))
+            && a.neg
+                .iter()
+                .all(|&f| g.now_neg.get(f as usize) == Some(&true))
+            && a.num.iter().all(|c| num_holds(c, vars, d))
+            && a.complex.iter().all(|f| formula_now(f, g, vars))
     }
 }
 
@@ -923,7 +1032,7 @@ enum Goal {
 
 struct Extraction<'a, 't> {
     t: &'a Trpg<'t>,
-    s: &'a State,
+    s: &'a Now<'a>,
     g: &'a Graph,
     chosen: Vec<u32>,
     fact_done: Vec<bool>,
@@ -965,6 +1074,9 @@ impl Extraction<'_, '_> {
     }
 
     fn fact(&mut self, f: u32) {
+        if self.g.timed && self.g.now_pos.get(f as usize) == Some(&true) {
+            return;
+        }
         if let Some(done) = self.fact_done.get_mut(f as usize) {
             if !*done {
                 *done = true;
@@ -975,6 +1087,9 @@ impl Extraction<'_, '_> {
     }
 
     fn not_fact(&mut self, f: u32) {
+        if self.g.timed && self.g.now_neg.get(f as usize) == Some(&true) {
+            return;
+        }
         if let Some(done) = self.neg_done.get_mut(f as usize) {
             if !*done {
                 *done = true;
@@ -1077,15 +1192,10 @@ impl Extraction<'_, '_> {
     /// Chooses the action contributing most to `c` and repeats it as often as
     /// the deficit in the current state needs.
     fn numeric(&mut self, c: &NumCond, layer: u32) {
-        let now = View {
-            facts: &self.s.facts,
-            values: &self.s.values,
-            duration: 0.0,
-        };
-        if now.num(c) {
+        let value = eval_expr(&c.expr, self.s.values, 0.0);
+        if value.is_some_and(|v| compare_zero(v, c.op)) {
             return;
         }
-        let value = eval_expr(&c.expr, &self.s.values, 0.0);
         // Direction: +1 when the expression must grow.
         let dir = match (c.op, value) {
             (CompOp::Ge | CompOp::Gt, _) => 1.0,
@@ -1218,6 +1328,19 @@ fn formula_holds(
         Formula::Num(c) => num_holds(c, vars, d),
         Formula::And(parts) => parts.iter().all(|p| formula_holds(p, g, vars, d, layer)),
         Formula::Or(parts) => parts.iter().any(|p| formula_holds(p, g, vars, d, layer)),
+    }
+}
+
+/// A formula in the state as the timed graph records it.
+fn formula_now(f: &Formula, g: &Graph, vars: &[Option<Interval>]) -> bool {
+    match f {
+        Formula::True => true,
+        Formula::False => false,
+        Formula::Fact(p) => g.now_pos.get(p.index()) == Some(&true),
+        Formula::NotFact(p) => g.now_neg.get(p.index()) == Some(&true),
+        Formula::Num(c) => num_holds(c, vars, Interval::point(0.0)),
+        Formula::And(parts) => parts.iter().all(|p| formula_now(p, g, vars)),
+        Formula::Or(parts) => parts.iter().any(|p| formula_now(p, g, vars)),
     }
 }
 

@@ -27,7 +27,7 @@ pub mod ehc;
 pub mod engine;
 pub mod eval;
 pub mod interference;
-pub mod limits;
+pub use crate::limits;
 pub mod open_list;
 pub mod plan;
 pub mod portfolio;
@@ -41,7 +41,7 @@ pub use engine::{NoPlan, SearchStats};
 pub use limits::{LimitHit, Limits, Watch};
 pub use plan::{plan_json, print_ipc, print_numbered, Plan, PlanStep};
 
-use crate::heuristic::Trpg;
+use crate::heuristic::{Relaxation, Trpg};
 use crate::task::Task;
 use engine::{Engine, Node};
 use snap::SnapTable;
@@ -59,6 +59,10 @@ pub struct SearchOptions {
     /// Make the relaxation respect deadlines of timed initial literals
     /// ([`Trpg::use_deadlines`]).
     pub til_deadlines: bool,
+    /// The relaxed planning graph of the heuristic: `Auto` (the default)
+    /// picks the timed one when the task has timed events
+    /// ([`Relaxation::for_task`]).
+    pub relaxation: Relaxation,
     /// Prune states dominated in a monotone metric variable
     /// ([`dominance`], [`closed`]).
     pub dominance: bool,
@@ -86,6 +90,7 @@ impl Default for SearchOptions {
             weight: 5,
             ehc: true,
             til_deadlines: false,
+            relaxation: Relaxation::Counting,
             dominance: true,
             threads: 1,
         }
@@ -179,6 +184,7 @@ fn solve_single(
         Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
     };
     trpg.use_deadlines(opts.til_deadlines);
+    trpg.set_relaxation(opts.relaxation);
     Ok(anytime::run(
         &succ, &mut trpg, opts, first_only, t0, on_plan,
     ))

@@ -149,3 +149,40 @@ impl StateKey {
         self.facts.len() * 8 + self.values.len() * 8 + self.open.len() * 16 + 64
     }
 }
+
+/// The heuristic's view of a state (see [`crate::heuristic::view`]).
+impl crate::heuristic::view::StateView for State {
+    fn fact_words(&self) -> &[u64] {
+        self.facts.words()
+    }
+
+    fn values(&self) -> &[Option<f64>] {
+        &self.values
+    }
+
+    fn next_event(&self) -> u32 {
+        self.next_event
+    }
+
+    fn open_steps(&self, out: &mut Vec<crate::heuristic::view::OpenStep>) {
+        out.extend(self.open.iter().map(|o| crate::heuristic::view::OpenStep {
+            action: o.action,
+            start: self.stn.earliest(o.start_node),
+            min_duration: o.lo,
+            duration: o.value,
+        }));
+    }
+
+    fn visit_writes(
+        &self,
+        visit: &mut dyn FnMut(Ticks, &[crate::task::FactId], &[crate::task::VarId]),
+    ) {
+        for node in trace_iter(&self.trace) {
+            visit(
+                self.stn.earliest(node.node),
+                &node.writes.facts,
+                &node.writes.vars,
+            );
+        }
+    }
+}

@@ -18,15 +18,7 @@ use crate::schedule::{Stn, Ticks, EPSILON, TICKS_PER_UNIT};
 use crate::task::{ActionId, AssignOp, Effects, GroundAction, Task};
 use std::rc::Rc;
 
-/// A choice of snap action in a state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Snap {
-    Instant(ActionId),
-    Start(ActionId),
-    End(ActionId),
-    /// Let the next timeline event happen.
-    Event,
-}
+pub use crate::step::Snap;
 
 /// A goal state with every timed event applied.
 #[derive(Clone, Debug)]

@@ -22,10 +22,10 @@
 //! lower bound on the time of that step in any plan extending the state, so
 //! this never removes a step a real plan could take: pruning stays sound.
 
-use super::{Origin, RelaxedAction, Trpg};
+use super::{Now, Origin, RelaxedAction, Trpg};
+use crate::heuristic::view::holds;
 use crate::schedule::{Ticks, TICKS_PER_UNIT};
-use crate::search::state::{trace_iter, State};
-use crate::search::successor::Snap;
+use crate::step::Snap;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -36,9 +36,9 @@ pub(super) struct Deadlines {
     /// event deletes `f` or some action adds it.
     events: Vec<Vec<(u32, bool)>>,
     /// The time of each event, in ticks.
-    times: Vec<Ticks>,
+    pub(super) times: Vec<Ticks>,
     /// Some fact has a deadline.
-    any: bool,
+    pub(super) any: bool,
     /// The pass is switched on ([`Trpg::use_deadlines`]).
     pub(super) enabled: bool,
 }
@@ -100,7 +100,7 @@ impl Deadlines {
     }
 
     /// The deadline of fact `f` in a state whose next event is `next`.
-    fn of(&self, f: u32, next: u32) -> Option<Ticks> {
+    pub(super) fn of(&self, f: u32, next: u32) -> Option<Ticks> {
         let list = self.events.get(f as usize)?;
         let &(k, adds) = list.last()?;
         if adds || k < next {
@@ -119,7 +119,7 @@ enum Item {
 impl Trpg<'_> {
     /// Relaxed actions that cannot happen before a deadline of one of their
     /// fact preconditions, in state `s` (empty when the task has none).
-    pub(super) fn too_late(&self, s: &State) -> Vec<bool> {
+    pub(super) fn too_late(&self, s: &Now<'_>) -> Vec<bool> {
         let d = &self.deadlines;
         if !(d.any && d.enabled) {
             return Vec::new();
@@ -129,21 +129,20 @@ impl Trpg<'_> {
         let mut heap: BinaryHeap<Reverse<(Ticks, Item)>> = BinaryHeap::new();
         // Facts of the state, from their last writer.
         let mut seen = vec![false; self.n_facts];
-        for node in trace_iter(&s.trace) {
-            let t = s.stn.earliest(node.node);
-            for f in &node.writes.facts {
+        s.view.visit_writes(&mut |t, facts, _vars| {
+            for f in facts {
                 if let Some(x) = seen.get_mut(f.index()) {
                     if !*x {
                         *x = true;
-                        if s.facts.contains(*f) {
+                        if holds(s.facts, *f) {
                             when[f.index()] = t;
                         }
                     }
                 }
             }
-        }
+        });
         for f in 0..self.n_facts {
-            if s.facts.contains(crate::task::FactId(f as u32)) {
+            if holds(s.facts, crate::task::FactId(f as u32)) {
                 if !seen[f] {
                     when[f] = 0;
                 }
@@ -152,7 +151,7 @@ impl Trpg<'_> {
         }
         for o in &s.open {
             if let Some(Some(p)) = self.started.get(o.action.index()) {
-                let t = s.stn.earliest(o.start_node).saturating_add(o.lo);
+                let t = o.start.saturating_add(o.min_duration);
                 if let Some(w) = when.get_mut(*p as usize) {
                     *w = t;
                     heap.push(Reverse((t, Item::Fact(*p))));

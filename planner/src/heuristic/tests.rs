@@ -1,0 +1,269 @@
+//! The relaxations on hand-built tasks, seen through a hand-built
+//! [`StateView`] (no search involved): timed events at their times,
+//! durations on the layers, deadlines, the trace's write times, and numeric
+//! effects bounded by their action's duration.
+
+use super::view::{OpenStep, StateView};
+use super::{Relaxation, Trpg};
+use crate::schedule::Ticks;
+use crate::step::Snap;
+use crate::task::*;
+
+/// A state given by hand: facts, values, open actions and the write time
+/// of some facts.
+#[derive(Default)]
+struct Snapshot {
+    words: Vec<u64>,
+    values: Vec<Option<f64>>,
+    next_event: u32,
+    open: Vec<OpenStep>,
+    /// (time, facts written), newest first.
+    writes: Vec<(Ticks, Vec<FactId>)>,
+}
+
+impl Snapshot {
+    fn initial(task: &Task) -> Snapshot {
+        let mut words = vec![0u64; task.facts.len().div_ceil(64)];
+        for f in &task.init {
+            words[f.index() / 64] |= 1 << (f.index() % 64);
+        }
+        Snapshot {
+            words,
+            values: task.vars.iter().map(|v| v.init).collect(),
+            ..Snapshot::default()
+        }
+    }
+}
+
+impl StateView for Snapshot {
+    fn fact_words(&self) -> &[u64] {
+        &self.words
+    }
+    fn values(&self) -> &[Option<f64>] {
+        &self.values
+    }
+    fn next_event(&self) -> u32 {
+        self.next_event
+    }
+    fn open_steps(&self, out: &mut Vec<OpenStep>) {
+        out.extend(self.open.iter().copied());
+    }
+    fn visit_writes(&self, visit: &mut dyn FnMut(Ticks, &[FactId], &[VarId])) {
+        for (t, facts) in &self.writes {
+            visit(*t, facts, &[]);
+        }
+    }
+}
+
+fn fact(name: &str) -> Fact {
+    Fact {
+        name: name.into(),
+        derived: false,
+    }
+}
+
+fn facts(ids: &[u32]) -> Vec<FactId> {
+    ids.iter().map(|&f| FactId(f)).collect()
+}
+
+fn needs(pos: &[u32]) -> Condition {
+    Condition {
+        pos: facts(pos),
+        ..Condition::default()
+    }
+}
+
+/// A durative action of duration `d`: `start`/`end` conditions, `adds` at
+/// its end, `reward += gain` at its end when `gain` is not 0.
+fn job(name: &str, d: f64, start: &[u32], end: &[u32], adds: &[u32], gain: f64) -> GroundAction {
+    let num = if gain != 0.0 {
+        vec![NumEffect {
+            var: VarId(0),
+            op: AssignOp::Increase,
+            expr: LinExpr::constant(gain),
+        }]
+    } else {
+        vec![]
+    };
+    GroundAction {
+        schema: pddl::Symbol::intern(name),
+        args: vec![],
+        durative: true,
+        start_cond: needs(start),
+        start_eff: Effects::default(),
+        inv: Condition::default(),
+        end_cond: needs(end),
+        end_eff: Effects {
+            add: facts(adds),
+            num,
+            ..Effects::default()
+        },
+        duration: DurationBounds {
+            min: vec![LinExpr::constant(d)],
+            max: vec![LinExpr::constant(d)],
+        },
+        continuous: vec![],
+    }
+}
+
+fn til(time: f64, add: &[u32], del: &[u32]) -> TimedEvent {
+    TimedEvent {
+        time,
+        effects: Effects {
+            add: facts(add),
+            del: facts(del),
+            ..Effects::default()
+        },
+    }
+}
+
+/// Facts: 0 `window`, 1 `done`. `work` (2 long) needs `window` at its
+/// start and gives `done`; a TIL opens the window at 5.
+fn late_window() -> Task {
+    Task {
+        facts: vec![fact("window"), fact("done")],
+        actions: vec![job("work", 2.0, &[0], &[], &[1], 0.0)],
+        timeline: vec![til(5.0, &[0], &[])],
+        goal: needs(&[1]),
+        ..Task::default()
+    }
+}
+
+/// Facts: 0 `open` (true, a TIL deletes it at `close`), 1 `done`. `work`
+/// (`d` long) needs `open` at its start and end and gives `done`.
+fn closing(close: f64, d: f64) -> Task {
+    Task {
+        facts: vec![fact("open"), fact("done")],
+        init: facts(&[0]),
+        actions: vec![job("work", d, &[0], &[0], &[1], 0.0)],
+        timeline: vec![til(close, &[], &[0])],
+        goal: needs(&[1]),
+        ..Task::default()
+    }
+}
+
+fn timed(task: &Task) -> Trpg<'_> {
+    let mut t = Trpg::new(task);
+    t.set_relaxation(Relaxation::Timed);
+    t
+}
+
+#[test]
+fn auto_picks_the_timed_graph_only_with_timed_events() {
+    let with = late_window();
+    assert_eq!(Relaxation::Auto.for_task(&with), Relaxation::Timed);
+    let without = Task {
+        timeline: vec![],
+        ..late_window()
+    };
+    assert_eq!(Relaxation::Auto.for_task(&without), Relaxation::Counting);
+    assert_eq!(
+        Relaxation::Counting.for_task(&with),
+        Relaxation::Counting,
+        "a forced choice stays"
+    );
+}
+
+#[test]
+fn timed_graph_waits_for_the_event_and_the_duration() {
+    let task = late_window();
+    let s0 = Snapshot::initial(&task);
+    let mut counting = Trpg::new(&task);
+    counting.set_relaxation(Relaxation::Counting);
+    let c = counting.estimate(&s0).unwrap();
+    assert_eq!((c.h, c.makespan), (2, None));
+    let e = timed(&task).estimate(&s0).unwrap();
+    assert_eq!(e.h, 2, "a start and its end; the event is free");
+    // The window opens at 5 (usable ε later), work takes 2, `done` is
+    // there ε after the end.
+    let m = e.makespan.unwrap();
+    assert!((m - 7.002).abs() < 1e-9, "makespan estimate {m}");
+    assert_eq!(
+        e.helpful,
+        vec![Snap::Event],
+        "only the event helps now: work cannot start before the window"
+    );
+}
+
+#[test]
+fn timed_graph_drops_actions_past_a_deadline() {
+    let hopeless = closing(2.0, 3.0);
+    let s0 = Snapshot::initial(&hopeless);
+    let mut counting = Trpg::new(&hopeless);
+    counting.set_relaxation(Relaxation::Counting);
+    assert!(counting.estimate(&s0).is_some(), "time ignored");
+    assert!(
+        timed(&hopeless).estimate(&s0).is_none(),
+        "work ends after 2"
+    );
+    let fine = closing(4.0, 3.0);
+    let e = timed(&fine).estimate(&Snapshot::initial(&fine)).unwrap();
+    assert_eq!(e.h, 2);
+    assert_eq!(e.helpful, vec![Snap::Start(ActionId(0))]);
+}
+
+#[test]
+fn facts_come_from_their_last_writer() {
+    // `open` closes at 4 and work takes 3: fine from time 0, hopeless when
+    // the plan so far wrote `open` at 2 (a new step reading it follows).
+    let task = closing(4.0, 3.0);
+    let mut s = Snapshot::initial(&task);
+    assert!(timed(&task).estimate(&s).is_some());
+    s.writes = vec![(2000, facts(&[0]))];
+    assert!(timed(&task).estimate(&s).is_none());
+}
+
+#[test]
+fn an_open_action_ends_after_its_minimum_duration() {
+    // Started at 0.5 with 3 to go: its end at 3.5 makes the deadline at 4;
+    // started at 1.5 it does not.
+    let task = closing(4.0, 3.0);
+    let mut s = Snapshot::initial(&task);
+    s.open = vec![OpenStep {
+        action: ActionId(0),
+        start: 500,
+        min_duration: 3000,
+        duration: 3.0,
+    }];
+    let e = timed(&task).estimate(&s).unwrap();
+    assert_eq!(e.h, 1, "the end alone");
+    assert!((e.makespan.unwrap() - 3.501).abs() < 1e-9);
+    s.open[0].start = 1500;
+    assert!(timed(&task).estimate(&s).is_none());
+}
+
+#[test]
+fn durative_gains_accumulate_once_per_duration() {
+    // `earn` (10 long) adds 1 to reward at its end while `open` holds;
+    // `open` closes at 35: three ends fit (10, 20, 30), four do not.
+    let mut task = closing(35.0, 10.0);
+    task.actions = vec![job("earn", 10.0, &[], &[0], &[], 1.0)];
+    task.vars = vec![NumVar {
+        name: "(reward)".into(),
+        init: Some(0.0),
+    }];
+    let goal = |at_least: f64| Condition {
+        num: vec![NumCond {
+            expr: LinExpr {
+                constant: -at_least,
+                ..LinExpr::var(VarId(0))
+            },
+            op: CompOp::Ge,
+        }],
+        ..Condition::default()
+    };
+    task.goal = goal(3.0);
+    let s0 = Snapshot::initial(&task);
+    let e = timed(&task).estimate(&s0).unwrap();
+    assert_eq!(e.h, 4, "the end counted three times, its start once");
+    assert!((e.makespan.unwrap() - 30.001).abs() < 1e-9);
+    task.goal = goal(4.0);
+    let s0 = Snapshot::initial(&task);
+    assert!(
+        timed(&task).estimate(&s0).is_none(),
+        "a fourth end is too late"
+    );
+    let mut counting = Trpg::new(&task);
+    counting.set_relaxation(Relaxation::Counting);
+    assert!(counting.estimate(&s0).is_some(), "time ignored");
+}

@@ -1,0 +1,455 @@
+//! The timed relaxation: the relaxed planning graph with its layers at
+//! points in time (POPF's temporal RPG), instead of counting layers.
+//!
+//! - A fact true in the state is available ε after the last step of the
+//!   plan so far that wrote it (a new step reading it is ordered after that
+//!   step), or from time 0 when no step wrote it.
+//! - A relaxed action fires at the earliest layer time at which its
+//!   conditions hold; what it adds and deletes is available ε later, except
+//!   a start's "started" pseudo fact, which its end needs: that comes after
+//!   the action's minimum duration. An open action's end comes no earlier
+//!   than its start's earliest time plus its minimum duration.
+//! - Timed events (TILs and TIF steps) fire at their fixed times, not at
+//!   once as in the counting graph.
+//! - A fact that a timed event deletes for good (see [`super::deadline`])
+//!   cannot support an action at or after that event: such an action is
+//!   left out once the graph's time passes the deadline.
+//! - Numeric effects of a reached action apply once per layer for
+//!   instantaneous actions, but at most once per minimum duration for the
+//!   snaps of a durative action (an action never overlaps itself in the
+//!   search, so its effects cannot accumulate faster in a real plan).
+//!
+//! The next layer is the earliest time at which something new becomes
+//! available. The time of the goal layer is the makespan estimate. The
+//! relaxed plan is extracted over the layers as in the counting graph;
+//! facts true in the state are free even when the graph makes them
+//! available late, so the count measures the same thing in both graphs.
+
+use super::{refill, Graph, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS};
+use crate::heuristic::interval::{apply_op, eval_interval, Interval};
+use crate::heuristic::view::holds;
+use crate::limits::{LimitHit, Watch};
+use crate::schedule::{Ticks, EPSILON, TICKS_PER_UNIT};
+use crate::step::Snap;
+use crate::task::{ActionId, AssignOp, FactId};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Something that becomes available at a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Due {
+    /// A fact (`true`) or its negation (`false`), with its achiever
+    /// (`u32::MAX`: the state).
+    Fact(u32, bool, u32),
+    /// A relaxed action without conditions left (a timed event).
+    Action(u32),
+}
+
+type Agenda = BinaryHeap<Reverse<(Ticks, Due)>>;
+
+/// Puts fact `item` on the agenda at `t` unless it is already due by then.
+fn schedule(heap: &mut Agenda, pending: &mut usize, due: &mut [Ticks], t: Ticks, item: Due) {
+    let Due::Fact(f, _, _) = item else { return };
+    if let Some(d) = due.get_mut(f as usize) {
+        if t < *d {
+            *d = t;
+            heap.push(Reverse((t, item)));
+            *pending += 1;
+        }
+    }
+}
+
+const STATE: u32 = u32::MAX;
+
+impl Trpg<'_> {
+    /// The earliest a relaxed action may fire: an event's fixed time.
+    fn not_before(&self, a: &RelaxedAction) -> Ticks {
+        match a.origin {
+            Origin::Event(k) => self.deadlines.times.get(k as usize).copied().unwrap_or(0),
+            _ => 0,
+        }
+    }
+
+    /// The minimum duration of a durative action in ticks (at least ε).
+    fn min_ticks(&self, s: &Now<'_>, id: ActionId, cache: &mut [Option<Ticks>]) -> Ticks {
+        if let Some(Some(d)) = cache.get(id.index()) {
+            return *d;
+        }
+        let lo = self.duration_of(s, Some(id)).lo;
+        // The search rounds a fixed duration and rounds a range's minimum
+        // up: the smaller of the two is a lower bound on either.
+        let x = lo * TICKS_PER_UNIT as f64;
+        let d = (x.round().min((x - 1e-6).ceil()).max(0.0) as Ticks).max(EPSILON);
+        if let Some(slot) = cache.get_mut(id.index()) {
+            *slot = Some(d);
+        }
+        d
+    }
+
+    /// How long after firing at one layer a relaxed action's numeric
+    /// effects may apply again.
+    fn period(&self, s: &Now<'_>, a: &RelaxedAction, cache: &mut [Option<Ticks>]) -> Ticks {
+        match a.origin {
+            Origin::Snap(Snap::Start(id)) | Origin::Snap(Snap::End(id)) => {
+                self.min_ticks(s, id, cache)
+            }
+            _ => EPSILON,
+        }
+    }
+
+    /// True when a fact precondition of `a` is gone for good at `time`.
+    fn expired(&self, s: &Now<'_>, a: &RelaxedAction, time: Ticks) -> bool {
+        let d = &self.deadlines;
+        d.any
+            && a.pos.iter().any(|&f| {
+                (f as usize) < self.n_facts && d.of(f, s.next_event).is_some_and(|dl| time >= dl)
+            })
+    }
+
+    /// Builds the timed graph of `s`; `None` when the goal (and the bound)
+    /// cannot be reached.
+    pub(super) fn build_timed(
+        &self,
+        s: &Now<'_>,
+        watch: &Watch,
+        spare: &mut Spare,
+    ) -> Result<Option<Graph>, LimitHit> {
+        let stopped = || watch.hit().unwrap_or(LimitHit::Time);
+        let n = self.n_all();
+        let mut g = spare.graph.take().unwrap_or_default();
+        refill(&mut g.fact_layer, n, INF);
+        refill(&mut g.neg_layer, n, INF);
+        refill(&mut g.fact_achiever, n, usize::MAX);
+        refill(&mut g.neg_achiever, n, usize::MAX);
+        refill(&mut g.action_layer, self.actions.len(), INF);
+        refill(&mut g.now_pos, n, false);
+        refill(&mut g.now_neg, n, false);
+        g.timed = true;
+        g.times.clear();
+        g.times.push(0);
+        g.vars.clear();
+        g.vars
+            .push(s.values.iter().map(|v| v.map(Interval::point)).collect());
+
+        let mut written: Vec<Ticks> = vec![-1; self.n_facts];
+        s.view.visit_writes(&mut |t, facts, _vars| {
+            for f in facts {
+                if let Some(w) = written.get_mut(f.index()) {
+                    if *w < 0 {
+                        *w = t;
+                    }
+                }
+            }
+        });
+        let mut heap: Agenda = BinaryHeap::new();
+        let mut due_pos = vec![Ticks::MAX; n];
+        let mut due_neg = vec![Ticks::MAX; n];
+        let mut pending = 0usize;
+        for f in 0..self.n_facts {
+            let derived = self.task.facts.get(f).is_some_and(|x| x.derived);
+            let at = written[f]
+                .checked_add(EPSILON)
+                .filter(|&t| t > 0)
+                .unwrap_or(0);
+            let fu = f as u32;
+            if holds(s.facts, FactId(fu)) {
+                g.now_pos[f] = true;
+                schedule(
+                    &mut heap,
+                    &mut pending,
+                    &mut due_pos,
+                    at,
+                    Due::Fact(fu, true, STATE),
+                );
+                if derived {
+                    g.now_neg[f] = true;
+                    schedule(
+                        &mut heap,
+                        &mut pending,
+                        &mut due_neg,
+                        0,
+                        Due::Fact(fu, false, STATE),
+                    );
+                }
+            } else {
+                g.now_neg[f] = true;
+                schedule(
+                    &mut heap,
+                    &mut pending,
+                    &mut due_neg,
+                    at,
+                    Due::Fact(fu, false, STATE),
+                );
+            }
+        }
+        for (i, p) in self.started.iter().enumerate() {
+            let Some(p) = *p else { continue };
+            match s.open.iter().find(|o| o.action.index() == i) {
+                Some(o) => {
+                    g.now_pos[p as usize] = true;
+                    let at = o.start.saturating_add(o.min_duration).max(0);
+                    schedule(
+                        &mut heap,
+                        &mut pending,
+                        &mut due_pos,
+                        at,
+                        Due::Fact(p, true, STATE),
+                    );
+                }
+                None => {
+                    g.now_neg[p as usize] = true;
+                    schedule(
+                        &mut heap,
+                        &mut pending,
+                        &mut due_neg,
+                        0,
+                        Due::Fact(p, false, STATE),
+                    );
+                }
+            }
+        }
+        let count = &mut spare.count;
+        count.clear();
+        count.extend_from_slice(&self.base_count);
+        self.mark_dead(s, count);
+        let mut ready: Vec<usize> = Vec::new();
+        let mut checklist: Vec<usize> = Vec::new();
+        for (i, &c) in count.iter().enumerate() {
+            if c == 0 {
+                let a = &self.actions[i];
+                if self.needs_check[i] {
+                    checklist.push(i);
+                } else if self.not_before(a) > 0 {
+                    heap.push(Reverse((self.not_before(a), Due::Action(i as u32))));
+                    pending += 1;
+                } else {
+                    ready.push(i);
+                }
+            }
+        }
+        let durations: Vec<Interval> = self
+            .uses_duration
+            .iter()
+            .enumerate()
+            .map(|(i, &u)| {
+                if u {
+                    self.duration_of(s, Some(ActionId(i as u32)))
+                } else {
+                    Interval::point(0.0)
+                }
+            })
+            .collect();
+        let dur = |a: &RelaxedAction| {
+            a.action
+                .and_then(|id| durations.get(id.index()).copied())
+                .unwrap_or(Interval::point(0.0))
+        };
+        let mut min_cache: Vec<Option<Ticks>> = vec![None; self.task.actions.len()];
+        // Reached actions with numeric effects and the time they apply next.
+        let mut numeric_active: Vec<(usize, Ticks)> = Vec::new();
+        let order = &mut spare.order;
+        order.reset(self.actions.len());
+        let mut reached_facts: Vec<(u32, bool)> = Vec::new();
+        let mut layer = 0u32;
+        let mut now: Ticks = 0;
+        loop {
+            if watch.poll().is_some() {
+                return Err(stopped());
+            }
+            // What becomes available by now.
+            reached_facts.clear();
+            while let Some(&Reverse((t, item))) = heap.peek() {
+                if t > now {
+                    break;
+                }
+                heap.pop();
+                match item {
+                    Due::Fact(f, positive, by) => {
+                        pending -= 1;
+                        let (layers, achievers) = if positive {
+                            (&mut g.fact_layer, &mut g.fact_achiever)
+                        } else {
+                            (&mut g.neg_layer, &mut g.neg_achiever)
+                        };
+                        let fi = f as usize;
+                        if layers.get(fi) == Some(&INF) {
+                            layers[fi] = layer;
+                            achievers[fi] = if by == STATE { usize::MAX } else { by as usize };
+                            reached_facts.push((f, positive));
+                        }
+                    }
+                    Due::Action(i) => {
+                        pending -= 1;
+                        ready.push(i as usize);
+                    }
+                }
+            }
+            self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
+            if self.goal_reached(s, &g, layer) {
+                return Ok(Some(g));
+            }
+            if layer >= MAX_LAYERS {
+                return Ok(None);
+            }
+            let cur = g.vars.last().cloned().unwrap_or_default();
+            let mut newly = Vec::new();
+            for i in std::mem::take(&mut ready) {
+                let at = self.not_before(&self.actions[i]);
+                if at > now {
+                    heap.push(Reverse((at, Due::Action(i as u32))));
+                    pending += 1;
+                } else {
+                    newly.push(i);
+                }
+            }
+            checklist.retain(|&i| {
+                let a = &self.actions[i];
+                if self.not_before(a) <= now && self.pre_holds(a, &g, &cur, dur(a)) {
+                    newly.push(i);
+                    false
+                } else {
+                    true
+                }
+            });
+            order.sort(&mut newly);
+            let mut fired = false;
+            for &i in &newly {
+                if watch.tick() {
+                    return Err(stopped());
+                }
+                let a = &self.actions[i];
+                if g.action_layer[i] != INF {
+                    continue;
+                }
+                if self.expired(s, a, now) {
+                    count[i] = u32::MAX;
+                    continue;
+                }
+                fired = true;
+                g.action_layer[i] = layer;
+                let delay = self.period(s, a, &mut min_cache);
+                for &f in self.adds.get(i) {
+                    let at = if f as usize >= self.n_facts {
+                        now.saturating_add(delay)
+                    } else {
+                        now + EPSILON
+                    };
+                    if g.fact_layer.get(f as usize) == Some(&INF) {
+                        schedule(
+                            &mut heap,
+                            &mut pending,
+                            &mut due_pos,
+                            at,
+                            Due::Fact(f, true, i as u32),
+                        );
+                    }
+                }
+                for &f in self.dels.get(i) {
+                    if g.neg_layer.get(f as usize) == Some(&INF) {
+                        let at = now + EPSILON;
+                        schedule(
+                            &mut heap,
+                            &mut pending,
+                            &mut due_neg,
+                            at,
+                            Due::Fact(f, false, i as u32),
+                        );
+                    }
+                }
+                if self.has_num_effects[i] {
+                    numeric_active.push((i, now));
+                }
+            }
+            // Numeric effects of the reached actions due now, summed.
+            let mut next = cur.clone();
+            let mut inc_hi = vec![0.0f64; cur.len()];
+            let mut inc_lo = vec![0.0f64; cur.len()];
+            let mut next_tick: Option<Ticks> = None;
+            let mut keep = Vec::with_capacity(numeric_active.len());
+            for &(i, at) in &numeric_active {
+                let a = &self.actions[i];
+                if at > now {
+                    next_tick = Some(next_tick.map_or(at, |t| t.min(at)));
+                    keep.push((i, at));
+                    continue;
+                }
+                if self.expired(s, a, now) {
+                    continue;
+                }
+                for e in &a.effects {
+                    let Some(value) = eval_interval(&e.expr, &cur, dur(a)) else {
+                        continue;
+                    };
+                    let vi = e.var.index();
+                    let Some(old) = cur.get(vi).copied() else {
+                        continue;
+                    };
+                    match e.op {
+                        AssignOp::Increase | AssignOp::Decrease => {
+                            let v = if e.op == AssignOp::Increase {
+                                value
+                            } else {
+                                Interval {
+                                    lo: -value.hi,
+                                    hi: -value.lo,
+                                }
+                            };
+                            if old.is_some() {
+                                inc_hi[vi] += v.hi.max(0.0);
+                                inc_lo[vi] += v.lo.min(0.0);
+                            }
+                        }
+                        _ => {
+                            if let Some(r) = apply_op(e.op, old, value) {
+                                next[vi] = Some(next[vi].map_or(r, |x| x.hull(r)));
+                            }
+                        }
+                    }
+                }
+                let again = now.saturating_add(self.period(s, a, &mut min_cache));
+                next_tick = Some(next_tick.map_or(again, |t| t.min(again)));
+                keep.push((i, again));
+            }
+            numeric_active = keep;
+            let mut changed = fired;
+            for vi in 0..next.len() {
+                if let Some(x) = next[vi].as_mut() {
+                    if inc_hi[vi] > 0.0 {
+                        x.hi += inc_hi[vi];
+                    }
+                    if inc_lo[vi] < 0.0 {
+                        x.lo += inc_lo[vi];
+                    }
+                }
+                if next[vi] != cur[vi] {
+                    changed = true;
+                }
+            }
+            // Nothing more can appear: no fact or event pending, and numeric
+            // effects that move no pending condition.
+            if pending == 0
+                && !fired
+                && (!changed || !self.numeric_progress(s, &checklist, &cur, &next, &dur))
+            {
+                return Ok(None);
+            }
+            let heap_next = heap.peek().map(|Reverse((t, _))| *t);
+            let upcoming = match (heap_next, next_tick) {
+                (Some(a), Some(b)) => a.min(b),
+                (Some(a), None) => a,
+                (None, Some(b)) => b,
+                (None, None) => return Ok(None),
+            };
+            // A changed numeric value may meet a condition one ε on.
+            let upcoming = if changed {
+                upcoming.min(now + EPSILON)
+            } else {
+                upcoming
+            };
+            now = upcoming.max(now + EPSILON);
+            g.vars.push(next);
+            g.times.push(now);
+            layer += 1;
+        }
+    }
+}
