@@ -174,10 +174,9 @@ fn timed_graph_waits_for_the_event_and_the_duration() {
     assert_eq!((c.h, c.makespan), (2, None));
     let e = timed(&task).estimate(&s0).unwrap();
     assert_eq!(e.h, 2, "a start and its end; the event is free");
-    // The window opens at 5 (usable ε later), work takes 2, `done` is
-    // there ε after the end.
+    // The window opens at 5 (usable ε later), work takes 2.
     let m = e.makespan.unwrap();
-    assert!((m - 7.002).abs() < 1e-9, "makespan estimate {m}");
+    assert!((m - 7.001).abs() < 1e-9, "makespan estimate {m}");
     assert_eq!(
         e.helpful,
         vec![Snap::Event],
@@ -227,9 +226,54 @@ fn an_open_action_ends_after_its_minimum_duration() {
     }];
     let e = timed(&task).estimate(&s).unwrap();
     assert_eq!(e.h, 1, "the end alone");
-    assert!((e.makespan.unwrap() - 3.501).abs() < 1e-9);
+    assert!((e.makespan.unwrap() - 3.5).abs() < 1e-9);
     s.open[0].start = 1500;
     assert!(timed(&task).estimate(&s).is_none());
+}
+
+#[test]
+fn a_gain_waits_for_the_timed_fluent_that_makes_it_worth_something() {
+    // `earn` (3 long) adds (worth) to reward at its end; a TIF sets worth
+    // to 5 at 10. The earliest rewarding end is ε after 10, not at 12 (the
+    // ends at 3, 6, 9 earn nothing and do not use up the action).
+    let mut task = closing(100.0, 3.0);
+    task.actions = vec![job("earn", 3.0, &[], &[], &[], 0.0)];
+    task.actions[0].end_eff.num = vec![NumEffect {
+        var: VarId(0),
+        op: AssignOp::Increase,
+        expr: LinExpr::var(VarId(1)),
+    }];
+    task.vars = ["(reward)", "(worth)"]
+        .iter()
+        .map(|n| NumVar {
+            name: (*n).into(),
+            init: Some(0.0),
+        })
+        .collect();
+    task.timeline = vec![TimedEvent {
+        time: 10.0,
+        effects: Effects {
+            num: vec![NumEffect {
+                var: VarId(1),
+                op: AssignOp::Assign,
+                expr: LinExpr::constant(5.0),
+            }],
+            ..Effects::default()
+        },
+    }];
+    task.goal = Condition {
+        num: vec![NumCond {
+            expr: LinExpr {
+                constant: -5.0,
+                ..LinExpr::var(VarId(0))
+            },
+            op: CompOp::Ge,
+        }],
+        ..Condition::default()
+    };
+    let e = timed(&task).estimate(&Snapshot::initial(&task)).unwrap();
+    let m = e.makespan.unwrap();
+    assert!((m - 10.001).abs() < 1e-9, "makespan estimate {m}");
 }
 
 #[test]
@@ -256,7 +300,7 @@ fn durative_gains_accumulate_once_per_duration() {
     let s0 = Snapshot::initial(&task);
     let e = timed(&task).estimate(&s0).unwrap();
     assert_eq!(e.h, 4, "the end counted three times, its start once");
-    assert!((e.makespan.unwrap() - 30.001).abs() < 1e-9);
+    assert!((e.makespan.unwrap() - 30.0).abs() < 1e-9);
     task.goal = goal(4.0);
     let s0 = Snapshot::initial(&task);
     assert!(

@@ -19,7 +19,7 @@ use super::interval::{apply_op, eval_interval, Interval};
 use super::view::{holds, OpenStep, StateView};
 use crate::limits::{LimitHit, Watch};
 use crate::numeric::{compare_zero, eval_expr};
-use crate::schedule::{to_units, Ticks};
+use crate::schedule::{to_units, Ticks, EPSILON};
 use crate::step::Snap;
 use crate::task::{ActionId, CompOp, Condition, Effects, Formula, NumCond, NumEffect, Task};
 
@@ -997,9 +997,10 @@ impl<'t> Trpg<'t> {
         spare.chosen = ex.chosen;
         spare.fact_done = ex.fact_done;
         spare.neg_done = ex.neg_done;
-        let makespan = g
-            .timed
-            .then(|| to_units(g.times.get(top as usize).copied().unwrap_or(0)));
+        let makespan = g.timed.then(|| {
+            let t = g.times.get(top as usize).copied().unwrap_or(0);
+            to_units((t - EPSILON).max(0))
+        });
         Estimate {
             h,
             helpful,

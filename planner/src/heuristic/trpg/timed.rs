@@ -20,7 +20,8 @@
 //!   search, so its effects cannot accumulate faster in a real plan).
 //!
 //! The next layer is the earliest time at which something new becomes
-//! available. The time of the goal layer is the makespan estimate. The
+//! available. The time of the goal layer less ε (the last step's effects
+//! count ε after it) is the makespan estimate. The
 //! relaxed plan is extracted over the layers as in the counting graph;
 //! facts true in the state are free even when the graph makes them
 //! available late, so the count measures the same thing in both graphs.
@@ -364,18 +365,34 @@ impl Trpg<'_> {
             let mut next = cur.clone();
             let mut inc_hi = vec![0.0f64; cur.len()];
             let mut inc_lo = vec![0.0f64; cur.len()];
-            let mut next_tick: Option<Ticks> = None;
+            // The next time a durative snap's / an instantaneous action's
+            // numeric effects are due again.
+            let mut durative_tick: Option<Ticks> = None;
+            let mut instant_tick: Option<Ticks> = None;
+            let earliest = |slot: &mut Option<Ticks>, t: Ticks| {
+                *slot = Some(slot.map_or(t, |x| x.min(t)));
+            };
+            let mut retrying = false;
             let mut keep = Vec::with_capacity(numeric_active.len());
             for &(i, at) in &numeric_active {
                 let a = &self.actions[i];
+                let period = self.period(s, a, &mut min_cache);
+                let slot = if period > EPSILON {
+                    &mut durative_tick
+                } else {
+                    &mut instant_tick
+                };
                 if at > now {
-                    next_tick = Some(next_tick.map_or(at, |t| t.min(at)));
+                    earliest(slot, at);
                     keep.push((i, at));
                     continue;
                 }
                 if self.expired(s, a, now) {
                     continue;
                 }
+                // An application that adds nothing (a gain read while it is
+                // still 0) does not use up the action's period.
+                let mut counted = false;
                 for e in &a.effects {
                     let Some(value) = eval_interval(&e.expr, &cur, dur(a)) else {
                         continue;
@@ -397,21 +414,32 @@ impl Trpg<'_> {
                             if old.is_some() {
                                 inc_hi[vi] += v.hi.max(0.0);
                                 inc_lo[vi] += v.lo.min(0.0);
+                                counted |= v.hi > 0.0 || v.lo < 0.0;
                             }
                         }
                         _ => {
+                            counted = true;
                             if let Some(r) = apply_op(e.op, old, value) {
                                 next[vi] = Some(next[vi].map_or(r, |x| x.hull(r)));
                             }
                         }
                     }
                 }
-                let again = now.saturating_add(self.period(s, a, &mut min_cache));
-                next_tick = Some(next_tick.map_or(again, |t| t.min(again)));
+                if !counted && !matches!(a.origin, Origin::Event(_)) {
+                    retrying = true;
+                    keep.push((i, now));
+                    continue;
+                }
+                // A timed event happens once.
+                if matches!(a.origin, Origin::Event(_)) {
+                    continue;
+                }
+                let again = now.saturating_add(period);
+                earliest(slot, again);
                 keep.push((i, again));
             }
             numeric_active = keep;
-            let mut changed = fired;
+            let mut changed = false;
             for vi in 0..next.len() {
                 if let Some(x) = next[vi].as_mut() {
                     if inc_hi[vi] > 0.0 {
@@ -425,26 +453,29 @@ impl Trpg<'_> {
                     changed = true;
                 }
             }
+            let progress = changed && self.numeric_progress(s, &checklist, &cur, &next, &dur);
             // Nothing more can appear: no fact or event pending, and numeric
             // effects that move no pending condition.
-            if pending == 0
-                && !fired
-                && (!changed || !self.numeric_progress(s, &checklist, &cur, &next, &dur))
-            {
+            if pending == 0 && !fired && !progress {
                 return Ok(None);
             }
-            let heap_next = heap.peek().map(|Reverse((t, _))| *t);
-            let upcoming = match (heap_next, next_tick) {
-                (Some(a), Some(b)) => a.min(b),
-                (Some(a), None) => a,
-                (None, Some(b)) => b,
-                (None, None) => return Ok(None),
-            };
-            // A changed numeric value may meet a condition one ε on.
-            let upcoming = if changed {
-                upcoming.min(now + EPSILON)
-            } else {
-                upcoming
+            // The next layer: the next fact or event, the next durative
+            // gain, and, while numeric conditions move, one ε on (the
+            // repetitions of instantaneous effects).
+            let mut upcoming = heap.peek().map(|Reverse((t, _))| *t);
+            if let Some(t) = durative_tick {
+                earliest(&mut upcoming, t);
+            }
+            if progress || (changed && retrying) {
+                earliest(&mut upcoming, now + EPSILON);
+            }
+            if progress {
+                if let Some(t) = instant_tick {
+                    earliest(&mut upcoming, t);
+                }
+            }
+            let Some(upcoming) = upcoming else {
+                return Ok(None);
             };
             now = upcoming.max(now + EPSILON);
             g.vars.push(next);
