@@ -3,7 +3,7 @@
 //! durations on the layers, deadlines, the trace's write times, and numeric
 //! effects bounded by their action's duration.
 
-use super::view::{OpenStep, StateView};
+use super::view::{OpenStep, StateView, WriteVisitor};
 use super::{Relaxation, Trpg};
 use crate::schedule::Ticks;
 use crate::step::Snap;
@@ -48,7 +48,7 @@ impl StateView for Snapshot {
     fn open_steps(&self, out: &mut Vec<OpenStep>) {
         out.extend(self.open.iter().copied());
     }
-    fn visit_writes(&self, visit: &mut dyn FnMut(Ticks, &[FactId], &[VarId])) {
+    fn visit_writes(&self, visit: &mut WriteVisitor<'_>) {
         for (t, facts) in &self.writes {
             visit(*t, facts, &[]);
         }
@@ -149,7 +149,7 @@ fn timed(task: &Task) -> Trpg<'_> {
 }
 
 #[test]
-fn auto_picks_the_timed_graph_only_with_timed_events() {
+fn auto_picks_the_timed_graph_for_timed_literals_without_timed_fluents() {
     let with = late_window();
     assert_eq!(Relaxation::Auto.for_task(&with), Relaxation::Timed);
     let without = Task {
@@ -157,6 +157,21 @@ fn auto_picks_the_timed_graph_only_with_timed_events() {
         ..late_window()
     };
     assert_eq!(Relaxation::Auto.for_task(&without), Relaxation::Counting);
+    let mut fluent = late_window();
+    fluent.vars = vec![NumVar {
+        name: "(worth)".into(),
+        init: Some(0.0),
+    }];
+    fluent.timeline[0].effects.num = vec![NumEffect {
+        var: VarId(0),
+        op: AssignOp::Assign,
+        expr: LinExpr::constant(1.0),
+    }];
+    assert_eq!(
+        Relaxation::Auto.for_task(&fluent),
+        Relaxation::Counting,
+        "timed fluents (UAV rewards): counting measured better"
+    );
     assert_eq!(
         Relaxation::Counting.for_task(&with),
         Relaxation::Counting,

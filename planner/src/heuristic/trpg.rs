@@ -85,13 +85,23 @@ pub enum Relaxation {
 }
 
 impl Relaxation {
-    /// `Auto` resolved for `task`: the timed graph when the task has timed
-    /// initial literals or fluents (there time decides what is reachable),
-    /// the counting graph otherwise (cheaper per state).
+    /// `Auto` resolved for `task`: the timed graph when timed initial
+    /// literals change facts and no timed initial fluent changes a number
+    /// (windows and deadlines: there time decides what is reachable; with
+    /// TIF-driven rewards, as in the UAV missions, the counting graph
+    /// measured better), the counting graph otherwise (cheaper per state).
     pub fn for_task(self, task: &Task) -> Relaxation {
+        let tils = task.timeline.iter().any(|e| {
+            !e.effects.add.is_empty()
+                || !e.effects.del.is_empty()
+                || !e.effects.conditional.is_empty()
+        });
+        let tifs = task.timeline.iter().any(|e| {
+            !e.effects.num.is_empty() || e.effects.conditional.iter().any(|c| !c.num.is_empty())
+        });
         match self {
-            Relaxation::Auto if task.timeline.is_empty() => Relaxation::Counting,
-            Relaxation::Auto => Relaxation::Timed,
+            Relaxation::Auto if tils && !tifs => Relaxation::Timed,
+            Relaxation::Auto => Relaxation::Counting,
             r => r,
         }
     }
@@ -275,7 +285,7 @@ impl<'t> Trpg<'t> {
             adds: FlatLists::default(),
             dels: FlatLists::default(),
             has_num_effects: Vec::new(),
-            relaxation: Relaxation::Counting,
+            relaxation: Relaxation::Auto.for_task(task),
             spare: Default::default(),
         };
         let mut next_pseudo = n_facts as u32;

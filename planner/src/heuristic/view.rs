@@ -20,6 +20,10 @@ pub struct OpenStep {
     pub duration: f64,
 }
 
+/// Visits one step of the plan so far: its earliest time and the facts
+/// and variables its effects wrote.
+pub type WriteVisitor<'a> = dyn FnMut(Ticks, &[FactId], &[VarId]) + 'a;
+
 /// What a relaxation reads of a state.
 pub trait StateView {
     /// The facts true in the state as a bitset: fact `f` is bit `f % 64` of
@@ -33,7 +37,7 @@ pub trait StateView {
     fn open_steps(&self, out: &mut Vec<OpenStep>);
     /// Calls `visit` with each step of the plan so far, newest first: its
     /// earliest time and the facts and variables its effects wrote.
-    fn visit_writes(&self, visit: &mut dyn FnMut(Ticks, &[FactId], &[VarId]));
+    fn visit_writes(&self, visit: &mut WriteVisitor<'_>);
 }
 
 /// Fact `f` in a [`StateView::fact_words`] bitset.

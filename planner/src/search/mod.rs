@@ -60,7 +60,7 @@ pub struct SearchOptions {
     /// ([`Trpg::use_deadlines`]).
     pub til_deadlines: bool,
     /// The relaxed planning graph of the heuristic: `Auto` (the default)
-    /// picks the timed one when the task has timed events
+    /// picks the timed one for timed literals without timed fluents
     /// ([`Relaxation::for_task`]).
     pub relaxation: Relaxation,
     /// Prune states dominated in a monotone metric variable
@@ -90,7 +90,7 @@ impl Default for SearchOptions {
             weight: 5,
             ehc: true,
             til_deadlines: false,
-            relaxation: Relaxation::Counting,
+            relaxation: Relaxation::Auto,
             dominance: true,
             threads: 1,
         }

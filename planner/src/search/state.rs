@@ -173,10 +173,7 @@ impl crate::heuristic::view::StateView for State {
         }));
     }
 
-    fn visit_writes(
-        &self,
-        visit: &mut dyn FnMut(Ticks, &[crate::task::FactId], &[crate::task::VarId]),
-    ) {
+    fn visit_writes(&self, visit: &mut crate::heuristic::view::WriteVisitor<'_>) {
         for node in trace_iter(&self.trace) {
             visit(
                 self.stn.earliest(node.node),

@@ -5,7 +5,7 @@
 use super::snap::SnapTable;
 use super::state::State;
 use super::successor::{Snap, Successors};
-use crate::heuristic::Trpg;
+use crate::heuristic::{Relaxation, Trpg};
 use crate::schedule::Ticks;
 use crate::task::*;
 
@@ -278,6 +278,9 @@ fn til_deadlines_make_late_actions_unreachable_in_the_relaxation() {
     let succ = Successors::new(SnapTable::new(&late).unwrap());
     let s0 = succ.initial();
     let mut trpg = Trpg::new(&late);
+    assert_eq!(trpg.relaxation(), Relaxation::Timed, "Auto: a TIL task");
+    assert!(trpg.estimate(&s0).is_none(), "the timed graph sees the TIL");
+    trpg.set_relaxation(Relaxation::Counting);
     assert!(
         trpg.estimate(&s0).is_some(),
         "plain relaxation ignores the TIL"

@@ -146,12 +146,9 @@ impl Trpg<'_> {
         let mut due_pos = vec![Ticks::MAX; n];
         let mut due_neg = vec![Ticks::MAX; n];
         let mut pending = 0usize;
-        for f in 0..self.n_facts {
+        for (f, &w) in written.iter().enumerate() {
             let derived = self.task.facts.get(f).is_some_and(|x| x.derived);
-            let at = written[f]
-                .checked_add(EPSILON)
-                .filter(|&t| t > 0)
-                .unwrap_or(0);
+            let at = w.checked_add(EPSILON).filter(|&t| t > 0).unwrap_or(0);
             let fu = f as u32;
             if holds(s.facts, FactId(fu)) {
                 g.now_pos[f] = true;
