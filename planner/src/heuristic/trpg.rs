@@ -259,12 +259,14 @@ impl<'t> Trpg<'t> {
             if let Some(p) = pseudo {
                 let mut cond = a.end_cond.clone();
                 merge(&mut cond, &a.inv);
+                // Continuous effects as bounded increments ([`super::continuous`]).
+                let end_eff = super::continuous::end_effects_with_rates(a);
                 let ei = t.push(
                     Origin::Snap(Snap::End(id)),
                     dur,
                     &cond,
                     &[p],
-                    &a.end_eff,
+                    &end_eff,
                     &[],
                     1,
                 );

@@ -149,9 +149,28 @@ fn unsolvable_unsupported_and_bad_input_are_told_apart() {
         )
     };
     assert_eq!(run_dir("unsolvable").exit_kind(), ExitKind::Unsolvable);
-    let cont = run_dir("continuous-unsupported");
+    // Linear continuous change is planned; a rate reading a continuously
+    // changing variable (non-linear change) is refused by name.
+    let cont = run(
+        Input::Texts {
+            domain: (
+                "fall.pddl",
+                "(define (domain fall) (:requirements :durative-actions :fluents :continuous-effects)
+                  (:predicates (landed)) (:functions (d) (v))
+                  (:durative-action fall :parameters () :duration (<= ?duration 10)
+                    :condition (over all (<= (d) 100))
+                    :effect (and (increase (v) (* #t 9.8)) (increase (d) (* #t (v))) (at end (landed)))))",
+            ),
+            problem: (
+                "p.pddl",
+                "(define (problem p) (:domain fall) (:init (= (d) 0) (= (v) 0)) (:goal (landed)))",
+            ),
+        },
+        &quick(),
+        &mut |_| {},
+    );
     assert_eq!(cont.exit_kind(), ExitKind::Unsupported, "{:?}", cont.status);
-    assert!(summary(&cont, &quick()).contains("continuous"));
+    assert!(summary(&cont, &quick()).contains("non-linear continuous change"));
 
     let bad = run(
         Input::Texts {

@@ -21,6 +21,7 @@ pub mod astar;
 pub mod axioms;
 pub mod bitset;
 pub mod closed;
+pub mod continuous;
 pub mod criterion;
 pub mod dominance;
 pub mod ehc;
@@ -186,9 +187,7 @@ fn solve_single(
 
 /// Refuses what the search cannot handle, by name.
 fn check_supported(task: &Task) -> Result<(), SearchError> {
-    if task.actions.iter().any(|a| !a.continuous.is_empty()) {
-        return Err(SearchError::Unsupported("continuous effects"));
-    }
+    continuous::ContinuousModel::new(task).map_err(SearchError::Unsupported)?;
     if !task.constraints.is_empty() {
         return Err(SearchError::Unsupported(
             "PDDL3 trajectory constraints (`:constraints`)",

@@ -35,7 +35,7 @@ impl Plan {
     /// The plan of a goal state's trace, scheduled at the earliest times;
     /// the metric is read in `metric_values`.
     pub fn from_state(task: &Task, s: &State, metric_values: &[Option<f64>]) -> Plan {
-        let est = s.stn.earliest_all();
+        let est = s.times();
         let at = |node: u32| est.get(node as usize).copied().unwrap_or(0);
         let mut ends = rustc_hash::FxHashMap::default();
         for node in trace_iter(&s.trace) {

@@ -3,6 +3,7 @@
 //! simple temporal network).
 
 use super::bitset::FactSet;
+use super::continuous::ContState;
 use super::eval::Touch;
 use crate::schedule::{Stn, Ticks};
 use crate::task::ActionId;
@@ -54,12 +55,16 @@ pub struct OpenAction {
     /// Duration bounds in ticks (`hi` may be [`NO_MAX`]).
     pub lo: Ticks,
     pub hi: Ticks,
-    /// The duration `?duration` reads in conditions and effects.
+    /// The duration `?duration` reads in conditions and effects (for an
+    /// LP-chosen duration, its minimum: an estimate).
     pub value: f64,
+    /// The end's STN node, reserved at start when the LP chooses the
+    /// duration (so `?duration` is `t[end] - t[start]`).
+    pub end_node: Option<u32>,
 }
 
 /// Upper bound used for unbounded durations.
-pub const NO_MAX: Ticks = i64::MAX / 4;
+pub use crate::schedule::duration::NO_MAX;
 
 /// A search state.
 #[derive(Clone, Debug)]
@@ -74,6 +79,9 @@ pub struct State {
     pub stn: Stn,
     /// Steps so far (events included).
     pub steps: u32,
+    /// Continuously changing values and their LP rows
+    /// ([`super::continuous`]); `None` for tasks the STN alone schedules.
+    pub cont: Option<ContState>,
 }
 
 impl State {
@@ -114,6 +122,20 @@ impl State {
         self.stn.horizon()
     }
 
+    /// The state's schedule: the LP's when it solved one, else the STN's
+    /// earliest times (ticks per STN node).
+    pub fn times(&self) -> &[Ticks] {
+        match self.cont.as_ref().and_then(|c| c.schedule.as_deref()) {
+            Some(t) => t,
+            None => self.stn.earliest_all(),
+        }
+    }
+
+    /// The scheduled time of `node`.
+    pub fn time_of(&self, node: u32) -> Ticks {
+        self.times().get(node as usize).copied().unwrap_or(0)
+    }
+
     /// Approximate heap bytes of this state alone (shared trace not counted).
     pub fn bytes(&self) -> usize {
         std::mem::size_of::<State>()
@@ -121,6 +143,9 @@ impl State {
             + self.values.len() * 16
             + self.open.len() * std::mem::size_of::<OpenAction>()
             + self.stn.own_bytes()
+            + self.cont.as_ref().map_or(0, |c| {
+                c.forms.len() * 40 + c.rates.len() * 8 + c.schedule.as_ref().map_or(0, |t| t.len() * 8)
+            })
             + 96
     }
 }

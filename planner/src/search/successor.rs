@@ -10,12 +10,14 @@
 
 use super::axioms::apply_axioms;
 use super::bitset::FactSet;
+use super::continuous::{ContinuousModel, StepInfo};
 use super::eval::{eval_expr, Touch, View};
 use super::limits::{LimitHit, Watch};
 use super::snap::{SnapTable, SnapTouch};
-use super::state::{trace_iter, OpenAction, State, StepKind, TraceNode, NO_MAX};
-use crate::schedule::{Stn, Ticks, EPSILON, TICKS_PER_UNIT};
-use crate::task::{ActionId, AssignOp, Effects, GroundAction, Task};
+use super::state::{trace_iter, OpenAction, State, StepKind, TraceNode};
+use crate::schedule::duration::{choose_duration, DurationChoice, DurationMode};
+use crate::schedule::{Objective, Stn, Ticks, EPSILON};
+use crate::task::{ActionId, AssignOp, Condition, Effects, GroundAction, Task};
 use std::rc::Rc;
 
 /// A choice of snap action in a state.
@@ -41,7 +43,7 @@ pub struct Finished {
 pub fn action_makespan(s: &State) -> Ticks {
     trace_iter(&s.trace)
         .filter(|n| !matches!(n.kind, StepKind::Event(_)))
-        .map(|n| s.stn.earliest(n.node))
+        .map(|n| s.time_of(n.node))
         .max()
         .unwrap_or(0)
 }
@@ -50,11 +52,26 @@ pub fn action_makespan(s: &State) -> Ticks {
 #[derive(Debug)]
 pub struct Successors<'t> {
     pub table: SnapTable<'t>,
+    /// Continuous change and LP-chosen durations; `None` when the STN alone
+    /// schedules the task (the fast path).
+    pub continuous: Option<ContinuousModel>,
 }
 
 impl<'t> Successors<'t> {
+    /// Successors for `table`'s task. A task the continuous model refuses
+    /// ([`super::solve_anytime`] refuses it first) is planned without it.
     pub fn new(table: SnapTable<'t>) -> Successors<'t> {
-        Successors { table }
+        let continuous = ContinuousModel::new(table.task).ok().flatten();
+        Successors { table, continuous }
+    }
+
+    /// `cond` in `view`; with continuous change, numeric conditions on
+    /// tracked values are left to the LP rows.
+    fn holds(&self, view: &View<'_>, cond: &Condition, action: Option<ActionId>) -> bool {
+        match &self.continuous {
+            None => view.condition(cond),
+            Some(m) => m.discrete_holds(view, cond, action.is_some_and(|a| m.lp_duration(a))),
+        }
     }
 
     pub fn task(&self) -> &'t Task {
@@ -70,6 +87,7 @@ impl<'t> Successors<'t> {
         }
         let values = task.init_values();
         apply_axioms(task, &mut facts, &values);
+        let cont = self.continuous.as_ref().map(|m| m.initial(&values));
         State {
             facts,
             values,
@@ -78,6 +96,7 @@ impl<'t> Successors<'t> {
             trace: None,
             stn: Stn::new(),
             steps: 0,
+            cont,
         }
     }
 
@@ -103,7 +122,7 @@ impl<'t> Successors<'t> {
                     values: &s.values,
                     duration: o.value,
                 };
-                if view.condition(&a.end_cond) {
+                if self.holds(&view, &a.end_cond, Some(o.action)) {
                     out.push(Snap::End(o.action));
                 }
             }
@@ -131,7 +150,7 @@ impl<'t> Successors<'t> {
                 {
                     out.push(Snap::Start(id));
                 }
-            } else if view.condition(&a.start_cond) {
+            } else if self.holds(&view, &a.start_cond, None) {
                 out.push(Snap::Instant(id));
             }
         }
@@ -156,7 +175,7 @@ impl<'t> Successors<'t> {
             values: &s.values,
             duration: 0.0,
         };
-        if a.durative || !pre.condition(&a.start_cond) {
+        if a.durative || !self.holds(&pre, &a.start_cond, None) {
             return None;
         }
         let mut next = s.clone();
@@ -166,7 +185,15 @@ impl<'t> Successors<'t> {
             return None;
         }
         let touch = self.table.snap(id, false)?;
-        self.commit(s, next, StepKind::Instant(id), touch, writes, |_, _| Ok(()))
+        self.commit(
+            s,
+            next,
+            StepKind::Instant(id),
+            touch,
+            writes,
+            None,
+            |_, _| Ok(()),
+        )
     }
 
     fn apply_start(&self, s: &State, id: ActionId) -> Option<State> {
@@ -174,13 +201,14 @@ impl<'t> Successors<'t> {
         if !a.durative || s.open.iter().any(|o| o.action == id) {
             return None;
         }
-        let (lo, hi, value) = self.duration_choice(s, id, a)?;
+        let lp = self.continuous.as_ref().is_some_and(|m| m.lp_duration(id));
+        let DurationChoice { lo, hi, value } = self.duration_choice(s, id, a, lp)?;
         let pre = View {
             facts: &s.facts,
             values: &s.values,
             duration: value,
         };
-        if !pre.condition(&a.start_cond) {
+        if !self.holds(&pre, &a.start_cond, Some(id)) {
             return None;
         }
         let mut next = s.clone();
@@ -191,10 +219,12 @@ impl<'t> Successors<'t> {
             values: &next.values,
             duration: value,
         };
-        if !post.condition(&a.inv) || !self.invariants_hold(&next) {
+        if !self.holds(&post, &a.inv, Some(id)) || !self.invariants_hold(&next) {
             return None;
         }
         let node = next.stn.len() as u32;
+        // An LP-chosen duration reserves the end's node now.
+        let end_node = lp.then_some(node + 1);
         let pos = next.open.partition_point(|o| o.action < id);
         next.open.insert(
             pos,
@@ -204,10 +234,25 @@ impl<'t> Successors<'t> {
                 lo,
                 hi,
                 value,
+                end_node,
             },
         );
         let touch = self.table.snap(id, false)?;
-        self.commit(s, next, StepKind::Start(id), touch, writes, |_, _| Ok(()))
+        self.commit(
+            s,
+            next,
+            StepKind::Start(id),
+            touch,
+            writes,
+            None,
+            |stn, node| match end_node {
+                Some(_) => {
+                    let end = stn.add_node();
+                    stn.add_interval(node, end, lo, hi).map_err(|_| ())
+                }
+                None => Ok(()),
+            },
+        )
     }
 
     fn apply_end(&self, s: &State, id: ActionId) -> Option<State> {
@@ -219,7 +264,7 @@ impl<'t> Successors<'t> {
             values: &s.values,
             duration: open.value,
         };
-        if !pre.condition(&a.end_cond) || !pre.condition(&a.inv) {
+        if !self.holds(&pre, &a.end_cond, Some(id)) || !self.holds(&pre, &a.inv, Some(id)) {
             return None;
         }
         let mut next = s.clone();
@@ -234,10 +279,14 @@ impl<'t> Successors<'t> {
             action: id,
             start_node: open.start_node,
         };
-        self.commit(s, next, kind, touch, writes, |stn, node| {
-            stn.add_interval(open.start_node, node, open.lo, open.hi)
-                .map_err(|_| ())
-        })
+        match open.end_node {
+            // The interval was added when the node was reserved.
+            Some(end) => self.commit(s, next, kind, touch, writes, Some(end), |_, _| Ok(())),
+            None => self.commit(s, next, kind, touch, writes, None, |stn, node| {
+                stn.add_interval(open.start_node, node, open.lo, open.hi)
+                    .map_err(|_| ())
+            }),
+        }
     }
 
     fn apply_event(&self, s: &State) -> Option<State> {
@@ -263,6 +312,7 @@ impl<'t> Successors<'t> {
             StepKind::Event(k),
             &info.touch,
             writes,
+            None,
             |stn, node| stn.fix(node, time).map_err(|_| ()),
         )
     }
@@ -285,6 +335,16 @@ impl<'t> Successors<'t> {
         if !self.goal_holds(&cur) {
             return None;
         }
+        if let Some(m) = &self.continuous {
+            // The final LP: the goal's rows, the makespan minimised.
+            let rows = m.goal_rows(self.task(), &cur)?.ok()?;
+            m.reschedule(&mut cur, &rows, Objective::Makespan).ok()?;
+            let metric_values = cur.values.clone();
+            return Some(Finished {
+                state: cur,
+                metric_values,
+            });
+        }
         let metric_values = metric_values.unwrap_or_else(|| cur.values.clone());
         Some(Finished {
             state: cur,
@@ -294,54 +354,37 @@ impl<'t> Successors<'t> {
 
     /// True when the goal condition holds in `s` (open actions not considered).
     pub fn goal_holds(&self, s: &State) -> bool {
-        View {
+        let view = View {
             facts: &s.facts,
             values: &s.values,
             duration: 0.0,
-        }
-        .condition(&self.task().goal)
+        };
+        self.holds(&view, &self.task().goal, None)
     }
 
-    /// Duration bounds in ticks and the value `?duration` reads.
+    /// Duration bounds in ticks and the value `?duration` reads
+    /// ([`choose_duration`]); with `lp`, bounds reading tracked values are
+    /// left to the LP rows.
     fn duration_choice(
         &self,
         s: &State,
         id: ActionId,
         a: &GroundAction,
-    ) -> Option<(Ticks, Ticks, f64)> {
+        lp: bool,
+    ) -> Option<DurationChoice> {
+        let symbolic = |e: &crate::task::LinExpr| {
+            lp && self
+                .continuous
+                .as_ref()
+                .is_some_and(|m| m.expr_is_symbolic(e, false))
+        };
         let mut lo = 0.0f64;
-        for e in &a.duration.min {
+        for e in a.duration.min.iter().filter(|e| !symbolic(e)) {
             lo = lo.max(eval_expr(e, &s.values, 0.0)?);
         }
         let mut hi = f64::INFINITY;
-        for e in &a.duration.max {
+        for e in a.duration.max.iter().filter(|e| !symbolic(e)) {
             hi = hi.min(eval_expr(e, &s.values, 0.0)?);
-        }
-        if lo > hi + 1e-9 {
-            return None;
-        }
-        let unit = TICKS_PER_UNIT as f64;
-        let (mut lo_t, hi_t) = if hi.is_finite() && hi - lo < 0.5 / unit {
-            let t = (lo * unit).round();
-            (t, t)
-        } else {
-            let l = (lo * unit - 1e-6).ceil();
-            let h = if hi.is_finite() {
-                (hi * unit + 1e-6).floor()
-            } else {
-                NO_MAX as f64
-            };
-            (l, h)
-        };
-        if lo_t > 1e15 || !lo_t.is_finite() {
-            return None;
-        }
-        let hi_t = (hi_t.min(NO_MAX as f64)) as Ticks;
-        // Keep start and end ε apart unless the bounds force a zero duration.
-        lo_t = lo_t.max(if hi_t >= EPSILON { EPSILON as f64 } else { 0.0 });
-        let lo_t = lo_t as Ticks;
-        if lo_t > hi_t {
-            return None;
         }
         let usage = self
             .table
@@ -349,16 +392,16 @@ impl<'t> Successors<'t> {
             .get(id.index())
             .copied()
             .unwrap_or_default();
-        if usage.fixed {
-            let t = if usage.prefer_max && hi_t < NO_MAX {
-                hi_t
-            } else {
-                lo_t
-            };
-            Some((t, t, t as f64 / unit))
+        let mode = if lp {
+            DurationMode::Lp
+        } else if usage.fixed {
+            DurationMode::Fixed {
+                prefer_max: usage.prefer_max,
+            }
         } else {
-            Some((lo_t, hi_t, lo_t as f64 / unit))
-        }
+            DurationMode::Free
+        };
+        choose_duration(lo, hi, mode)
     }
 
     fn settle(&self, next: &mut State) {
@@ -370,17 +413,20 @@ impl<'t> Successors<'t> {
         let task = self.task();
         s.open.iter().all(|o| {
             task.actions.get(o.action.index()).is_some_and(|a| {
-                View {
+                let view = View {
                     facts: &s.facts,
                     values: &s.values,
                     duration: o.value,
-                }
-                .condition(&a.inv)
+                };
+                self.holds(&view, &a.inv, Some(o.action))
             })
         })
     }
 
-    /// Adds the step to the trace and its constraints to the STN.
+    /// Adds the step to the trace and its constraints to the STN (at the
+    /// `reserved` node when the step has one), then, with continuous
+    /// change, its rows and the LP.
+    #[allow(clippy::too_many_arguments)]
     fn commit(
         &self,
         prev: &State,
@@ -388,6 +434,7 @@ impl<'t> Successors<'t> {
         kind: StepKind,
         touch: &SnapTouch,
         mut writes: Touch,
+        reserved: Option<u32>,
         extra: impl FnOnce(&mut Stn, u32) -> Result<(), ()>,
     ) -> Option<State> {
         self.table.expand(&mut writes);
@@ -395,7 +442,10 @@ impl<'t> Successors<'t> {
         reads.facts.extend(&touch.post_reads.facts);
         reads.vars.extend(&touch.post_reads.vars);
         reads.normalise();
-        let node = next.stn.add_node();
+        let node = match reserved {
+            Some(n) => n,
+            None => next.stn.add_node(),
+        };
         let preds = predecessors(&prev.trace, &reads, &writes);
         for p in preds {
             next.stn.add(p, node, EPSILON).ok()?;
@@ -407,6 +457,20 @@ impl<'t> Successors<'t> {
         };
         if let Some(deadline) = self.event_deadline(first_future, &reads, &writes) {
             next.stn.add(node, 0, -(deadline - EPSILON)).ok()?;
+        }
+        if let Some(model) = &self.continuous {
+            let task = self.task();
+            let closing;
+            let info = match kind {
+                StepKind::Instant(a) => StepInfo::Instant(a),
+                StepKind::Start(a) => StepInfo::Start(a),
+                StepKind::End { action, .. } => {
+                    closing = prev.open.iter().find(|o| o.action == action)?.clone();
+                    StepInfo::End(action, &closing)
+                }
+                StepKind::Event(k) => StepInfo::Event(&task.timeline.get(k as usize)?.effects),
+            };
+            model.step(task, prev, &mut next, node, &info)?;
         }
         next.stn.seal();
         next.trace = Some(Rc::new(TraceNode {

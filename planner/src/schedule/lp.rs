@@ -1,0 +1,254 @@
+//! The LP scheduler: the temporal network's constraints plus numeric
+//! [`Row`]s over the node times, solved by good_lp (microlp), snapped to the
+//! 0.001 tick grid and checked exactly.
+//!
+//! Every STN constraint `t[to] - t[from] >= w` has an integer tick weight, so
+//! rounding every time to the nearest tick keeps it (rounding is monotone and
+//! commutes with integer shifts). A numeric row can move by up to
+//! `0.0005 * Σ|coef|` under rounding, so the LP asks each inequality for that
+//! much slack; the snapped times are then checked against every constraint
+//! exactly (rows with [`super::linear::ROW_TOLERANCE`]). A schedule that
+//! fails the check is never returned.
+
+use super::linear::{Row, RowOp};
+use super::stn::{Stn, Ticks, TICKS_PER_UNIT};
+use good_lp::{microlp, variable, Expression, ProblemVariables, SolverModel, Variable};
+use good_lp::{Solution, WithTimeLimit};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+/// What the schedule optimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// The sum of all times (every node as early as the rows allow).
+    Earliest,
+    /// The latest time of any node, then the sum of times.
+    Makespan,
+}
+
+/// Why no schedule was returned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LpFailure {
+    /// The LP (with the rounding slack) has no solution.
+    Infeasible,
+    /// The LP had a solution, but its snapped times fail the exact check.
+    SnapFailed,
+    /// The solver reported an error or ran out of its time.
+    Solver,
+}
+
+/// Counters over every LP solved in this process (all threads).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct LpStats {
+    pub calls: u64,
+    pub infeasible: u64,
+    pub snap_failed: u64,
+    pub nanos: u64,
+    /// Sums over the calls, for averages.
+    pub columns: u64,
+    pub rows: u64,
+}
+
+static CALLS: AtomicU64 = AtomicU64::new(0);
+static INFEASIBLE: AtomicU64 = AtomicU64::new(0);
+static SNAP_FAILED: AtomicU64 = AtomicU64::new(0);
+static NANOS: AtomicU64 = AtomicU64::new(0);
+static COLUMNS: AtomicU64 = AtomicU64::new(0);
+static ROWS: AtomicU64 = AtomicU64::new(0);
+
+/// The counters so far.
+pub fn lp_stats() -> LpStats {
+    LpStats {
+        calls: CALLS.load(Ordering::Relaxed),
+        infeasible: INFEASIBLE.load(Ordering::Relaxed),
+        snap_failed: SNAP_FAILED.load(Ordering::Relaxed),
+        nanos: NANOS.load(Ordering::Relaxed),
+        columns: COLUMNS.load(Ordering::Relaxed),
+        rows: ROWS.load(Ordering::Relaxed),
+    }
+}
+
+/// Weights at or beyond this many ticks are "no bound".
+const UNBOUNDED: Ticks = i64::MAX / 8;
+
+/// A time limit per LP, far above what the LPs of a search take.
+const SOLVE_SECONDS: f64 = 2.0;
+
+/// Solves `stn`'s constraints with `rows`, returning one snapped time per
+/// STN node (ticks; index 0 is the origin at 0) that satisfies all of them.
+pub fn solve(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks>, LpFailure> {
+    let t0 = Instant::now();
+    let result = solve_inner(stn, rows, objective);
+    CALLS.fetch_add(1, Ordering::Relaxed);
+    NANOS.fetch_add(t0.elapsed().as_nanos() as u64, Ordering::Relaxed);
+    COLUMNS.fetch_add(stn.len() as u64, Ordering::Relaxed);
+    ROWS.fetch_add((stn.edge_count() + rows.len()) as u64, Ordering::Relaxed);
+    match result {
+        Err(LpFailure::Infeasible) => INFEASIBLE.fetch_add(1, Ordering::Relaxed),
+        Err(LpFailure::SnapFailed) => SNAP_FAILED.fetch_add(1, Ordering::Relaxed),
+        _ => 0,
+    };
+    result
+}
+
+fn solve_inner(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks>, LpFailure> {
+    let unit = TICKS_PER_UNIT as f64;
+    let n = stn.len();
+    let mut vars = ProblemVariables::new();
+    let times: Vec<Variable> = (0..n)
+        .map(|k| {
+            if k == 0 {
+                vars.add(variable().min(0.0).max(0.0))
+            } else {
+                vars.add(variable().min(0.0))
+            }
+        })
+        .collect();
+    let sum: Expression = times.iter().skip(1).sum();
+    let makespan = (objective == Objective::Makespan).then(|| vars.add(variable().min(0.0)));
+    let goal = match makespan {
+        Some(m) => Expression::from(m) * (n as f64 + 1.0) + sum,
+        None => sum,
+    };
+    let mut problem = vars.minimise(goal).using(microlp);
+    problem = problem.with_time_limit(SOLVE_SECONDS);
+    let edges = stn.edges();
+    for e in &edges {
+        if e.weight.abs() >= UNBOUNDED {
+            continue;
+        }
+        let (from, to) = (times[e.from as usize], times[e.to as usize]);
+        problem.add_constraint((to - from).geq(e.weight as f64 / unit));
+    }
+    if let Some(m) = makespan {
+        for &t in times.iter().skip(1) {
+            problem.add_constraint((m - t).geq(0.0));
+        }
+    }
+    for row in rows {
+        let mut expr = Expression::from(row.form.constant);
+        for &(c, k) in &row.form.terms {
+            let var = *times.get(c as usize).ok_or(LpFailure::Infeasible)?;
+            expr += var * k;
+        }
+        // Slack that survives rounding every time by half a tick.
+        let slack = 0.5 * row.form.sensitivity() / unit;
+        let strict = 1e-6;
+        let c = match row.op {
+            RowOp::Ge => expr.geq(slack),
+            RowOp::Gt => expr.geq(slack + strict),
+            RowOp::Le => expr.leq(-slack),
+            RowOp::Lt => expr.leq(-slack - strict),
+            RowOp::Eq => expr.eq(0.0),
+        };
+        problem.add_constraint(c);
+    }
+    let solution = problem.solve().map_err(|e| match e {
+        good_lp::ResolutionError::Infeasible => LpFailure::Infeasible,
+        _ => LpFailure::Solver,
+    })?;
+    let snapped: Vec<Ticks> = times
+        .iter()
+        .map(|&t| (solution.value(t) * unit).round() as Ticks)
+        .collect();
+    if !schedule_holds(&snapped, &edges, rows) {
+        return Err(LpFailure::SnapFailed);
+    }
+    Ok(snapped)
+}
+
+/// The exact check: every STN constraint and every row at `times`.
+pub fn schedule_holds(times: &[Ticks], edges: &[super::stn::Edge], rows: &[&Row]) -> bool {
+    if times.first() != Some(&0) || times.iter().any(|&t| t < 0) {
+        return false;
+    }
+    let edges_hold = edges.iter().all(|e| {
+        e.weight.abs() >= UNBOUNDED
+            || match (times.get(e.from as usize), times.get(e.to as usize)) {
+                (Some(&a), Some(&b)) => b - a >= e.weight,
+                _ => false,
+            }
+    });
+    edges_hold && rows.iter().all(|r| r.holds_at(times))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::linear::Form;
+    use super::*;
+
+    /// A battery of 10 drained at rate 3 between a start and an end at
+    /// least 1 apart: the end must come by 10/3 (snapped down to 3.333).
+    #[test]
+    fn drain_bounds_the_interval() {
+        let mut stn = Stn::new();
+        let start = stn.add_node();
+        let end = stn.add_node();
+        stn.add(start, end, 1000).unwrap();
+        stn.add(0, start, 0).unwrap();
+        let mut battery = Form::constant(10.0);
+        battery.add_scaled(&Form::time(end), -3.0);
+        battery.add_scaled(&Form::time(start), 3.0);
+        let row = Row {
+            form: battery,
+            op: RowOp::Ge,
+        };
+        let t = solve(&stn, &[&row], Objective::Makespan).unwrap();
+        assert_eq!(t[start as usize], 0);
+        assert_eq!(t[end as usize], 1000);
+        // Force the end late: infeasible.
+        stn.add(0, end, 3334).unwrap();
+        assert_eq!(
+            solve(&stn, &[&row], Objective::Earliest),
+            Err(LpFailure::Infeasible)
+        );
+    }
+
+    proptest::proptest! {
+        /// Whatever rows and constraints, a returned schedule satisfies every
+        /// STN constraint and every row exactly on the tick grid.
+        #[test]
+        fn schedules_satisfy_everything_on_the_grid(
+            gaps in proptest::collection::vec(1i64..5000, 1..5),
+            rows in proptest::collection::vec((0usize..6, 0usize..6, -5.0f64..5.0, -20.0f64..20.0, 0u8..5), 0..6),
+        ) {
+            let mut stn = Stn::new();
+            let mut prev = 0;
+            for g in &gaps {
+                let node = stn.add_node();
+                stn.add(prev, node, *g).unwrap();
+                prev = node;
+            }
+            let n = stn.len();
+            let built: Vec<Row> = rows.iter().map(|&(a, b, k, c, op)| {
+                let mut form = Form::constant(c);
+                form.add_scaled(&Form::time((a % n) as u32), k);
+                form.add_scaled(&Form::time((b % n) as u32), -k * 0.5);
+                let op = [RowOp::Ge, RowOp::Gt, RowOp::Le, RowOp::Lt, RowOp::Eq][op as usize];
+                Row { form, op }
+            }).collect();
+            let refs: Vec<&Row> = built.iter().collect();
+            for objective in [Objective::Earliest, Objective::Makespan] {
+                if let Ok(times) = solve(&stn, &refs, objective) {
+                    // Checked here independently of `schedule_holds`.
+                    proptest::prop_assert_eq!(times[0], 0);
+                    for e in stn.edges() {
+                        proptest::prop_assert!(times[e.to as usize] - times[e.from as usize] >= e.weight);
+                    }
+                    for r in &built {
+                        let v = r.form.constant + r.form.terms.iter()
+                            .map(|&(c, k)| k * times[c as usize] as f64 / 1000.0).sum::<f64>();
+                        let ok = match r.op {
+                            RowOp::Ge => v >= -1e-9,
+                            RowOp::Gt => v > 1e-9,
+                            RowOp::Le => v <= 1e-9,
+                            RowOp::Lt => v < -1e-9,
+                            RowOp::Eq => v.abs() <= 1e-9,
+                        };
+                        proptest::prop_assert!(ok, "row {:?} at {:?} is {}", r, times, v);
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,210 @@
+//! Continuous change and LP-chosen durations through the library: small
+//! hand-built domains, planned (`planner::search`) and every plan checked by
+//! the independent validator (which reads linear continuous change itself).
+
+use planner::ground::{ground, GroundOptions};
+use planner::search::{print_ipc, solve, Outcome, SearchError, SearchOptions};
+
+fn parse(domain: &str, problem: &str) -> (pddl::ast::Domain, pddl::ast::Problem) {
+    let d = pddl::parse::parse_domain(domain, pddl::FileId(0)).expect("domain parses");
+    let p = pddl::parse::parse_problem(problem, pddl::FileId(1)).expect("problem parses");
+    (d, p)
+}
+
+fn plan_outcome(domain: &str, problem: &str) -> Result<Outcome, SearchError> {
+    let (d, p) = parse(domain, problem);
+    let g = ground(&d, &p, &GroundOptions::default()).expect("grounds");
+    let mut opts = SearchOptions::default();
+    opts.limits.deadline = Some(std::time::Instant::now() + std::time::Duration::from_secs(60));
+    solve(&g.task, &opts).map(|r| r.outcome)
+}
+
+/// Plans and validates; returns the plan text.
+fn solve_valid(domain: &str, problem: &str) -> String {
+    let outcome = plan_outcome(domain, problem).expect("supported");
+    let Outcome::Solved(plan) = outcome else {
+        panic!("no plan: {outcome:?}");
+    };
+    let text = print_ipc(&plan);
+    let (d, p) = parse(domain, problem);
+    let plans = pddl::parse::parse_plans(&text, pddl::FileId(2)).expect("plan parses");
+    let report = validator::validate_plan(&d, &p, &plans[0], &validator::Options::default())
+        .expect("validates");
+    assert!(report.is_valid(), "invalid plan\n{text}\n{report:?}");
+    text
+}
+
+/// `(start, duration)` of the first step named `name` (`(name ...`).
+fn step(plan: &str, name: &str) -> (f64, f64) {
+    let line = plan
+        .lines()
+        .find(|l| l.contains(&format!("({name}")))
+        .unwrap_or_else(|| panic!("no {name} in\n{plan}"));
+    let start: f64 = line.split(':').next().unwrap().trim().parse().unwrap();
+    let duration = line
+        .split('[')
+        .nth(1)
+        .map(|d| d.trim_end_matches(']').trim().parse().unwrap())
+        .unwrap_or(0.0);
+    (start, duration)
+}
+
+const BATTERY: &str = "
+(define (domain battery)
+  (:requirements :durative-actions :fluents :continuous-effects :duration-inequalities)
+  (:predicates (at-a) (at-b))
+  (:functions (battery))
+  (:durative-action fly
+    :parameters ()
+    :duration (= ?duration 5)
+    :condition (and (at start (at-a)) (over all (>= (battery) 0)))
+    :effect (and (at start (not (at-a))) (at end (at-b))
+                 (decrease (battery) (* #t 2))))
+  (:durative-action recharge
+    :parameters ()
+    :duration (<= ?duration 20)
+    :condition (and (at start (at-a)) (over all (at-a)) (over all (<= (battery) 12)))
+    :effect (increase (battery) (* #t 1))))";
+
+/// The battery starts at 7 and a flight drains 10: the plan must charge
+/// at least 3 first, and the battery never goes below zero in flight.
+#[test]
+fn battery_never_goes_below_zero_in_flight() {
+    let problem = "(define (problem p) (:domain battery)
+      (:init (at-a) (= (battery) 7)) (:goal (at-b)))";
+    let plan = solve_valid(BATTERY, problem);
+    let (rs, rd) = step(&plan, "recharge");
+    let (fs, _) = step(&plan, "fly");
+    assert!(rd >= 3.0 - 1e-9 && fs >= rs + rd, "{plan}");
+    // Enough charge already: no recharge.
+    let full = "(define (problem p) (:domain battery)
+      (:init (at-a) (= (battery) 11)) (:goal (at-b)))";
+    let plan = solve_valid(BATTERY, full);
+    assert!(!plan.contains("recharge"), "{plan}");
+}
+
+const TANK: &str = "
+(define (domain tank)
+  (:requirements :durative-actions :fluents :continuous-effects :duration-inequalities)
+  (:predicates (idle))
+  (:functions (level) (pumped))
+  (:durative-action pump
+    :parameters ()
+    :duration (and (>= ?duration 1) (<= ?duration 100))
+    :condition (and (at start (idle)) (over all (<= (level) 40)))
+    :effect (and (at start (not (idle))) (at end (idle))
+                 (increase (level) (* #t 3))))
+  (:durative-action bucket
+    :parameters ()
+    :duration (and (>= ?duration 1) (<= ?duration 10))
+    :condition (at start (idle))
+    :effect (and (at start (not (idle))) (at end (idle))
+                 (at end (increase (pumped) (* 2 ?duration))))))";
+
+/// The pump runs at rate 3 with the level capped at 40: the LP chooses a
+/// duration between 10 (goal 30) and 13.333 (cap).
+#[test]
+fn tank_filled_by_a_pump_whose_duration_is_chosen() {
+    let problem = "(define (problem p) (:domain tank)
+      (:init (idle) (= (level) 0) (= (pumped) 0)) (:goal (>= (level) 30)))";
+    let plan = solve_valid(TANK, problem);
+    let (_, d) = step(&plan, "pump");
+    assert!((10.0 - 1e-9..=13.334).contains(&d), "{plan}");
+}
+
+/// `?duration` read by an effect: the LP chooses 7.5 for one bucket,
+/// instead of fixing the minimum (1) and needing eight buckets.
+#[test]
+fn duration_read_by_an_effect_is_chosen_by_the_lp() {
+    let problem = "(define (problem p) (:domain tank)
+      (:init (idle) (= (level) 0) (= (pumped) 0)) (:goal (>= (pumped) 15)))";
+    let plan = solve_valid(TANK, problem);
+    assert_eq!(plan.matches("(bucket").count(), 1, "{plan}");
+    let (_, d) = step(&plan, "bucket");
+    assert!((7.5 - 1e-9..=10.0).contains(&d), "{plan}");
+}
+
+const RATES: &str = "
+(define (domain rates)
+  (:requirements :durative-actions :fluents :continuous-effects)
+  (:predicates (drained) (filled))
+  (:functions (x))
+  (:durative-action fill
+    :parameters ()
+    :duration (= ?duration 10)
+    :condition (at start (not (filled)))
+    :effect (and (at start (filled)) (increase (x) (* #t 2))))
+  (:durative-action drain
+    :parameters ()
+    :duration (= ?duration 10)
+    :condition (over all (>= (x) 0))
+    :effect (and (decrease (x) (* #t 3)) (at end (drained)))))";
+
+/// Draining alone takes x from 11 to -19: only with the fill running at
+/// the same time (rates summing to -1) does x stay non-negative.
+#[test]
+fn two_concurrent_rates_on_one_variable_sum() {
+    let problem = "(define (problem p) (:domain rates)
+      (:init (= (x) 11)) (:goal (drained)))";
+    let plan = solve_valid(RATES, problem);
+    let (fs, fd) = step(&plan, "fill");
+    let (ds, dd) = step(&plan, "drain");
+    assert!(fs < ds + dd && ds < fs + fd, "the two must overlap:\n{plan}");
+    assert!(ds + dd - (fs + fd) < 0.5, "most of the drain under the fill:\n{plan}");
+}
+
+const CYCLE: &str = "
+(define (domain cycle)
+  (:requirements :durative-actions :fluents :continuous-effects)
+  (:predicates (cycled) (watched))
+  (:functions (x))
+  (:durative-action cycle
+    :parameters ()
+    :duration (= ?duration 10)
+    :condition (at start (not (cycled)))
+    :effect (and (increase (x) (* #t 2))
+                 (at end (decrease (x) 20)) (at end (cycled))))
+  (:durative-action watch
+    :parameters ()
+    :duration (= ?duration 12)
+    :condition (over all (<= (x) 15))
+    :effect (at end (watched))))";
+
+/// x is 0 after every happening of the cycle, but reaches 20 inside it:
+/// a watch (x <= 15 throughout) must not overlap the cycle.
+#[test]
+fn invariant_violated_only_mid_interval_is_avoided() {
+    let problem = "(define (problem p) (:domain cycle)
+      (:init (= (x) 0)) (:goal (and (cycled) (watched))))";
+    let plan = solve_valid(CYCLE, problem);
+    let (cs, cd) = step(&plan, "cycle");
+    let (ws, wd) = step(&plan, "watch");
+    assert!(
+        ws >= cs + cd || cs >= ws + wd,
+        "watch overlaps the cycle:\n{plan}"
+    );
+}
+
+/// A rate that reads a continuously changing variable is non-linear
+/// change: refused by name.
+#[test]
+fn non_linear_continuous_change_is_refused_by_name() {
+    let domain = "
+(define (domain fall)
+  (:requirements :durative-actions :fluents :continuous-effects)
+  (:predicates (landed))
+  (:functions (d) (v))
+  (:durative-action fall
+    :parameters ()
+    :duration (<= ?duration 10)
+    :condition (over all (<= (d) 100))
+    :effect (and (increase (v) (* #t 9.8)) (increase (d) (* #t (v))) (at end (landed)))))";
+    let problem = "(define (problem p) (:domain fall)
+      (:init (= (d) 0) (= (v) 0)) (:goal (landed)))";
+    match plan_outcome(domain, problem) {
+        Err(SearchError::Unsupported(what)) => {
+            assert!(what.contains("non-linear continuous change"), "{what}")
+        }
+        other => panic!("not refused: {other:?}"),
+    }
+}
