@@ -48,14 +48,15 @@ pub fn choose_duration(lo: f64, hi: f64, mode: DurationMode) -> Option<DurationC
         let h = if hi.is_finite() {
             (hi * unit + 1e-6).floor()
         } else {
-            NO_MAX as f64
+            f64::INFINITY
         };
         (l, h)
     };
     if lo_t > 1e15 || !lo_t.is_finite() {
         return None;
     }
-    let hi_t = (hi_t.min(NO_MAX as f64)) as Ticks;
+    // NO_MAX itself is not exact as a float: compare before converting.
+    let hi_t = if hi_t >= 1e15 { NO_MAX } else { hi_t as Ticks };
     lo_t = lo_t.max(if hi_t >= EPSILON { EPSILON as f64 } else { 0.0 });
     let lo_t = lo_t as Ticks;
     if lo_t > hi_t {

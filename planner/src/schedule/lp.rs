@@ -196,7 +196,8 @@ mod tests {
         let t = solve(&stn, &[&row], Objective::Makespan).unwrap();
         assert_eq!(t[start as usize], 0);
         assert_eq!(t[end as usize], 1000);
-        // Force the end late: infeasible.
+        // Pin the start at 0 and force the end late: infeasible.
+        stn.fix(start, 0).unwrap();
         stn.add(0, end, 3334).unwrap();
         assert_eq!(
             solve(&stn, &[&row], Objective::Earliest),
