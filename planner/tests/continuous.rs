@@ -81,6 +81,11 @@ fn battery_never_goes_below_zero_in_flight() {
       (:init (at-a) (= (battery) 11)) (:goal (at-b)))";
     let plan = solve_valid(BATTERY, full);
     assert!(!plan.contains("recharge"), "{plan}");
+    // Exactly enough: the battery is empty at the landing (no rounding slack).
+    let exact = "(define (problem p) (:domain battery)
+      (:init (at-a) (= (battery) 10)) (:goal (at-b)))";
+    let plan = solve_valid(BATTERY, exact);
+    assert!(!plan.contains("recharge"), "{plan}");
 }
 
 const TANK: &str = "
@@ -149,8 +154,14 @@ fn two_concurrent_rates_on_one_variable_sum() {
     let plan = solve_valid(RATES, problem);
     let (fs, fd) = step(&plan, "fill");
     let (ds, dd) = step(&plan, "drain");
-    assert!(fs < ds + dd && ds < fs + fd, "the two must overlap:\n{plan}");
-    assert!(ds + dd - (fs + fd) < 0.5, "most of the drain under the fill:\n{plan}");
+    assert!(
+        fs < ds + dd && ds < fs + fd,
+        "the two must overlap:\n{plan}"
+    );
+    assert!(
+        ds + dd - (fs + fd) < 0.5,
+        "most of the drain under the fill:\n{plan}"
+    );
 }
 
 const CYCLE: &str = "

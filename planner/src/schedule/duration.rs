@@ -64,7 +64,11 @@ pub fn choose_duration(lo: f64, hi: f64, mode: DurationMode) -> Option<DurationC
     }
     match mode {
         DurationMode::Fixed { prefer_max } => {
-            let t = if prefer_max && hi_t < NO_MAX { hi_t } else { lo_t };
+            let t = if prefer_max && hi_t < NO_MAX {
+                hi_t
+            } else {
+                lo_t
+            };
             Some(DurationChoice {
                 lo: t,
                 hi: t,

@@ -78,7 +78,15 @@ const SOLVE_SECONDS: f64 = 2.0;
 /// STN node (ticks; index 0 is the origin at 0) that satisfies all of them.
 pub fn solve(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks>, LpFailure> {
     let t0 = Instant::now();
-    let result = solve_inner(stn, rows, objective);
+    // With rounding slack first; a problem tight at a grid point (a battery
+    // exactly empty at an end) has no slack, so it is solved again without
+    // and its rounded times re-checked all the same.
+    let result = match solve_inner(stn, rows, objective, true) {
+        Err(LpFailure::Infeasible | LpFailure::SnapFailed) => {
+            solve_inner(stn, rows, objective, false)
+        }
+        r => r,
+    };
     CALLS.fetch_add(1, Ordering::Relaxed);
     NANOS.fetch_add(t0.elapsed().as_nanos() as u64, Ordering::Relaxed);
     COLUMNS.fetch_add(stn.len() as u64, Ordering::Relaxed);
@@ -91,7 +99,12 @@ pub fn solve(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks
     result
 }
 
-fn solve_inner(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks>, LpFailure> {
+fn solve_inner(
+    stn: &Stn,
+    rows: &[&Row],
+    objective: Objective,
+    with_slack: bool,
+) -> Result<Vec<Ticks>, LpFailure> {
     let unit = TICKS_PER_UNIT as f64;
     let n = stn.len();
     let mut vars = ProblemVariables::new();
@@ -132,7 +145,11 @@ fn solve_inner(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Tic
             expr += var * k;
         }
         // Slack that survives rounding every time by half a tick.
-        let slack = 0.5 * row.form.sensitivity() / unit;
+        let slack = if with_slack {
+            0.5 * row.form.sensitivity() / unit
+        } else {
+            0.0
+        };
         let strict = 1e-6;
         let c = match row.op {
             RowOp::Ge => expr.geq(slack),

@@ -24,8 +24,12 @@ pub use stn::{
 pub trait Scheduler {
     /// One time per STN node (ticks, index 0 the origin), satisfying every
     /// constraint of `stn` and every row exactly on the tick grid.
-    fn schedule(&self, stn: &Stn, rows: &[&Row], objective: Objective)
-        -> Result<Vec<Ticks>, LpFailure>;
+    fn schedule(
+        &self,
+        stn: &Stn,
+        rows: &[&Row],
+        objective: Objective,
+    ) -> Result<Vec<Ticks>, LpFailure>;
 }
 
 /// The STN's earliest schedule: exact, incremental, no LP. Only for row-free

@@ -158,7 +158,8 @@ impl ContinuousModel {
                             || (lp && ne.expr.duration != 0.0)
                         {
                             changed |= mark(
-                                &mut std::iter::once(ne.var).chain(ne.expr.terms.iter().map(|t| t.0)),
+                                &mut std::iter::once(ne.var)
+                                    .chain(ne.expr.terms.iter().map(|t| t.0)),
                                 &mut tracked,
                             );
                         }
@@ -222,12 +223,18 @@ impl ContinuousModel {
                 for ne in &e.num {
                     let scaled = matches!(ne.op, AssignOp::ScaleUp | AssignOp::ScaleDown);
                     if scaled && tracked[ne.var.index()] && !ne.expr.is_constant() {
-                        return Err("scaling a continuously changing variable by a non-constant factor");
+                        return Err(
+                            "scaling a continuously changing variable by a non-constant factor",
+                        );
                     }
                 }
             }
         }
-        if task.timeline.iter().any(|ev| conditional_touch(&ev.effects)) {
+        if task
+            .timeline
+            .iter()
+            .any(|ev| conditional_touch(&ev.effects))
+        {
             return Err("conditional timed effects on continuously changing variables");
         }
         let mut slot = vec![None; n];
@@ -305,9 +312,8 @@ impl ContinuousModel {
                 .iter()
                 .any(|n| self.is_tracked(n.var) || self.expr_is_symbolic(&n.expr, false))
         };
-        let touches_cond = |c: &Condition, lp: bool| {
-            c.num.iter().any(|n| self.expr_is_symbolic(&n.expr, lp))
-        };
+        let touches_cond =
+            |c: &Condition, lp: bool| c.num.iter().any(|n| self.expr_is_symbolic(&n.expr, lp));
         match *step {
             StepInfo::Event(e) => touches_effects(e),
             StepInfo::Instant(a) | StepInfo::Start(a) | StepInfo::End(a, _) => {
@@ -456,9 +462,10 @@ impl ContinuousModel {
                     let d = self.duration_form(open);
                     self.cond_rows(&act.start_cond, lp, &pre, values, &d, &mut rows)?;
                     if lp {
-                        for (bounds, op) in
-                            [(&act.duration.min, RowOp::Ge), (&act.duration.max, RowOp::Le)]
-                        {
+                        for (bounds, op) in [
+                            (&act.duration.min, RowOp::Ge),
+                            (&act.duration.max, RowOp::Le),
+                        ] {
                             for e in bounds {
                                 let mut form = d.clone();
                                 form.add_scaled(&self.expr_form(e, &pre, values, &d)?, -1.0);

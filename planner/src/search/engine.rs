@@ -26,6 +26,11 @@ pub struct SearchStats {
     pub pruned_by_bound: u64,
     /// Enforced hill-climbing gave up and best-first search took over.
     pub ehc_failed: bool,
+    /// LPs solved for continuous change / LP-chosen durations, and their
+    /// total solve time (process-wide counters over the search, see
+    /// [`crate::schedule::lp_stats`]).
+    pub lp_calls: u64,
+    pub lp_micros: u64,
 }
 
 impl SearchStats {
@@ -39,6 +44,8 @@ impl SearchStats {
         self.inconsistent += o.inconsistent;
         self.pruned_by_bound += o.pruned_by_bound;
         self.ehc_failed |= o.ehc_failed;
+        self.lp_calls += o.lp_calls;
+        self.lp_micros += o.lp_micros;
     }
 }
 
@@ -111,7 +118,9 @@ impl<'a, 't> Engine<'a, 't> {
             watch: Watch::new(&limits),
             limits,
             stats: SearchStats::default(),
-            lossy: false,
+            // LP schedules are rounded to the tick grid, so a dropped state
+            // may have had a schedule: exhausting the space proves nothing.
+            lossy: succ.continuous.is_some(),
             bound: None,
             monotone: Vec::new(),
             scratch: Vec::new(),

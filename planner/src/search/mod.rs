@@ -145,6 +145,21 @@ pub fn solve_anytime(
 ) -> Result<AnytimeResult, SearchError> {
     let t0 = Instant::now();
     check_supported(task)?;
+    let lp_before = crate::schedule::lp_stats();
+    let mut result = solve_threads(task, opts, first_only, t0, on_plan)?;
+    let lp_after = crate::schedule::lp_stats();
+    result.stats.lp_calls = lp_after.calls.saturating_sub(lp_before.calls);
+    result.stats.lp_micros = lp_after.nanos.saturating_sub(lp_before.nanos) / 1000;
+    Ok(result)
+}
+
+fn solve_threads(
+    task: &Task,
+    opts: &SearchOptions,
+    first_only: bool,
+    t0: Instant,
+    on_plan: &mut dyn FnMut(&Found),
+) -> Result<AnytimeResult, SearchError> {
     match opts.thread_count() {
         0 | 1 => solve_single(task, opts, first_only, t0, on_plan),
         n => {

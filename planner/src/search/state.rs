@@ -144,7 +144,9 @@ impl State {
             + self.open.len() * std::mem::size_of::<OpenAction>()
             + self.stn.own_bytes()
             + self.cont.as_ref().map_or(0, |c| {
-                c.forms.len() * 40 + c.rates.len() * 8 + c.schedule.as_ref().map_or(0, |t| t.len() * 8)
+                c.forms.len() * 40
+                    + c.rates.len() * 8
+                    + c.schedule.as_ref().map_or(0, |t| t.len() * 8)
             })
             + 96
     }
