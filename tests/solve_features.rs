@@ -297,11 +297,12 @@ fn unsolvable_problems_exit_10() {
     }
 }
 
+/// Linear continuous change is planned now (issue 13; the folder keeps
+/// its old name): the plan validates.
 #[test]
-fn continuous_effects_are_refused_by_name() {
-    let r = plan("continuous-unsupported", &[]);
-    assert_eq!(r.code, 4, "{}", r.stderr);
-    assert!(r.stderr.contains("continuous"), "{}", r.stderr);
+fn linear_continuous_effects_are_planned() {
+    let (plan, _) = solve("continuous-unsupported");
+    assert!(plan.contains("(fill)"), "{plan}");
 }
 
 #[test]
