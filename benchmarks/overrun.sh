@@ -12,11 +12,21 @@
 # problem, limit, wall seconds, overrun (wall - limit, negative when the
 # run ended before the limit), exit code. The last line (a comment) gives
 # the largest overrun and its run. Each run is killed at limit + 120 s.
+#
+# OVERRUN_ONLY=FILE restricts the runs to the `folder<TAB>problem` rows of
+# FILE (e.g. the worst rows of an earlier table, cut -f1,2), and
+# OVERRUN_LOAD=1 adds a column with the 1-minute load average at the start of
+# each run (the wall times are only as good as the machine is quiet).
 set -u
+only=${OVERRUN_ONLY:-}
 tplan=${1:?usage: overrun.sh TPLAN LIMITS...}
 shift
 corpus=${TPLAN_CORPUS:-$(dirname "$0")/../../shared/benchmarks}
-printf 'folder\tproblem\tlimit_s\twall_s\toverrun_s\texit\n'
+if [ -n "${OVERRUN_LOAD:-}" ]; then
+    printf 'folder\tproblem\tlimit_s\twall_s\toverrun_s\texit\tload1\n'
+else
+    printf 'folder\tproblem\tlimit_s\twall_s\toverrun_s\texit\n'
+fi
 worst="none"
 worst_over=-1e9
 for pairs in "$corpus"/*/*/pairs.tsv; do
@@ -27,7 +37,11 @@ for pairs in "$corpus"/*/*/pairs.tsv; do
     [ "$n" -eq 0 ] && continue
     for idx in $(printf '%s\n' 0 $((n / 2)) $((n - 1)) | sort -un); do
         read -r problem domain <<<"${rows[$idx]}"
+        if [ -n "$only" ] && ! grep -qxF "$folder"$'\t'"$problem" "$only"; then
+            continue
+        fi
         for limit in "$@"; do
+            load=$(cut -d' ' -f1 /proc/loadavg)
             start=$(date +%s.%N)
             timeout -s KILL $(awk "BEGIN{print $limit + 120}") \
                 "$tplan" "$dir/$domain" "$dir/$problem" --time-limit "$limit" \
@@ -36,7 +50,11 @@ for pairs in "$corpus"/*/*/pairs.tsv; do
             end=$(date +%s.%N)
             wall=$(awk "BEGIN{printf \"%.3f\", $end - $start}")
             over=$(awk "BEGIN{printf \"%.3f\", $wall - $limit}")
-            printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$folder" "$problem" "$limit" "$wall" "$over" "$code"
+            if [ -n "${OVERRUN_LOAD:-}" ]; then
+                printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$folder" "$problem" "$limit" "$wall" "$over" "$code" "$load"
+            else
+                printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$folder" "$problem" "$limit" "$wall" "$over" "$code"
+            fi
             if awk "BEGIN{exit !($over > $worst_over)}"; then
                 worst_over=$over
                 worst="$folder/$problem at $limit s"

@@ -40,6 +40,7 @@
 //! but one that relies on a violation between happenings is not found).
 //! `always-within` needs a clock per triggering state and is refused by name.
 
+use crate::search::limits::{LimitHit, Watch};
 use crate::task::*;
 use indexmap::IndexMap;
 use pddl::Symbol;
@@ -57,6 +58,17 @@ pub enum CompileError {
     Unsupported(&'static str),
     #[error("the constraint {0} can never be satisfied")]
     Unsatisfiable(String),
+    /// The deadline passed (or the cancel token was raised) while compiling.
+    #[error("{} while compiling the PDDL3 constraints", limit_words(*.0))]
+    Limit(LimitHit),
+}
+
+fn limit_words(hit: LimitHit) -> &'static str {
+    match hit {
+        LimitHit::Time => "the time limit was reached",
+        LimitHit::Memory => "the memory limit was reached",
+        LimitHit::Interrupted => "the run was interrupted",
+    }
 }
 
 /// What the compilation adds for one constraint.
@@ -236,14 +248,41 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
 /// `task` with its constraints compiled away (see the module docs).
 /// A task without constraints comes back unchanged.
 pub fn compile(task: &Task) -> Result<Task, CompileError> {
+    compile_watched(task, &Watch::unlimited())
+}
+
+/// [`compile`] under the limits of `watch`, polled once per action and per
+/// timed event (each one receives a copy of every monitor's formulas, which
+/// on large constraint sets is megabytes per action): a passed deadline or a
+/// raised cancel token ends it with [`CompileError::Limit`]. The partial task
+/// is freed on another thread, so that the caller gets the error at once.
+pub fn compile_watched(task: &Task, watch: &Watch) -> Result<Task, CompileError> {
+    if let Some(hit) = watch.poll() {
+        return Err(CompileError::Limit(hit));
+    }
     let mut out = task.clone();
+    let result = compile_into(task, &mut out, watch);
+    match result {
+        Ok(()) => Ok(out),
+        Err(e) => {
+            crate::dispose::in_background(out);
+            Err(e)
+        }
+    }
+}
+
+fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), CompileError> {
+    let stop = |watch: &Watch| match watch.poll() {
+        Some(hit) => Err(CompileError::Limit(hit)),
+        None => Ok(()),
+    };
     out.constraints.clear();
     if task.constraints.is_empty() {
-        return Ok(out);
+        return Ok(());
     }
     let mut monitors = Vec::new();
     {
-        let mut facts = Facts { task: &mut out };
+        let mut facts = Facts { task: out };
         for (k, c) in task.constraints.iter().enumerate() {
             monitors.push(monitor(c, k, &mut facts)?);
         }
@@ -268,12 +307,13 @@ pub fn compile(task: &Task) -> Result<Task, CompileError> {
     // Timed events cannot have conditions: one that sees the check false
     // records it in `violated`, which every later step and the goal forbid.
     let needs_violated = check != Formula::True && !out.timeline.is_empty();
-    let violated = needs_violated.then(|| Facts { task: &mut out }.new_fact("violated", 0));
+    let violated = needs_violated.then(|| Facts { task: out }.new_fact("violated", 0));
     let mut check_cond = as_condition(check.clone());
     if let Some(v) = violated {
         check_cond.neg.push(v);
     }
     for a in &mut out.actions {
+        stop(watch)?;
         extend_condition(&mut a.start_cond, &check_cond);
         a.start_eff.conditional.extend(updates.iter().cloned());
         if a.durative {
@@ -310,6 +350,7 @@ pub fn compile(task: &Task) -> Result<Task, CompileError> {
     }
     out.timeline.sort_by(|a, b| a.time.total_cmp(&b.time));
     for ev in &mut out.timeline {
+        stop(watch)?;
         ev.effects.conditional.extend(updates.iter().cloned());
         if let Some(v) = violated {
             ev.effects.conditional.push(ConditionalEffect {
@@ -334,7 +375,7 @@ pub fn compile(task: &Task) -> Result<Task, CompileError> {
     }
     out.init.sort_unstable();
     out.init.dedup();
-    Ok(out)
+    Ok(())
 }
 
 /// True for a constraint no trajectory satisfies, whatever the plan.

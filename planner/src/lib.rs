@@ -4,6 +4,7 @@
 
 pub mod cancel;
 pub mod constraints;
+pub mod dispose;
 pub mod ground;
 pub mod heuristic;
 pub mod pipeline;

@@ -121,3 +121,38 @@ fn a_tiny_time_limit_on_a_large_instance_stops_the_run_with_the_time_limit() {
     // than this on a loaded machine only if the limit is ignored.
     assert!(start.elapsed() < Duration::from_secs(20));
 }
+
+/// The courier task of `domains/pddl3` with a `sometime-before` constraint.
+fn constrained_task() -> planner::task::Task {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../domains/pddl3");
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).expect("file");
+    let d = pddl::parse::parse_domain(&read("domain.pddl"), pddl::FileId(0)).expect("domain");
+    let p = pddl::parse::parse_problem(&read("sometime-before.pddl"), pddl::FileId(1))
+        .expect("problem");
+    let task = ground(&d, &p, &GroundOptions::default())
+        .expect("grounds")
+        .task;
+    assert!(!task.constraints.is_empty());
+    task
+}
+
+#[test]
+fn a_passed_deadline_or_a_raised_token_stops_the_constraint_compilation() {
+    use planner::constraints::{compile_watched, CompileError};
+    let task = constrained_task();
+    let compiled = compile_watched(&task, &Watch::unlimited()).expect("compiles");
+    assert!(compiled.constraints.is_empty());
+    assert_eq!(
+        compile_watched(&task, &Watch::new(&passed())).err(),
+        Some(CompileError::Limit(LimitHit::Time))
+    );
+    let token = CancelToken::new();
+    token.cancel();
+    let cancelled = Limits {
+        cancel: Some(token),
+        ..Limits::default()
+    };
+    let e = compile_watched(&task, &Watch::new(&cancelled)).unwrap_err();
+    assert_eq!(e, CompileError::Limit(LimitHit::Interrupted));
+    assert!(e.to_string().contains("interrupted"), "{e}");
+}

@@ -96,6 +96,9 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             threads: args.threads,
             ..SearchOptions::default()
         },
+        // One run, then exit: large tables are left to the OS, not freed
+        // after the limit.
+        exit_after: true,
         ..Options::default()
     };
 

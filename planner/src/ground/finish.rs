@@ -287,7 +287,7 @@ pub fn finish(
         if late.is_some() {
             return false;
         }
-        if k % 65536 == 65535 {
+        if k % 4096 == 4095 {
             if let Err(e) = deadline.check("finish") {
                 late = Some(e);
                 return false;
@@ -309,6 +309,9 @@ pub fn finish(
         true
     });
     if let Some(e) = late {
+        // Up to millions of actions: freed off this thread, so that the
+        // limit is reported at once.
+        crate::dispose::in_background((actions, p));
         return Err(e);
     }
     if actions.len() < actions.capacity() / 4 * 3 {
@@ -389,9 +392,13 @@ pub fn finish(
         problem_name,
         ..Task::default()
     };
+    let mut stopped = None;
     for (k, a) in actions.iter_mut().enumerate() {
-        if k % 65536 == 65535 {
-            deadline.check("finish")?;
+        if k % 4096 == 4095 {
+            if let Err(e) = deadline.check("finish") {
+                stopped = Some(e);
+                break;
+            }
         }
         map.cond(&mut a.start_cond);
         map.cond(&mut a.inv);
@@ -407,6 +414,10 @@ pub fn finish(
             c.var = map.var(c.var);
             map.lin(&mut c.rate);
         }
+    }
+    if let Some(e) = stopped {
+        crate::dispose::in_background(actions);
+        return Err(e);
     }
     task.actions = actions;
     for (old, m) in std::mem::take(&mut p.mentions) {

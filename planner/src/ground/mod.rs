@@ -214,7 +214,11 @@ pub fn ground(
     let mut args = Vec::new();
     let mut mentions = Vec::new();
     for i in 0..reached.n_actions() {
-        inst.tick(i, &deadline)?;
+        if let Err(e) = inst.tick(i, &deadline) {
+            // Freed off this thread: the limit is reported at once.
+            crate::dispose::in_background(actions);
+            return Err(e);
+        }
         let si = reached.action(i, &mut args);
         if let Some(a) = inst.action(si, &args)? {
             if let Some(m) = inst.last_mentions.take() {
@@ -272,7 +276,7 @@ pub fn ground(
             })
             .unwrap_or_else(|| "?".into())
     };
-    let refined = refine::refine(
+    let refined = match refine::refine(
         inst.facts.len(),
         &init,
         &timeline,
@@ -281,7 +285,13 @@ pub fn ground(
         &goal,
         &deadline,
         &name,
-    )?;
+    ) {
+        Ok(r) => r,
+        Err(e) => {
+            crate::dispose::in_background(actions);
+            return Err(e);
+        }
+    };
     let t4 = Instant::now();
     stats.refine_s = secs(t4 - t3);
 

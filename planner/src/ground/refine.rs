@@ -165,7 +165,7 @@ pub fn refine(
         ..Trigs::default()
     };
     for (i, a) in actions.iter().enumerate() {
-        if i % 65536 == 65535 {
+        if i % 4096 == 4095 {
             deadline.check(PHASE)?;
         }
         let s = u32_of(tr.count.len())?;

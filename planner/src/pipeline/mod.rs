@@ -57,6 +57,12 @@ pub struct Options {
     pub cancel: Option<CancelToken>,
     /// Search configuration; its `limits` are set by [`run`] from the fields above.
     pub search: SearchOptions,
+    /// The process exits right after the run (the `tplan` binary): the
+    /// task, the search tables and the stored states are not freed (see
+    /// [`SearchOptions::exit_after`]). Otherwise the task and the input are
+    /// freed on a background thread ([`crate::dispose`]), so that a run
+    /// stopped by its limit returns at once either way.
+    pub exit_after: bool,
 }
 
 impl Default for Options {
@@ -68,6 +74,7 @@ impl Default for Options {
             first_only: false,
             cancel: None,
             search: SearchOptions::default(),
+            exit_after: false,
         }
     }
 }
@@ -255,6 +262,7 @@ pub fn run(input: Input<'_>, opts: &Options, on_plan: &mut dyn FnMut(&PlanEvent)
     out.timings.total_s = t0.elapsed().as_secs_f64();
     out.diagnostics = warnings;
     out.sources = sources;
+    release(owned, opts.exit_after);
     out
 }
 
@@ -285,41 +293,70 @@ fn plan_loaded(
         }
     };
     let ground_s = t1.elapsed().as_secs_f64();
-
-    let t2 = Instant::now();
-    let compiled;
-    let task: &Task = if grounded.task.constraints.is_empty() {
-        &grounded.task
-    } else {
-        match crate::constraints::compile(&grounded.task) {
-            Ok(t) => {
-                compiled = t;
-                &compiled
-            }
-            Err(e) => {
-                let status = match e {
-                    crate::constraints::CompileError::Unsupported(_) => Status::Unsupported {
-                        feature: e.to_string(),
-                    },
-                    crate::constraints::CompileError::Unsatisfiable(_) => Status::Unsolvable {
-                        reason: e.to_string(),
-                    },
-                };
-                let mut out = Outcome::empty(status, t0);
-                out.ground = Some(grounded.stats);
-                out.timings.ground_s = ground_s;
-                return out;
-            }
-        }
-    };
-    let compile_s = t2.elapsed().as_secs_f64();
-
-    let mut search_opts = opts.search.clone();
-    search_opts.limits = Limits {
+    let ground::Grounded {
+        task: ground_task,
+        stats: ground_stats,
+    } = grounded;
+    let limits = Limits {
         deadline,
         memory_bytes: opts.memory_bytes,
         cancel: opts.cancel.clone(),
     };
+
+    let t2 = Instant::now();
+    let compiled = if ground_task.constraints.is_empty() {
+        None
+    } else {
+        let watch = search::Watch::new(&limits);
+        match crate::constraints::compile_watched(&ground_task, &watch) {
+            Ok(t) => Some(t),
+            Err(e) => {
+                use crate::constraints::CompileError;
+                let status = match e {
+                    CompileError::Unsupported(_) => Status::Unsupported {
+                        feature: e.to_string(),
+                    },
+                    CompileError::Unsatisfiable(_) => Status::Unsolvable {
+                        reason: e.to_string(),
+                    },
+                    CompileError::Limit(hit) => Status::Limit {
+                        limit: hit,
+                        phase: Phase::Ground,
+                        detail: e.to_string(),
+                    },
+                };
+                let mut out = Outcome::empty(status, t0);
+                out.ground = Some(ground_stats);
+                out.timings.ground_s = ground_s;
+                out.timings.compile_s = t2.elapsed().as_secs_f64();
+                release(ground_task, opts.exit_after);
+                return out;
+            }
+        }
+    };
+    let task: &Task = compiled.as_ref().unwrap_or(&ground_task);
+    let compile_s = t2.elapsed().as_secs_f64();
+
+    // The checks that precede the search walk every formula of the task:
+    // not when the limit has passed already.
+    if let Some(hit) = limits.interrupted() {
+        let mut out = Outcome::empty(
+            Status::Limit {
+                limit: hit,
+                phase: Phase::Search,
+                detail: String::new(),
+            },
+            t0,
+        );
+        out.ground = Some(ground_stats);
+        out.timings.ground_s = ground_s;
+        out.timings.compile_s = compile_s;
+        release((ground_task, compiled), opts.exit_after);
+        return out;
+    }
+    let mut search_opts = opts.search.clone();
+    search_opts.limits = limits;
+    search_opts.exit_after = opts.exit_after;
     let criterion = search::criterion::Criterion::new(task).kind();
     let mut number = 0usize;
     let result = search::solve_anytime(task, &search_opts, opts.first_only, &mut |found| {
@@ -339,10 +376,23 @@ fn plan_loaded(
             t0,
         ),
     };
-    out.ground = Some(grounded.stats);
+    out.ground = Some(ground_stats);
     out.timings.ground_s = ground_s;
     out.timings.compile_s = compile_s;
+    // A task of a million actions takes a second or more to free: not on
+    // the caller's time (the limit may have passed already).
+    release((ground_task, compiled), opts.exit_after);
     out
+}
+
+/// Frees a large value off this thread, or not at all when the process
+/// exits next (see [`Options::exit_after`]).
+fn release<T: Send + 'static>(value: T, exit_after: bool) {
+    if exit_after {
+        std::mem::forget(value);
+    } else {
+        crate::dispose::in_background(value);
+    }
 }
 
 fn from_search(r: AnytimeResult, t0: Instant) -> Outcome {

@@ -128,6 +128,9 @@ pub(crate) fn run(
         engine.monotone = monotone.clone();
         let outcome = super::first_plan(&mut engine, opts);
         stats.absorb(&engine.stats);
+        if opts.exit_after && matches!(outcome, Outcome::Limit(_)) {
+            std::mem::forget(engine);
+        }
         outcome
     };
     let mut result = AnytimeResult {
@@ -195,7 +198,12 @@ pub(crate) fn run(
                 }
                 incumbent = record(plan, &mut result);
             }
-            Err(NoPlan::Limit(hit)) => break Stop::Limit(hit),
+            Err(NoPlan::Limit(hit)) => {
+                if opts.exit_after {
+                    std::mem::forget(engine);
+                }
+                break Stop::Limit(hit);
+            }
             Err(NoPlan::Exhausted) if engine.lossy => break Stop::Exhausted,
             Err(NoPlan::Exhausted) => break Stop::Optimal,
         }

@@ -66,6 +66,12 @@ pub struct SearchOptions {
     /// differently configured searches ([`portfolio`]); 0 means one per
     /// available core.
     pub threads: usize,
+    /// The process exits right after this search: its tables and stored
+    /// states are left to the operating system instead of being freed
+    /// (`std::mem::forget`), which on a large task saves up to a second
+    /// after the limit. Only for one-shot processes (the `tplan` binary);
+    /// a long-lived caller would leak them.
+    pub exit_after: bool,
 }
 
 impl SearchOptions {
@@ -88,6 +94,7 @@ impl Default for SearchOptions {
             til_deadlines: false,
             dominance: true,
             threads: 1,
+            exit_after: false,
         }
     }
 }
@@ -179,9 +186,12 @@ fn solve_single(
         Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
     };
     trpg.use_deadlines(opts.til_deadlines);
-    Ok(anytime::run(
-        &succ, &mut trpg, opts, first_only, t0, on_plan,
-    ))
+    let result = anytime::run(&succ, &mut trpg, opts, first_only, t0, on_plan);
+    if opts.exit_after {
+        std::mem::forget(trpg);
+        std::mem::forget(succ);
+    }
+    Ok(result)
 }
 
 /// Refuses what the search cannot handle, by name.
