@@ -74,6 +74,12 @@ pub struct SearchOptions {
     /// Post-process every plan found: deorder, reschedule, remove redundant
     /// steps ([`crate::post`]).
     pub post: bool,
+    /// The process exits right after this search: its tables and stored
+    /// states are left to the operating system instead of being freed
+    /// (`std::mem::forget`), which on a large task saves up to a second
+    /// after the limit. Only for one-shot processes (the `tplan` binary);
+    /// a long-lived caller would leak them.
+    pub exit_after: bool,
 }
 
 impl SearchOptions {
@@ -98,6 +104,7 @@ impl Default for SearchOptions {
             dominance: true,
             threads: 1,
             post: true,
+            exit_after: false,
         }
     }
 }
@@ -205,9 +212,12 @@ fn solve_single(
     };
     trpg.use_deadlines(opts.til_deadlines);
     trpg.set_relaxation(opts.relaxation);
-    Ok(anytime::run(
-        &succ, &mut trpg, opts, first_only, t0, on_plan,
-    ))
+    let result = anytime::run(&succ, &mut trpg, opts, first_only, t0, on_plan);
+    if opts.exit_after {
+        std::mem::forget(trpg);
+        std::mem::forget(succ);
+    }
+    Ok(result)
 }
 
 /// Refuses what the search cannot handle, by name.
