@@ -290,7 +290,13 @@ impl<'t> Trpg<'t> {
         };
         let mut next_pseudo = n_facts as u32;
         for (i, a) in task.actions.iter().enumerate() {
-            if watch.tick() {
+            // An action with complex conditions (e.g. compiled PDDL3
+            // monitors, kilobytes of formula each) costs as much to copy as
+            // thousands of plain ones: read the clock for each of them.
+            let heavy = !(a.start_cond.complex.is_empty()
+                && a.end_cond.complex.is_empty()
+                && a.inv.complex.is_empty());
+            if watch.tick() || (heavy && watch.poll().is_some()) {
                 return Err(stopped());
             }
             let id = ActionId(i as u32);
