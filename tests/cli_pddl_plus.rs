@@ -1,5 +1,6 @@
-//! PDDL+ (`:process`, `:event`): `check` reads them, the planner and the
-//! validator refuse them by name with exit 4 (docs/pddl-support.md).
+//! PDDL+ (`:process`, `:event`): `check` reads them, the planner refuses
+//! them by name with exit 4, the validator checks their plans as VAL does
+//! (docs/pddl-support.md).
 
 mod util;
 use util::{repo, text, tplan};
@@ -36,7 +37,8 @@ fn planner_refuses_processes_by_name_with_exit_4() {
 }
 
 #[test]
-fn validator_refuses_processes_by_name_with_exit_4() {
+fn validator_checks_processes_and_events_as_val_does() {
+    // The valve is closed at 3.5 with the tank at 7 of 10: valid (VAL agrees).
     let out = tplan(&[
         "validate",
         &path("domain/pddl_plus.pddl"),
@@ -44,6 +46,23 @@ fn validator_refuses_processes_by_name_with_exit_4() {
         &path("plan/pddl_plus.plan"),
     ]);
     let all = format!("{}{}", text(&out.stdout), text(&out.stderr));
-    assert_eq!(out.status.code(), Some(4), "{all}");
-    assert!(all.contains("PDDL+ processes (`filling`)"), "{all}");
+    assert_eq!(out.status.code(), Some(0), "{all}");
+    assert!(all.contains("Plan valid"), "{all}");
+
+    // Closed at 6: the tank overflows at 5, the event closes the valve, and
+    // the step's precondition fails (VAL agrees: invalid).
+    let dir = std::env::temp_dir().join(format!("tplan-pddl-plus-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let late = dir.join("late.plan");
+    std::fs::write(&late, "0.000: (open-valve t1)\n6.000: (close-valve t1)\n").expect("plan");
+    let out = tplan(&[
+        "validate",
+        &path("domain/pddl_plus.pddl"),
+        &path("problem/pddl_plus.pddl"),
+        late.to_str().expect("utf-8 path"),
+    ]);
+    let all = format!("{}{}", text(&out.stdout), text(&out.stderr));
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(out.status.code(), Some(1), "{all}");
+    assert!(all.contains("deleted by event (overflow t1) at 5.000"), "{all}");
 }
