@@ -137,5 +137,7 @@ fn input_errors_and_unsupported_features_have_their_exit_codes() {
     let f = |x: &str| tests_dir().join("nonlinear").join(x).display().to_string();
     let (code, _, err) = validate(&[&f("domain.pddl"), &f("problem.pddl"), &f("plan.txt")]);
     assert_eq!(code, 4, "{err}");
-    assert!(err.contains("non-linear"), "{err}");
+    // Polynomial change is validated; a rate reading its own fluent
+    // (exponential change) is refused by name.
+    assert!(err.contains("exponential continuous change"), "{err}");
 }
