@@ -64,5 +64,8 @@ fn validator_checks_processes_and_events_as_val_does() {
     let all = format!("{}{}", text(&out.stdout), text(&out.stderr));
     std::fs::remove_dir_all(&dir).ok();
     assert_eq!(out.status.code(), Some(1), "{all}");
-    assert!(all.contains("deleted by event (overflow t1) at 5.000"), "{all}");
+    assert!(
+        all.contains("deleted by event (overflow t1) at 5.000"),
+        "{all}"
+    );
 }

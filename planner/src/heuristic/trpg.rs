@@ -539,6 +539,22 @@ impl<'t> Trpg<'t> {
         self.n_facts + self.started.iter().flatten().count()
     }
 
+    /// The `?duration` interval of every action whose expressions read it
+    /// (a point at 0 for the others), in state `s`.
+    fn durations(&self, s: &Now<'_>) -> Vec<Interval> {
+        self.uses_duration
+            .iter()
+            .enumerate()
+            .map(|(i, &u)| {
+                if u {
+                    self.duration_of(s, Some(ActionId(i as u32)))
+                } else {
+                    Interval::point(0.0)
+                }
+            })
+            .collect()
+    }
+
     fn duration_of(&self, s: &Now<'_>, a: Option<ActionId>) -> Interval {
         let Some(id) = a else {
             return Interval::point(0.0);
@@ -678,18 +694,7 @@ impl<'t> Trpg<'t> {
             }
         }
         self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
-        let durations: Vec<Interval> = self
-            .uses_duration
-            .iter()
-            .enumerate()
-            .map(|(i, &u)| {
-                if u {
-                    self.duration_of(s, Some(ActionId(i as u32)))
-                } else {
-                    Interval::point(0.0)
-                }
-            })
-            .collect();
+        let durations = self.durations(s);
         let dur = |a: &RelaxedAction| {
             a.action
                 .and_then(|id| durations.get(id.index()).copied())

@@ -225,18 +225,7 @@ impl Trpg<'_> {
                 }
             }
         }
-        let durations: Vec<Interval> = self
-            .uses_duration
-            .iter()
-            .enumerate()
-            .map(|(i, &u)| {
-                if u {
-                    self.duration_of(s, Some(ActionId(i as u32)))
-                } else {
-                    Interval::point(0.0)
-                }
-            })
-            .collect();
+        let durations = self.durations(s);
         let dur = |a: &RelaxedAction| {
             a.action
                 .and_then(|id| durations.get(id.index()).copied())
