@@ -24,6 +24,30 @@ use crate::step::Snap;
 use crate::task::{ActionId, CompOp, Condition, Effects, Formula, NumCond, NumEffect, Task};
 
 const INF: u32 = u32::MAX;
+
+/// Widens each variable's interval by the layer's summed additive gains
+/// (`inc_hi`, positive) and losses (`inc_lo`, negative); true when any
+/// interval now differs from the layer before (`cur`).
+fn add_increments(
+    next: &mut [Option<Interval>],
+    cur: &[Option<Interval>],
+    inc_lo: &[f64],
+    inc_hi: &[f64],
+) -> bool {
+    let mut changed = false;
+    for vi in 0..next.len() {
+        if let Some(x) = next[vi].as_mut() {
+            if inc_hi[vi] > 0.0 {
+                x.hi += inc_hi[vi];
+            }
+            if inc_lo[vi] < 0.0 {
+                x.lo += inc_lo[vi];
+            }
+        }
+        changed |= next[vi] != cur[vi];
+    }
+    changed
+}
 /// The most layers the graph is built to.
 const MAX_LAYERS: u32 = 1000;
 /// The most repetitions a numeric condition counts.
@@ -792,19 +816,7 @@ impl<'t> Trpg<'t> {
                     }
                 }
             }
-            for vi in 0..next.len() {
-                if let Some(x) = next[vi].as_mut() {
-                    if inc_hi[vi] > 0.0 {
-                        x.hi += inc_hi[vi];
-                    }
-                    if inc_lo[vi] < 0.0 {
-                        x.lo += inc_lo[vi];
-                    }
-                }
-                if next[vi] != cur[vi] {
-                    changed = true;
-                }
-            }
+            changed |= add_increments(&mut next, &cur, &inc_lo, &inc_hi);
             let fact_change = !reached_facts.is_empty();
             self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
             if !changed && !fact_change {

@@ -26,7 +26,9 @@
 //! facts true in the state are free even when the graph makes them
 //! available late, so the count measures the same thing in both graphs.
 
-use super::{refill, Graph, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS};
+use super::{
+    add_increments, refill, Graph, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS,
+};
 use crate::heuristic::interval::{apply_op, eval_interval, Interval};
 use crate::heuristic::view::holds;
 use crate::limits::{LimitHit, Watch};
@@ -425,20 +427,7 @@ impl Trpg<'_> {
                 keep.push((i, again));
             }
             numeric_active = keep;
-            let mut changed = false;
-            for vi in 0..next.len() {
-                if let Some(x) = next[vi].as_mut() {
-                    if inc_hi[vi] > 0.0 {
-                        x.hi += inc_hi[vi];
-                    }
-                    if inc_lo[vi] < 0.0 {
-                        x.lo += inc_lo[vi];
-                    }
-                }
-                if next[vi] != cur[vi] {
-                    changed = true;
-                }
-            }
+            let changed = add_increments(&mut next, &cur, &inc_lo, &inc_hi);
             let progress = changed && self.numeric_progress(s, &checklist, &cur, &next, &dur);
             // Nothing more can appear: no fact or event pending, and numeric
             // effects that move no pending condition.
