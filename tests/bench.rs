@@ -549,6 +549,9 @@ fn results_md_is_regenerated_from_an_existing_campaign_folder() {
         .duration_since(std::time::UNIX_EPOCH)
         .unwrap()
         .as_secs();
+    // File times come from the kernel's coarse clock, a few ms behind the
+    // wall clock: wait so the figure's time is surely not before `since`.
+    std::thread::sleep(std::time::Duration::from_millis(30));
     figure("validate-chain", "1000");
     std::fs::write(
         criterion.join(benchmarks::criterion_figures::STAMP),
