@@ -512,3 +512,54 @@ fn generated_uav_mission_reward_improves() {
         plans.last().map(|p| p.trim_end()).unwrap_or("")
     );
 }
+
+/// `--output` naming a FIFO (or a device such as `/dev/null`) writes through
+/// it: the atomic writer's rename would otherwise replace the FIFO with a
+/// regular file (as root, `/dev/null` too, which once broke CI).
+#[test]
+fn output_to_a_fifo_writes_through_it_and_keeps_it() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch("fifo");
+    let fifo = dir.join("plan.pipe");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("mkfifo is not available here; the FIFO case is not checked");
+        return;
+    }
+    // `--first` writes one plan: one open, one write, one close. The reader
+    // reports through a channel so a planner that never writes fails the test
+    // instead of hanging it.
+    let (sender, received) = std::sync::mpsc::channel();
+    {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            let _ =
+                sender.send(std::fs::read(&fifo).map(|b| String::from_utf8_lossy(&b).into_owned()));
+        });
+    }
+    let feature = "til-window";
+    let d = tests_dir().join(feature);
+    let out = Command::new(env!("CARGO_BIN_EXE_tplan"))
+        .arg(d.join("domain.pddl"))
+        .arg(d.join("problem.pddl"))
+        .args(["--first", "--time-limit", "60", "--output"])
+        .arg(&fifo)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let through = received
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("the planner wrote no plan into the FIFO")
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(through.trim_end(), stdout.trim_end());
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the FIFO was replaced by a {kind:?}");
+    validate(feature, &stdout);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -127,7 +127,7 @@ pub fn run_campaign(opts: &CampaignOptions) -> Result<CampaignOutcome, BenchErro
     for r in &records {
         text.push_str(&jsonl_line(r));
     }
-    std::fs::write(&jsonl, text).map_err(|e| BenchError::io(&jsonl, e))?;
+    crate::output::write_atomic(&jsonl, text.as_bytes())?;
     let file = CampaignFile {
         planners: opts.planners.iter().map(|p| p.name.clone()).collect(),
         time_limit_s: opts.limits.time_s,

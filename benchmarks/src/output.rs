@@ -53,14 +53,10 @@ pub fn read_campaign_file(dir: &Path) -> Result<CampaignFile, BenchError> {
     serde_json::from_str(&text).map_err(|e| BenchError::Usage(format!("`{}`: {e}", path.display())))
 }
 
-/// Writes through a temporary file and a rename: never a half-written output.
+/// Writes through a temporary file and a rename: never a half-written output
+/// ([`pddl::output::write_atomically`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BenchError> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    std::fs::write(&tmp, bytes).map_err(|e| BenchError::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| BenchError::io(path, e))
+    pddl::output::write_atomically(path, bytes).map_err(|e| BenchError::io(path, e))
 }
 
 /// The runs in report order: planner order of the campaign, then instance.

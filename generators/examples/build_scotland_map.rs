@@ -642,9 +642,7 @@ fn main() -> Res<()> {
         "Format: docs/map-format.md. Attributions: generators/data/ATTRIBUTION.md and the attribution records below.".to_string(),
     ];
     let text = write_map(&map, &comments);
-    let tmp = out.with_extension("map.tmp");
-    std::fs::write(&tmp, &text)?;
-    std::fs::rename(&tmp, &out)?;
+    pddl::output::write_atomically(&out, text.as_bytes())?;
     eprintln!(
         "wrote {} ({} bytes): {} places, {} roads, {} regions, {} obstacles, {} coast lines",
         out.display(),

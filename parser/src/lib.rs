@@ -5,13 +5,15 @@
 //! - [`check`]: name resolution, arity and type checks, requirement warnings;
 //! - [`print`](mod@print): AST back to canonical PDDL (parse ∘ print is the identity on ASTs);
 //! - [`render`]: diagnostics as rustc-style snippets;
-//! - [`load`]: read files into a [`SourceMap`] and parse and check them in one call.
+//! - [`load`]: read files into a [`SourceMap`] and parse and check them in one call;
+//! - [`output`]: result files written whole or not at all (every tool of the workspace writes through it).
 
 pub mod ast;
 pub mod check;
 pub mod corpus;
 pub mod diagnostic;
 pub mod load;
+pub mod output;
 pub mod parse;
 pub mod print;
 pub mod render;

@@ -20,7 +20,7 @@ use planner::cancel::CancelToken;
 use planner::pipeline::{self, Input, Options, Outcome, PlanEvent, Status};
 use planner::search::{plan_json, print_numbered, LimitHit, SearchOptions};
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -120,7 +120,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
                 .and_then(|_| out.flush());
         }
         if let Some(path) = &args.output {
-            if let Err(e) = write_atomically(path, &text) {
+            if let Err(e) = pddl::output::write_atomically(path, text.as_bytes()) {
                 write_error.get_or_insert(
                     anyhow::Error::new(e).context(format!("cannot write `{}`", path.display())),
                 );
@@ -268,27 +268,4 @@ fn print_verbose(out: &Outcome) {
             )
         );
     }
-}
-
-/// Writes `text` to `path` through a temporary file in the same directory,
-/// renamed into place: a reader (or an interrupted run) sees the old or the
-/// new file, never half of one. No fsync: it guards only against power loss,
-/// and on a busy disk one can stall the search for seconds per improvement.
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "plan".into());
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-    }
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
 }

@@ -128,7 +128,7 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
     if let Some(base) = &args.gantt {
         for (i, (name, r)) in reports.iter().enumerate() {
             let path = gantt_path(base, i, total);
-            std::fs::write(&path, validator::gantt::render(r, name))
+            pddl::output::write_atomically(&path, validator::gantt::render(r, name).as_bytes())
                 .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         }
     }
