@@ -98,7 +98,21 @@ pub struct LoopConfig {
     pub checkpoints: usize,
     pub spacing: f64,
     pub destinations: usize,
+    pub destination_pool: DestinationPool,
     pub half_angle: f64,
+}
+
+/// Where the Monte Carlo simulation's destinations come from.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum DestinationPool {
+    /// The `destinations` most populous places of the whole map, of which
+    /// those in the search sector and reachable by road are used (the
+    /// paper's fixed set: "the first 15 most populated cities in Scotland").
+    Map,
+    /// The `destinations` most populous places in the sector (going down the
+    /// list past the places outside it; the generators' own rule).
+    Sector,
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -250,6 +264,7 @@ mod tests {
         assert_eq!(c.fixed.lawnmower_side, 20_000.0);
         assert_eq!(c.world.target_path, TargetPath::Roads);
         assert_eq!(c.sensor.track_view, TrackView::Predicted);
+        assert_eq!(c.mission.destination_pool, DestinationPool::Map);
     }
 
     #[test]

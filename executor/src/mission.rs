@@ -6,10 +6,11 @@
 //! a search ends without finding it (failure).
 
 use crate::config::{SimConfig, TrackView};
-use crate::dispatch::{complete, Dispatcher, Next};
+use crate::dispatch::{complete, Deviation, Dispatcher, Next};
 use crate::observer::{self, Distribution, Platform, Request};
 use crate::planning::{self, Budget};
-use crate::sensor::{detect, Frame, Imager};
+use crate::sensor::{detection_probability, Frame, Imager};
+use rand::RngExt;
 use crate::target::Journey;
 use crate::vehicle::{orbit_position, Flight, VehicleModel, VehicleState};
 use crate::world::{Route, World};
@@ -101,11 +102,49 @@ pub struct Sample {
     pub tracking: bool,
 }
 
-/// One search, for pictures.
+/// One leg of a search (a transit or a pattern) against the true target,
+/// for diagnostics: what the strategy's flight exposed of the target.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Leg {
+    /// The pattern flown (`spiral3`, or `fixed-spiral` and `fixed-lawnmower`
+    /// for the fixed policy); `None` for a transit (a `fly` action, the
+    /// approach to a fixed pattern, and any loitering before them).
+    pub pattern: Option<String>,
+    /// Simulated times the leg started and ended (ended early when the
+    /// target was re-found or reached its destination).
+    pub start: f64,
+    pub end: f64,
+    /// The flight path, world plane.
+    pub path: Vec<Point>,
+    /// The closest the centre of the view came to the true target, metres.
+    pub closest: f64,
+    /// Seconds the true target was inside the wide footprint.
+    pub in_view: f64,
+    /// The chance the leg detects the target given where it really was:
+    /// `1 − ∏(1 − p)` over the leg's frames.
+    pub p_detect: f64,
+    /// The leg ended with a detection.
+    pub refound: bool,
+}
+
+/// One search, for pictures and diagnostics.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct SearchRecord {
     pub start: f64,
+    /// Time of the last detection (the LKP's time).
+    pub lkp_time: f64,
     pub lkp: Point,
+    /// The belief's request (planning strategies), to re-plan the same
+    /// mission with another budget.
+    pub request: Option<Request>,
+    /// The validator's metric value of the dispatched plan, and the
+    /// improvements the search found within the budget.
+    pub plan_value: Option<f64>,
+    pub improvements: usize,
+    /// Every leg flown, in order.
+    pub legs: Vec<Leg>,
+    /// The dispatcher's deviations in this search.
+    pub deviations: Vec<Deviation>,
     /// Particle cells `(position, checkpoint)` holding more than one particle.
     pub particles: Vec<(Point, usize)>,
     /// Candidate patterns' paths.
@@ -179,6 +218,28 @@ struct Run<'a> {
     trace: Option<Trace>,
     next_sample: f64,
     frames_per_pass: f64,
+    /// What the frames since the last [`Run::leg_start`] exposed of the target.
+    exposure: Exposure,
+}
+
+/// The running tally behind a [`Leg`].
+#[derive(Clone, Copy, Debug)]
+struct Exposure {
+    start: f64,
+    closest: f64,
+    in_view: f64,
+    log_miss: f64,
+}
+
+impl Exposure {
+    fn new(start: f64) -> Exposure {
+        Exposure {
+            start,
+            closest: f64::INFINITY,
+            in_view: 0.0,
+            log_miss: 0.0,
+        }
+    }
 }
 
 /// Seconds between trace samples.
@@ -202,12 +263,18 @@ impl Run<'_> {
             speed: self.journey.speed_at(self.t),
             distance: view.dist(target),
         };
-        let seen = detect(
-            &self.cfg.sensor,
-            &frame,
-            self.frames_per_pass,
-            &mut self.rng,
-        );
+        let p = detection_probability(&self.cfg.sensor, &frame, self.frames_per_pass);
+        // Always draw, so the random stream does not depend on p being 0.
+        let u: f64 = self.rng.random();
+        let seen = u < p;
+        if imager == Imager::Wide {
+            let e = &mut self.exposure;
+            e.closest = e.closest.min(frame.distance);
+            if frame.distance <= self.cfg.sensor.wide_footprint {
+                e.in_view += self.cfg.sensor.cycle;
+            }
+            e.log_miss += (1.0 - p).max(1e-300).ln();
+        }
         if seen {
             self.detected(target);
         }
@@ -325,32 +392,61 @@ impl Run<'_> {
     }
 
     /// Flies `flight` from `start`, searching in wide mode; waits (loiters)
-    /// until `start` first.
+    /// until `start` first. Frames keep the sensor's cycle, but the clock
+    /// stops exactly at `start` and at the end of the flight (a stretch
+    /// shorter than a cycle passes without a frame), so back-to-back
+    /// manoeuvres start when the plan says and not up to a cycle later each.
     fn fly(&mut self, flight: &Flight, start: f64, duration: f64) -> Option<Phase> {
         let loiter = flight.position(0.0);
-        while self.t < start {
-            if self.arrived() {
-                return Some(Phase::Arrived);
-            }
-            self.tick();
-            self.sample(loiter);
-            if self.look(loiter, Imager::Wide) {
-                return Some(Phase::Refound);
-            }
-        }
         let end = start + duration;
-        while self.t < end {
+        let cycle = self.cfg.sensor.cycle;
+        loop {
             if self.arrived() {
                 return Some(Phase::Arrived);
             }
+            let limit = if self.t < start { start } else { end };
+            if self.t >= end {
+                return None;
+            }
+            if limit - self.t < cycle - 1e-9 {
+                // Not tracking here, so no tracked time to add.
+                self.t = limit;
+                continue;
+            }
             self.tick();
-            let pos = flight.position(self.t - start);
+            let pos = if self.t <= start {
+                loiter
+            } else {
+                flight.position(self.t - start)
+            };
             self.sample(pos);
             if self.look(pos, Imager::Wide) {
                 return Some(Phase::Refound);
             }
         }
-        None
+    }
+
+    /// Starts the tally of a new leg.
+    fn leg_start(&mut self) {
+        self.exposure = Exposure::new(self.t);
+    }
+
+    /// Ends the leg begun at the last [`Run::leg_start`] into `record`.
+    fn leg_end(&self, record: &mut SearchRecord, pattern: Option<String>, path: &[Point], refound: bool) {
+        if self.trace.is_none() {
+            return;
+        }
+        let e = self.exposure;
+        record.legs.push(Leg {
+            pattern,
+            start: e.start,
+            end: self.t,
+            path: path.to_vec(),
+            closest: e.closest,
+            in_view: e.in_view,
+            p_detect: 1.0 - e.log_miss.exp(),
+            refound,
+        });
     }
 
     fn bearing_deg(&self) -> f64 {
@@ -386,6 +482,7 @@ pub fn run(world: &World, routes: &[Route], cfg: &SimConfig, spec: &RunSpec) -> 
         trace: spec.record.then(Trace::default),
         next_sample: 0.0,
         frames_per_pass: crate::sensor::frames_per_pass(&cfg.sensor, cfg.uav.cruise_speed),
+        exposure: Exposure::new(0.0),
     };
     let mut result = RunResult {
         strategy: spec.strategy,
@@ -470,17 +567,41 @@ fn search(
     let speed = cfg.uav.cruise_speed;
     let mut record = SearchRecord {
         start: r.t,
+        lkp_time,
         lkp,
         ..SearchRecord::default()
     };
-    let distribution = match spec.strategy {
+    // The observer's request; the fixed policy plans nothing, but its
+    // searches record a Monte Carlo request too, as the common reference of
+    // the diagnostics (`examples/search_diagnostics.rs`).
+    let mut request = Request {
+        platform: Platform::Uav,
+        distribution: Distribution::MonteCarlo,
+        lkp: r.world.to_latlon(lkp),
+        bearing_deg: bearing,
+        seed: mix(spec.seed ^ (0x5EA5_C400 + result.losses as u64)),
+        delay: r.t - lkp_time,
+        start: r.world.to_latlon(vehicle_pos),
+        strong_wind: false,
+    };
+    if r.trace.is_some() {
+        record.request = Some(request.clone());
+    }
+    request.distribution = match spec.strategy {
         Strategy::Fixed => {
             let mut pos = vehicle_pos;
             let mut outcome = Phase::Exhausted;
-            for path in observer::fixed_patterns(lkp, bearing, cfg) {
+            let names = ["fixed-spiral", "fixed-lawnmower"];
+            for (k, path) in observer::fixed_patterns(lkp, bearing, cfg)
+                .into_iter()
+                .enumerate()
+            {
                 let approach = Flight::new(vec![pos, path[0]], speed);
                 let d = approach.duration();
-                if let Some(p) = r.fly(&approach, r.t, d) {
+                r.leg_start();
+                let flown = r.fly(&approach, r.t, d);
+                r.leg_end(&mut record, None, &approach.path, matches!(flown, Some(Phase::Refound)));
+                if let Some(p) = flown {
                     outcome = p;
                     break;
                 }
@@ -488,7 +609,11 @@ fn search(
                 let d = pattern.duration();
                 result.patterns += 1;
                 record.flown.push(path.clone());
-                if let Some(p) = r.fly(&pattern, r.t, d) {
+                r.leg_start();
+                let flown = r.fly(&pattern, r.t, d);
+                let name = names.get(k).map(|n| n.to_string());
+                r.leg_end(&mut record, name, &path, matches!(flown, Some(Phase::Refound)));
+                if let Some(p) = flown {
                     outcome = p;
                     break;
                 }
@@ -499,16 +624,6 @@ fn search(
         }
         Strategy::Heuristic => Distribution::Heuristic,
         Strategy::Hybrid => Distribution::MonteCarlo,
-    };
-    let request = Request {
-        platform: Platform::Uav,
-        distribution,
-        lkp: r.world.to_latlon(lkp),
-        bearing_deg: bearing,
-        seed: mix(spec.seed ^ (0x5EA5_C400 + result.losses as u64)),
-        delay: r.t - lkp_time,
-        start: r.world.to_latlon(vehicle_pos),
-        strong_wind: false,
     };
     let t_obs = Instant::now();
     let belief = observer::believe(&r.world.map, &request, cfg, &r.world.projection);
@@ -526,12 +641,14 @@ fn search(
         }
     };
     if r.trace.is_some() {
+        record.request = Some(request.clone());
         record.particles = observer::particles(&belief, &r.world.projection);
         record.candidates = belief.patterns.values().map(|p| p.path.clone()).collect();
     }
     let t_plan = Instant::now();
     let planned = planning::plan(&belief, spec.budget);
     timings.planning += t_plan.elapsed().as_secs_f64();
+    record.improvements = planned.improvements;
     let Some(approved) = planned.approved else {
         result.refusals += 1;
         if let Some(tr) = &mut r.trace {
@@ -546,6 +663,7 @@ fn search(
     };
     result.plans += 1;
     record.plan_text = Some(approved.text.clone());
+    record.plan_value = approved.value;
     let plan_start = r.t;
     let model = VehicleModel::uav(cfg);
     let mut vehicle = VehicleState::flying_at(vehicle_pos);
@@ -557,7 +675,11 @@ fn search(
                     result.patterns += 1;
                     record.flown.push(m.flight.path.clone());
                 }
-                if let Some(p) = r.fly(&m.flight, m.start, m.duration) {
+                r.leg_start();
+                let flown = r.fly(&m.flight, m.start, m.duration);
+                let refound = matches!(flown, Some(Phase::Refound));
+                r.leg_end(&mut record, m.pattern.clone(), &m.flight.path, refound);
+                if let Some(p) = flown {
                     break p;
                 }
                 complete(&mut vehicle, &m, 100.0);
@@ -566,6 +688,9 @@ fn search(
         }
     };
     result.deviations += dispatcher.deviations.len();
+    if r.trace.is_some() {
+        record.deviations = dispatcher.deviations.clone();
+    }
     if let Some(tr) = &mut r.trace {
         for d in &dispatcher.deviations {
             tr.deviations.push(format!(
@@ -626,4 +751,63 @@ pub fn trace_text(r: &RunResult, trace: &Trace) -> String {
         }
     }
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::RouteSpec;
+
+    const MAP: &str = r#"tplan-map 1
+name "Line"
+default-terrain rough
+place "Alpha" 56.000 -4.000 5000
+place "Bravo" 56.000 -3.800 4000
+road "M1" motorway 20 70 56.000 -4.000 56.000 -3.900 56.000 -3.800
+"#;
+
+    #[test]
+    fn back_to_back_manoeuvres_end_when_planned() {
+        let cfg = SimConfig::builtin();
+        let map = generators::map::parse_map(MAP).expect("map");
+        let specs = [RouteSpec {
+            origin: "Alpha".into(),
+            destination: "Bravo".into(),
+        }];
+        let (world, routes) = World::build(&map, &specs, &cfg.world).expect("world");
+        let route = &routes[0];
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let journey = Journey::draw(route, cfg.world.segment, &mut rng);
+        let mut r = Run {
+            world: &world,
+            route,
+            journey,
+            cfg: &cfg,
+            rng,
+            t: 0.0,
+            tracking: false,
+            tracked: 0.0,
+            last_detection: (0.0, route.points[0]),
+            history: VecDeque::new(),
+            velocity: (0.0, 0.0),
+            trace: None,
+            next_sample: 0.0,
+            frames_per_pass: 45.0,
+            exposure: Exposure::new(0.0),
+        };
+        // Ten manoeuvres of 10.4 s each, planned back to back (0.001 s
+        // apart, as a temporal plan separates them), far from the target.
+        let far = route.points[0].offset(0.0, 60_000.0);
+        let flight = Flight::new(vec![far, far.offset(416.0, 0.0)], 40.0);
+        let mut planned: f64 = 0.0;
+        for _ in 0..10 {
+            let start = planned.max(r.t);
+            assert!(start <= planned + 1e-9, "late by {} s", start - planned);
+            assert!(r.fly(&flight, start, 10.4).is_none());
+            assert!((r.t - (start + 10.4)).abs() < 1e-9, "the clock is at {}", r.t);
+            planned = start + 10.4 + 0.001;
+        }
+        // Frames still come once per cycle: about 104 of them, not more.
+        assert!(r.t < 105.0);
+    }
 }

@@ -11,7 +11,7 @@
 //! steps move `delay` earlier (patterns whose window has closed are
 //! dropped) and the `origin` waypoint moves to the vehicle.
 
-use crate::config::SimConfig;
+use crate::config::{DestinationPool, SimConfig};
 use generators::geom::{Point, Projection};
 use generators::map::{LatLon, Map};
 use generators::sat::emit;
@@ -191,6 +191,17 @@ fn shift(m: &mut Mission, delay: f64, start: Point) -> bool {
     true
 }
 
+/// `map` with only its `n` most populous places: the generators take the
+/// destinations from the places in the sector, so this makes them the
+/// paper's fixed set (`mission.destination_pool = "map"`).
+pub fn most_populous_only(map: &Map, n: usize) -> Map {
+    let keep: Vec<_> = map.most_populous(n).into_iter().cloned().collect();
+    Map {
+        places: keep,
+        ..map.clone()
+    }
+}
+
 /// Generates, shifts and parses the observer's mission; `to_world` maps a
 /// latitude/longitude into the world plane.
 pub fn believe(
@@ -200,6 +211,14 @@ pub fn believe(
     to_world: &Projection,
 ) -> Result<Belief, ObserverError> {
     let mcfg = mission_config(req, cfg);
+    let pooled;
+    let map = match cfg.mission.destination_pool {
+        DestinationPool::Sector => map,
+        DestinationPool::Map => {
+            pooled = most_populous_only(map, cfg.mission.destinations);
+            &pooled
+        }
+    };
     let mut mission = generate(map, &mcfg)?;
     let plane = mission.map.projection;
     let start = plane.forward(req.start.lat, req.start.lon);
@@ -316,6 +335,33 @@ pub fn particles(belief: &Belief, to_world: &Projection) -> Vec<(Point, usize)> 
         }
     }
     out
+}
+
+/// The Monte Carlo marginals in the world plane: for each checkpoint, its
+/// time after the LKP and every cell holding particles as `(centre, share
+/// of the particles)` (empty for the hand-built distribution).
+pub fn marginal_cells(belief: &Belief, to_world: &Projection) -> Vec<(f64, Vec<(Point, f64)>)> {
+    let m = &belief.mission;
+    let Some(marginals) = &m.marginals else {
+        return Vec::new();
+    };
+    let plane = m.map.projection;
+    let total = marginals.particles.max(1) as f64;
+    marginals
+        .counts
+        .iter()
+        .zip(&marginals.times)
+        .map(|(counts, &time)| {
+            let cells = counts
+                .iter()
+                .map(|&(node, count)| {
+                    let (lat, lon) = plane.inverse(m.graph.node_centre(node));
+                    (to_world.forward(lat, lon), count as f64 / total)
+                })
+                .collect();
+            (time, cells)
+        })
+        .collect()
 }
 
 /// The mission picture of `generators` with `plan`'s route drawn on it:
