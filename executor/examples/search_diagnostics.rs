@@ -63,6 +63,10 @@ fn mass_under(
         .sum()
 }
 
+/// The reference Monte Carlo of one search: per checkpoint, its time and
+/// `(cell centre, share of the particles)`.
+type Marginal = Vec<(f64, Vec<(Point, f64)>)>;
+
 fn centroid(path: &[Point]) -> Point {
     let n = path.len().max(1) as f64;
     let (x, y) = path.iter().fold((0.0, 0.0), |a, p| (a.0 + p.x, a.1 + p.y));
@@ -141,7 +145,7 @@ fn main() {
                 .map(move |(k, s)| (i, k, s))
         })
         .collect();
-    let reference: Vec<Vec<(f64, Vec<(Point, f64)>)>> = searches
+    let reference: Vec<Marginal> = searches
         .par_iter()
         .map(|(_, _, s)| {
             let Some(req) = &s.request else {
@@ -286,6 +290,27 @@ fn main() {
             t.first_from_lkp / f / 1000.0,
             t.mass / n
         );
+    }
+    // Searches with nothing dispatched, by the reason the run logged.
+    let mut refusals: BTreeMap<(String, String), usize> = BTreeMap::new();
+    for o in &outputs {
+        for line in o.trace.iter().flat_map(|t| t.deviations.iter()) {
+            let reason = if let Some(i) = line.find("no belief: ") {
+                line[i..].to_string()
+            } else if let Some(i) = line.find("no plan dispatched: ") {
+                line[i..].to_string()
+            } else {
+                continue;
+            };
+            let reason: String = reason.chars().take(90).collect();
+            *refusals
+                .entry((o.result.strategy.name().to_string(), reason))
+                .or_default() += 1;
+        }
+    }
+    println!("\nsearches with nothing dispatched, by reason:");
+    for ((s, why), n) in &refusals {
+        println!("  {s} {n}: {why}");
     }
     println!("\ndeviations by kind:");
     for ((s, k), n) in &kinds {
