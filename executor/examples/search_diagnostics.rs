@@ -45,12 +45,7 @@ fn path_distance(p: Point, path: &[Point]) -> f64 {
 
 /// The share of the reference particles under `path`'s footprint at the
 /// checkpoint nearest `time` (seconds after the LKP).
-fn mass_under(
-    cells: &[(f64, Vec<(Point, f64)>)],
-    time: f64,
-    path: &[Point],
-    radius: f64,
-) -> f64 {
+fn mass_under(cells: &[(f64, Vec<(Point, f64)>)], time: f64, path: &[Point], radius: f64) -> f64 {
     let Some((_, at)) = cells
         .iter()
         .min_by(|a, b| (a.0 - time).abs().total_cmp(&(b.0 - time).abs()))
@@ -132,7 +127,11 @@ fn main() {
         .with_max_len(1)
         .map(|spec| mission::run(&world, &routes, &cfg, spec))
         .collect();
-    eprintln!("{} runs in {:.0} s", outputs.len(), t0.elapsed().as_secs_f64());
+    eprintln!(
+        "{} runs in {:.0} s",
+        outputs.len(),
+        t0.elapsed().as_secs_f64()
+    );
 
     // The reference Monte Carlo of every search, in parallel.
     let searches: Vec<(usize, usize, &SearchRecord)> = outputs
@@ -266,7 +265,11 @@ fn main() {
         );
     }
 
-    println!("runs per strategy {}, {} s planning", outputs.len() / 3, plan_s);
+    println!(
+        "runs per strategy {}, {} s planning",
+        outputs.len() / 3,
+        plan_s
+    );
     println!("| strategy | success | losses | searches | re-found: predicted / pattern / transit | searches with the target ever in the wide footprint | mean P(detect) per search, given the truth | sum of P(detect) | patterns per search | first pattern: s after the search starts, km from the LKP | reference MC mass under the patterns per search |");
     println!("|---|---:|---:|---:|---|---:|---:|---:|---:|---|---:|");
     for (name, t) in &tally {
@@ -336,11 +339,26 @@ fn main() {
     let rows: Vec<String> = picks
         .iter()
         .map(|s| {
-            let req = s.request.clone().expect("planned searches record their request");
+            let req = s
+                .request
+                .clone()
+                .expect("planned searches record their request");
             let belief: Belief =
                 observer::believe(&world.map, &req, &cfg, &world.projection).expect("belief");
-            let short = planning::plan(&belief, Budget { seconds: plan_s, ..budget });
-            let long = planning::plan(&belief, Budget { seconds: long_s, ..budget });
+            let short = planning::plan(
+                &belief,
+                Budget {
+                    seconds: plan_s,
+                    ..budget
+                },
+            );
+            let long = planning::plan(
+                &belief,
+                Budget {
+                    seconds: long_s,
+                    ..budget
+                },
+            );
             let value = |p: &planning::Planned| {
                 p.approved
                     .as_ref()

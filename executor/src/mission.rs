@@ -10,11 +10,11 @@ use crate::dispatch::{complete, Deviation, Dispatcher, Next};
 use crate::observer::{self, Distribution, Platform, Request};
 use crate::planning::{self, Budget};
 use crate::sensor::{detection_probability, Frame, Imager};
-use rand::RngExt;
 use crate::target::Journey;
 use crate::vehicle::{orbit_position, Flight, VehicleModel, VehicleState};
 use crate::world::{Route, World};
 use generators::geom::Point;
+use rand::RngExt;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;
@@ -432,7 +432,13 @@ impl Run<'_> {
     }
 
     /// Ends the leg begun at the last [`Run::leg_start`] into `record`.
-    fn leg_end(&self, record: &mut SearchRecord, pattern: Option<String>, path: &[Point], refound: bool) {
+    fn leg_end(
+        &self,
+        record: &mut SearchRecord,
+        pattern: Option<String>,
+        path: &[Point],
+        refound: bool,
+    ) {
         if self.trace.is_none() {
             return;
         }
@@ -600,7 +606,12 @@ fn search(
                 let d = approach.duration();
                 r.leg_start();
                 let flown = r.fly(&approach, r.t, d);
-                r.leg_end(&mut record, None, &approach.path, matches!(flown, Some(Phase::Refound)));
+                r.leg_end(
+                    &mut record,
+                    None,
+                    &approach.path,
+                    matches!(flown, Some(Phase::Refound)),
+                );
                 if let Some(p) = flown {
                     outcome = p;
                     break;
@@ -612,7 +623,12 @@ fn search(
                 r.leg_start();
                 let flown = r.fly(&pattern, r.t, d);
                 let name = names.get(k).map(|n| n.to_string());
-                r.leg_end(&mut record, name, &path, matches!(flown, Some(Phase::Refound)));
+                r.leg_end(
+                    &mut record,
+                    name,
+                    &path,
+                    matches!(flown, Some(Phase::Refound)),
+                );
                 if let Some(p) = flown {
                     outcome = p;
                     break;
@@ -804,7 +820,11 @@ road "M1" motorway 20 70 56.000 -4.000 56.000 -3.900 56.000 -3.800
             let start = planned.max(r.t);
             assert!(start <= planned + 1e-9, "late by {} s", start - planned);
             assert!(r.fly(&flight, start, 10.4).is_none());
-            assert!((r.t - (start + 10.4)).abs() < 1e-9, "the clock is at {}", r.t);
+            assert!(
+                (r.t - (start + 10.4)).abs() < 1e-9,
+                "the clock is at {}",
+                r.t
+            );
             planned = start + 10.4 + 0.001;
         }
         // Frames still come once per cycle: about 104 of them, not more.

@@ -70,8 +70,14 @@ fn runs(strategy: Strategy, record: bool, count: usize) -> Vec<RunOutput> {
 #[test]
 fn recording_the_legs_does_not_change_the_run() {
     for strategy in Strategy::ALL {
-        let plain: Vec<_> = runs(strategy, false, 4).into_iter().map(|o| o.result).collect();
-        let recorded: Vec<_> = runs(strategy, true, 4).into_iter().map(|o| o.result).collect();
+        let plain: Vec<_> = runs(strategy, false, 4)
+            .into_iter()
+            .map(|o| o.result)
+            .collect();
+        let recorded: Vec<_> = runs(strategy, true, 4)
+            .into_iter()
+            .map(|o| o.result)
+            .collect();
         assert_eq!(plain, recorded, "{strategy:?}");
     }
 }
@@ -83,7 +89,10 @@ fn every_search_is_recorded_leg_by_leg_against_the_true_target() {
         for out in runs(strategy, true, 6) {
             let trace = out.trace.expect("trace");
             let r = &out.result;
-            assert!(trace.searches.len() <= r.losses - r.refound_predict, "{r:?}");
+            assert!(
+                trace.searches.len() <= r.losses - r.refound_predict,
+                "{r:?}"
+            );
             for s in &trace.searches {
                 assert!(s.request.is_some(), "every search records its request");
                 assert!(s.lkp_time <= s.start);
@@ -181,7 +190,13 @@ fn the_destinations_are_the_papers_fixed_set_of_the_most_populous_places() {
     let sector = names(DestinationPool::Sector);
     assert!(!paper.is_empty());
     assert!(paper.iter().all(|n| top.contains(n)), "{paper:?}");
-    assert!(paper.iter().all(|n| sector.contains(n)), "{paper:?} {sector:?}");
+    assert!(
+        paper.iter().all(|n| sector.contains(n)),
+        "{paper:?} {sector:?}"
+    );
     assert!(sector.iter().any(|n| !top.contains(n)), "{sector:?}");
-    assert_eq!(SimConfig::builtin().mission.destination_pool, DestinationPool::Map);
+    assert_eq!(
+        SimConfig::builtin().mission.destination_pool,
+        DestinationPool::Map
+    );
 }
