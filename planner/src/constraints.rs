@@ -245,8 +245,8 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
     Ok(m)
 }
 
-/// `task` with its constraints compiled away (see the module docs).
-/// A task without constraints comes back unchanged.
+/// `task` with its constraints and preferences compiled away (see the
+/// module docs). A task without either comes back unchanged.
 pub fn compile(task: &Task) -> Result<Task, CompileError> {
     compile_watched(task, &Watch::unlimited())
 }
@@ -277,14 +277,20 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
         None => Ok(()),
     };
     out.constraints.clear();
-    if task.constraints.is_empty() {
+    out.preferences.clear();
+    if task.constraints.is_empty() && task.preferences.is_empty() {
         return Ok(());
     }
+    let hard_count = task.constraints.len();
     let mut monitors = Vec::new();
+    let mut soft = Vec::new();
     {
         let mut facts = Facts { task: out };
         for (k, c) in task.constraints.iter().enumerate() {
             monitors.push(monitor(c, k, &mut facts)?);
+        }
+        for (j, p) in task.preferences.iter().enumerate() {
+            soft.push(soft_monitor(p, hard_count + j, &mut facts)?);
         }
     }
     for c in &task.constraints {
@@ -294,6 +300,7 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
     }
     let updates: Vec<ConditionalEffect> = monitors
         .iter()
+        .chain(soft.iter().map(|s| &s.monitor))
         .flat_map(|m| &m.updates)
         .filter(|(f, _, _)| *f != Formula::False)
         .map(|(f, add, del)| ConditionalEffect {
@@ -302,6 +309,7 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
             del: del.clone(),
             num: Vec::new(),
         })
+        .chain(soft.iter().filter_map(|s| s.flag.clone()))
         .collect();
     let check = Formula::and(monitors.iter().filter_map(|m| m.check.clone()).collect());
     // Timed events cannot have conditions: one that sees the check false
@@ -323,7 +331,11 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
     }
     // Timed literals of the monitors, merged into the timeline by time.
     let mut by_time: IndexMap<u64, (f64, Vec<FactId>, Vec<FactId>)> = IndexMap::new();
-    for (t, add, del) in monitors.iter().flat_map(|m| &m.timed) {
+    for (t, add, del) in monitors
+        .iter()
+        .chain(soft.iter().map(|s| &s.monitor))
+        .flat_map(|m| &m.timed)
+    {
         let e = by_time.entry(t.to_bits()).or_insert((*t, vec![], vec![]));
         e.1.extend(add);
         e.2.extend(del);
@@ -370,12 +382,50 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
     if let Some(v) = violated {
         out.goal.neg.push(v);
     }
-    for m in &monitors {
+    for m in monitors.iter().chain(soft.iter().map(|s| &s.monitor)) {
         out.init.extend(&m.init);
     }
     out.init.sort_unstable();
     out.init.dedup();
+    out.soft_goals.extend(soft.into_iter().map(|s| s.goal));
     Ok(())
+}
+
+/// A preference's monitor made soft: its check, instead of pruning, sets a
+/// flag (a conditional effect of every happening) and its final formula
+/// is a soft goal, together with the flag's absence.
+struct SoftMonitor {
+    monitor: Monitor,
+    /// `when ¬check: add violated` (`None` without a check).
+    flag: Option<ConditionalEffect>,
+    goal: SoftGoal,
+}
+
+fn soft_monitor(p: &Preference, k: usize, facts: &mut Facts<'_>) -> Result<SoftMonitor, CompileError> {
+    let mut monitor = monitor(&p.constraint, k, facts)?;
+    let mut holds = vec![monitor.fin.take().unwrap_or(Formula::True)];
+    let flag = match monitor.check.take() {
+        Some(check) if check != Formula::True => {
+            let v = facts.new_fact("violated", k);
+            holds.push(Formula::NotFact(v));
+            Some(ConditionalEffect {
+                cond: as_condition(negate(&check)),
+                add: vec![v],
+                del: Vec::new(),
+                num: Vec::new(),
+            })
+        }
+        _ => None,
+    };
+    Ok(SoftMonitor {
+        monitor,
+        flag,
+        goal: SoftGoal {
+            name: p.name.clone(),
+            weight: p.weight,
+            holds: Formula::and(holds),
+        },
+    })
 }
 
 /// True for a constraint no trajectory satisfies, whatever the plan.

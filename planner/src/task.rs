@@ -397,6 +397,29 @@ pub enum Constraint {
     HoldAfter(f64, Formula),
 }
 
+/// One ground instance of a PDDL3 preference (constraint or goal
+/// preference; precondition preferences are counters in the task's
+/// numeric variables instead).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Preference {
+    /// The preference's name, as written.
+    pub name: String,
+    /// What one violation adds to the metric expression (its coefficient of
+    /// `(is-violated name)`, before the metric's direction).
+    pub weight: f64,
+    pub constraint: Constraint,
+}
+
+/// A soft condition on the final state: when it is false, `weight` is added
+/// to the metric expression.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SoftGoal {
+    /// The preference it comes from.
+    pub name: String,
+    pub weight: f64,
+    pub holds: Formula,
+}
+
 /// A ground atom or ground numeric fluent as a structured key: the predicate
 /// (or function) and its argument objects, canonical (lowercase) symbols.
 /// Never a concatenated string, so `(p o aob)` and `(p oa ob)` stay apart.
@@ -431,6 +454,14 @@ pub struct Task {
     pub goal: Condition,
     /// PDDL3 hard trajectory constraints (empty for PDDL 2.2 tasks).
     pub constraints: Vec<Constraint>,
+    /// PDDL3 preferences over trajectory constraints (goal preferences are
+    /// `at end` ones), ground: never pruning, each violated instance costs
+    /// its weight in the metric. Compiled into [`Task::soft_goals`] by
+    /// [`crate::constraints::compile`].
+    pub preferences: Vec<Preference>,
+    /// Conditions read in the final state: each one false adds its weight to
+    /// the metric (compiled preferences).
+    pub soft_goals: Vec<SoftGoal>,
     pub metric: Option<Metric>,
     /// Per action whose conditions have disjunctions or quantifiers, what they
     /// mention as written (sorted by action; empty for hand-built tasks).

@@ -1,8 +1,11 @@
-//! PDDL3 hard trajectory constraints (`:constraints` of the domain and the
+//! PDDL3 trajectory constraints (`:constraints` of the domain and the
 //! problem): lifted from the AST (names resolved, `forall` variables kept,
-//! conjunctions split, preferences refused by name), then ground into
-//! [`Constraint`]s: one per binding of the enclosing `forall`s, conditions
-//! ground as action conditions are (statics folded, equality resolved).
+//! conjunctions split, a preference's body marked soft with its name), then
+//! ground into [`Constraint`]s: one per binding of the enclosing `forall`s,
+//! conditions ground as action conditions are (statics folded, equality
+//! resolved). Soft ones (preferences) come back apart, by name: one that
+//! every plan satisfies is dropped, one that none can is kept as
+//! `(at end false)` (always violated).
 //!
 //! A constraint that holds whatever the plan does is dropped; one that no
 //! plan can satisfy (decided from the statics alone, e.g. `(sometime p)` with
@@ -32,7 +35,7 @@ pub fn lift(
     let mut slots = 0;
     for c in sources.into_iter().flatten() {
         let mut scope = Scope::default();
-        lift_con(r, c, Vec::new(), &mut scope, &mut out, 0)?;
+        lift_con(r, c, Vec::new(), None, &mut scope, &mut out, 0)?;
         slots = slots.max(scope.max);
     }
     Ok((out, slots))
@@ -42,6 +45,7 @@ fn lift_con(
     r: &mut Resolver<'_>,
     c: &Con,
     vars: Vec<(Slot, DomId)>,
+    pref: Option<pddl::Symbol>,
     scope: &mut Scope,
     out: &mut Vec<LConstraint>,
     depth: usize,
@@ -59,7 +63,7 @@ fn lift_con(
     let kind = match &c.kind {
         ConKind::And(parts) => {
             for p in parts {
-                lift_con(r, p, vars.clone(), scope, out, d)?;
+                lift_con(r, p, vars.clone(), pref, scope, out, d)?;
             }
             return Ok(());
         }
@@ -67,15 +71,20 @@ fn lift_con(
             let bound = scope.bind(vs, r.u)?;
             let mut vars = vars;
             vars.extend(bound);
-            let res = lift_con(r, inner, vars, scope, out, d);
+            let res = lift_con(r, inner, vars, pref, scope, out, d);
             scope.pop(vs.len());
             return res;
         }
-        ConKind::Preference(..) => {
-            return Err(GroundError::unsupported(
-                "PDDL3 preferences (`preference` in :constraints)",
-                c.span,
-            ))
+        ConKind::Preference(name, inner) => {
+            // Named, and over one constraint: see `super::preferences`,
+            // which drops the rest before grounding.
+            let Some(name) = name.filter(|_| pref.is_none()) else {
+                return Err(GroundError::unsupported(
+                    "PDDL3 preferences (an anonymous or nested `preference` in :constraints)",
+                    c.span,
+                ));
+            };
+            return lift_con(r, inner, vars, Some(name.sym), scope, out, d);
         }
         ConKind::AtEnd(a) => LConKind::AtEnd(g(r, a, scope)?),
         ConKind::Always(a) => LConKind::Always(g(r, a, scope)?),
@@ -93,25 +102,35 @@ fn lift_con(
     out.push(LConstraint {
         vars,
         kind,
+        pref,
         span: c.span,
     });
     Ok(())
 }
 
+/// The ground constraints: hard ones, and soft ones with their preference's name.
+pub struct GroundConstraints {
+    pub hard: Vec<Constraint>,
+    pub soft: Vec<(pddl::Symbol, Constraint)>,
+}
+
 /// Grounds the lifted constraints: `forall` expanded, conditions ground,
 /// trivially satisfied instances dropped.
-pub fn ground(l: &Lifted, inst: &mut Inst<'_>) -> Result<Vec<Constraint>, GroundError> {
+pub fn ground(l: &Lifted, inst: &mut Inst<'_>) -> Result<GroundConstraints, GroundError> {
     let mut out = Vec::new();
+    let mut soft = Vec::new();
     let mut b: Vec<ObjId> = vec![0; l.constraint_slots];
     for lc in &l.constraints {
         let mut budget = MAX_INSTANCES;
         let mut failed: Option<GroundError> = None;
         inst.expand(&lc.vars, 0, &mut b, &mut budget, &mut |me, b| {
             let c = ground_one(me, &lc.kind, b)?;
-            match settle(c) {
-                Ok(Some(c)) => out.push(c),
-                Ok(None) => {}
-                Err(why) => {
+            match (settle(c), lc.pref) {
+                (Ok(Some(c)), None) => out.push(c),
+                (Ok(Some(c)), Some(name)) => soft.push((name, c)),
+                (Ok(None), _) => {}
+                (Err(_), Some(name)) => soft.push((name, Constraint::AtEnd(Formula::False))),
+                (Err(why), None) => {
                     failed = Some(GroundError::Unsolvable {
                         goal: format!(
                             "constraint {} ({why}, whatever the actions do)",
@@ -127,7 +146,7 @@ pub fn ground(l: &Lifted, inst: &mut Inst<'_>) -> Result<Vec<Constraint>, Ground
             return Err(e);
         }
     }
-    Ok(out)
+    Ok(GroundConstraints { hard: out, soft })
 }
 
 fn ground_one(

@@ -20,6 +20,9 @@ pub struct Provisional {
     pub timeline: Timeline,
     pub goal: Condition,
     pub constraints: Vec<Constraint>,
+    /// Soft constraints (preferences), settled like the hard ones except
+    /// that one no plan satisfies stays, as `(at end false)`.
+    pub preferences: Vec<Preference>,
     pub metric: Option<Metric>,
 }
 
@@ -349,6 +352,19 @@ pub fn finish(
         }
     }
     p.constraints = constraints;
+    let mut preferences = Vec::with_capacity(p.preferences.len());
+    for mut pref in std::mem::take(&mut p.preferences) {
+        for f in constraint_formulas(&mut pref.constraint) {
+            *f = simplify_formula(std::mem::replace(f, Formula::True), r);
+        }
+        match super::constraints::settle(pref.constraint.clone()) {
+            Ok(Some(c)) => pref.constraint = c,
+            Ok(None) => continue,
+            Err(_) => pref.constraint = Constraint::AtEnd(Formula::False),
+        }
+        preferences.push(pref);
+    }
+    p.preferences = preferences;
 
     // Renumber facts: reached ones, sorted by key.
     let mut fact_ids: Vec<u32> = (0..inst.facts.len() as u32)
@@ -371,7 +387,11 @@ pub fn finish(
         .iter()
         .for_each(|(_, ax)| mark_cond(&ax.body, &mut used));
     mark_cond(&goal, &mut used);
-    for c in &mut p.constraints {
+    for c in p
+        .constraints
+        .iter_mut()
+        .chain(p.preferences.iter_mut().map(|pr| &mut pr.constraint))
+    {
         constraint_formulas(c)
             .into_iter()
             .for_each(|f| mark_formula(f, &mut used));
@@ -465,6 +485,12 @@ pub fn finish(
             .into_iter()
             .for_each(|f| map.formula(f));
         task.constraints.push(c);
+    }
+    for mut pref in std::mem::take(&mut p.preferences) {
+        constraint_formulas(&mut pref.constraint)
+            .into_iter()
+            .for_each(|f| map.formula(f));
+        task.preferences.push(pref);
     }
     let mut init = p.init;
     map.facts(&mut init);

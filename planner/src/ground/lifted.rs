@@ -265,5 +265,7 @@ pub enum LConKind {
 pub struct LConstraint {
     pub vars: Vec<(Slot, DomId)>,
     pub kind: LConKind,
+    /// The preference it is the body of (a soft constraint), or `None` (hard).
+    pub pref: Option<pddl::Symbol>,
     pub span: Span,
 }

@@ -34,6 +34,7 @@ mod lifted;
 mod linear;
 mod metric_init;
 mod normalise;
+mod preferences;
 mod reach;
 mod reached;
 mod refine;
@@ -166,6 +167,11 @@ pub fn ground(
     let t0 = Instant::now();
     let deadline = Deadline::new(opts.deadline, opts.cancel.clone());
     let mut stats = GroundStats::default();
+    let rewritten = preferences::rewrite(domain, problem)?;
+    let (domain, problem) = match &rewritten {
+        Some(r) => (&r.domain, &r.problem),
+        None => (domain, problem),
+    };
     let mut u = types::Universe::new(domain, problem)?;
     let l = normalise::normalise(domain, problem, &mut u)?;
     let strata = axioms::strata(&l)?;
@@ -255,7 +261,20 @@ pub fn ground(
             return Err(GroundError::Unsolvable { goal });
         }
     };
-    let constraints = constraints::ground(&l, &mut inst)?;
+    let ground_constraints = constraints::ground(&l, &mut inst)?;
+    let constraints = ground_constraints.hard;
+    let preferences: Vec<crate::task::Preference> = ground_constraints
+        .soft
+        .into_iter()
+        .map(|(name, constraint)| crate::task::Preference {
+            name: name.as_str().to_string(),
+            weight: rewritten
+                .as_ref()
+                .and_then(|r| r.weights.get(&name).copied())
+                .unwrap_or(0.0),
+            constraint,
+        })
+        .collect();
     let init = inst.init_facts();
     let timeline = inst.timeline();
     let metric = inst.metric()?;
@@ -303,6 +322,7 @@ pub fn ground(
         timeline,
         goal,
         constraints,
+        preferences,
         metric,
     };
     let task = finish::finish(

@@ -304,7 +304,7 @@ fn plan_loaded(
     };
 
     let t2 = Instant::now();
-    let compiled = if ground_task.constraints.is_empty() {
+    let compiled = if ground_task.constraints.is_empty() && ground_task.preferences.is_empty() {
         None
     } else {
         let watch = search::Watch::new(&limits);

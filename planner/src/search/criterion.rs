@@ -46,6 +46,11 @@ pub struct Criterion {
     /// `total-time` is the makespan (false: the number of steps, as VAL
     /// reads it for domains without durative actions).
     timed: bool,
+    /// The least the soft goals (compiled preferences, judged only at the
+    /// end) can add to the cost: the sum of their negative cost weights, 0
+    /// when violating a preference never lowers the cost. Both bounds
+    /// subtract it, so they stay sound.
+    soft_floor: f64,
 }
 
 /// A plan's cost and its makespan lower bound are compared in these units.
@@ -56,22 +61,31 @@ impl Criterion {
     pub fn new(task: &Task) -> Criterion {
         let timed = task.actions.iter().any(|a| a.durative);
         match &task.metric {
-            Some(m) => Criterion {
-                kind: CriterionKind::Metric,
-                sign: match m.direction {
+            Some(m) => {
+                let sign = match m.direction {
                     Optimization::Minimize => 1.0,
                     Optimization::Maximize => -1.0,
-                },
-                total_time: m.total_time,
-                expr: m.expr.clone(),
-                timed,
-            },
+                };
+                Criterion {
+                    kind: CriterionKind::Metric,
+                    sign,
+                    total_time: m.total_time,
+                    expr: m.expr.clone(),
+                    timed,
+                    soft_floor: task
+                        .soft_goals
+                        .iter()
+                        .map(|g| (sign * g.weight).min(0.0))
+                        .sum(),
+                }
+            }
             None => Criterion {
                 kind: CriterionKind::Makespan,
                 sign: 1.0,
                 total_time: 1.0,
                 expr: LinExpr::constant(0.0),
                 timed: true,
+                soft_floor: 0.0,
             },
         }
     }
@@ -115,7 +129,7 @@ impl Criterion {
         }
         let limit = incumbent - self.margin(incumbent);
         let expr = LinExpr {
-            constant: self.sign * self.expr.constant - limit,
+            constant: self.sign * self.expr.constant + self.soft_floor - limit,
             duration: 0.0,
             terms: self
                 .expr
@@ -139,7 +153,7 @@ impl Criterion {
             return None;
         }
         Some(MakespanPrune {
-            offset: self.sign * self.expr.constant,
+            offset: self.sign * self.expr.constant + self.soft_floor,
             slope: b,
             threshold: incumbent - self.margin(incumbent),
             timed: self.timed,

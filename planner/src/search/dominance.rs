@@ -144,7 +144,14 @@ pub fn monotone_vars(task: &Task) -> Vec<Monotone> {
             }
         }
     }
-    for f in &task.goal.complex {
+    // Soft goals (compiled preferences) are read in the final state, in
+    // either direction.
+    for f in task
+        .goal
+        .complex
+        .iter()
+        .chain(task.soft_goals.iter().map(|g| &g.holds))
+    {
         formula_exprs(f, &mut |e| {
             for &(v, _) in &e.terms {
                 uses.disqualify(v.index());

@@ -228,6 +228,11 @@ fn check_supported(task: &Task) -> Result<(), SearchError> {
             "PDDL3 trajectory constraints (`:constraints`)",
         ));
     }
+    if !task.preferences.is_empty() {
+        return Err(SearchError::Unsupported(
+            "PDDL3 preferences not compiled into the task (`planner::constraints::compile`)",
+        ));
+    }
     if task.has_nonlinear() {
         return Err(SearchError::Unsupported(
             "non-linear numeric expressions (products or quotients of fluents)",

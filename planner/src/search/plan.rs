@@ -90,7 +90,7 @@ impl Plan {
         };
         let metric = task.metric.as_ref().and_then(|m| {
             let v = eval_expr(&m.expr, metric_values, 0.0)?;
-            Some(v + m.total_time * total_time)
+            Some(v + m.total_time * total_time + soft_penalty(task, s))
         });
         Plan {
             steps,
@@ -98,6 +98,21 @@ impl Plan {
             metric,
         }
     }
+}
+
+/// What the soft goals (compiled preferences) false in the final state `s`
+/// add to the metric expression.
+pub fn soft_penalty(task: &Task, s: &State) -> f64 {
+    let view = super::eval::View {
+        facts: &s.facts,
+        values: &s.values,
+        duration: 0.0,
+    };
+    task.soft_goals
+        .iter()
+        .filter(|g| !view.formula(&g.holds))
+        .map(|g| g.weight)
+        .sum()
 }
 
 /// Formats a metric value compactly (at most 6 decimals, no trailing zeros).
