@@ -325,8 +325,7 @@ fn strip_gd(g: &Gd, vars: &[Typed], found: &mut Vec<Found>) -> Result<Gd, Ground
 }
 
 /// A durative condition without its preferences, collected with their time
-/// point. `(preference p (at t φ))` and `(at t (preference p φ))` are both
-/// read as a preference on `φ` at `t`.
+/// point: `(preference p (at t φ))` is a preference on `φ` at `t`.
 fn strip_dur(
     g: &DurGd,
     vars: &[Typed],
@@ -343,11 +342,12 @@ fn strip_dur(
             inner.extend(vs.iter().cloned());
             DurGdKind::Forall(vs.clone(), Box::new(strip_dur(body, &inner, found)?))
         }
-        DurGdKind::At(t, gd) if gd_has_pref(gd) => {
-            let mut here = Vec::new();
-            let hard = strip_gd(gd, vars, &mut here)?;
-            found.extend(here.into_iter().map(|f| (*t, f)));
-            DurGdKind::At(*t, hard)
+        DurGdKind::At(_, gd) if gd_has_pref(gd) => {
+            return Err(unsupported(
+                "a preference inside `at start`/`at end`; PDDL3 writes `(preference p (at start φ))`, \
+                 and VAL refuses this form",
+                g.span,
+            ))
         }
         DurGdKind::OverAll(gd) if gd_has_pref(gd) => {
             return Err(unsupported("a preference on an `over all` condition", g.span))
