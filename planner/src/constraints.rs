@@ -51,6 +51,54 @@ fn tick() -> f64 {
     crate::schedule::to_units(crate::schedule::EPSILON)
 }
 
+/// The tolerance VAL (run with `-t 0.001`, as every figure here is) and
+/// the validator give numeric comparisons: `x > y` holds when
+/// `x > y - 0.001`, `x = y` when `|x - y| < 0.001`. Constraints and
+/// preferences read their comparisons this way, so that what they see is
+/// what VAL sees (`(> (f) 0)` holds where `f` is 0); the hard conditions of
+/// actions and the goal keep the planner's strict reading, which is safe.
+pub const VAL_TOLERANCE: f64 = 0.001;
+
+/// `f` with its numeric comparisons read as VAL reads them (see
+/// [`VAL_TOLERANCE`]).
+pub fn val_tolerant(f: &Formula) -> Formula {
+    let shifted = |n: &NumCond, by: f64, op: CompOp| {
+        let mut expr = n.expr.clone();
+        expr.constant += by;
+        Formula::Num(NumCond { expr, op })
+    };
+    match f {
+        Formula::Num(n) => match n.op {
+            CompOp::Gt | CompOp::Ge => shifted(n, VAL_TOLERANCE, n.op),
+            CompOp::Lt | CompOp::Le => shifted(n, -VAL_TOLERANCE, n.op),
+            CompOp::Eq => Formula::and(vec![
+                shifted(n, VAL_TOLERANCE, CompOp::Gt),
+                shifted(n, -VAL_TOLERANCE, CompOp::Lt),
+            ]),
+        },
+        Formula::And(v) => Formula::and(v.iter().map(val_tolerant).collect()),
+        Formula::Or(v) => Formula::or(v.iter().map(val_tolerant).collect()),
+        other => other.clone(),
+    }
+}
+
+/// `c` with every formula read as VAL reads it.
+fn tolerant_constraint(c: &Constraint) -> Constraint {
+    let t = val_tolerant;
+    match c {
+        Constraint::AtEnd(f) => Constraint::AtEnd(t(f)),
+        Constraint::Always(f) => Constraint::Always(t(f)),
+        Constraint::Sometime(f) => Constraint::Sometime(t(f)),
+        Constraint::Within(d, f) => Constraint::Within(*d, t(f)),
+        Constraint::AtMostOnce(f) => Constraint::AtMostOnce(t(f)),
+        Constraint::SometimeAfter(a, b) => Constraint::SometimeAfter(t(a), t(b)),
+        Constraint::SometimeBefore(a, b) => Constraint::SometimeBefore(t(a), t(b)),
+        Constraint::AlwaysWithin(d, a, b) => Constraint::AlwaysWithin(*d, t(a), t(b)),
+        Constraint::HoldDuring(t0, t1, f) => Constraint::HoldDuring(*t0, *t1, t(f)),
+        Constraint::HoldAfter(d, f) => Constraint::HoldAfter(*d, t(f)),
+    }
+}
+
 /// A constraint the compilation cannot express.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum CompileError {
@@ -287,9 +335,22 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
     {
         let mut facts = Facts { task: out };
         for (k, c) in task.constraints.iter().enumerate() {
-            monitors.push(monitor(c, k, &mut facts)?);
+            monitors.push(monitor(&tolerant_constraint(c), k, &mut facts)?);
         }
         for (j, p) in task.preferences.iter().enumerate() {
+            let p = &Preference {
+                constraint: tolerant_constraint(&p.constraint),
+                ..p.clone()
+            };
+            if matches!(p.constraint, Constraint::AlwaysWithin(..)) {
+                if task.actions.iter().any(|a| !a.continuous.is_empty()) {
+                    return Err(CompileError::Unsupported(
+                        "always-within preferences with continuous effects",
+                    ));
+                }
+                facts.task.trajectory_preferences.push(p.clone());
+                continue;
+            }
             soft.push(soft_monitor(p, hard_count + j, &mut facts)?);
         }
     }
@@ -451,6 +512,8 @@ fn extend_condition(c: &mut Condition, extra: &Condition) {
     c.neg.sort_unstable();
     c.neg.dedup();
 }
+
+pub mod trajectory;
 
 #[cfg(test)]
 mod tests;

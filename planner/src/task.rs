@@ -462,6 +462,9 @@ pub struct Task {
     /// Conditions read in the final state: each one false adds its weight to
     /// the metric (compiled preferences).
     pub soft_goals: Vec<SoftGoal>,
+    /// Compiled preferences judged on the plan's replayed trajectory at the
+    /// goal (`always-within`; see [`crate::constraints::trajectory`]).
+    pub trajectory_preferences: Vec<Preference>,
     pub metric: Option<Metric>,
     /// Per action whose conditions have disjunctions or quantifiers, what they
     /// mention as written (sorted by action; empty for hand-built tasks).

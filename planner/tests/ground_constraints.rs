@@ -188,10 +188,14 @@ fn constraints_on_unreachable_facts_are_decided() {
 }
 
 #[test]
-fn preferences_and_bad_conditions_are_refused_by_name() {
-    match boxes("(and (sometime (at b1 r2)) (preference p1 (always (at b1 r1))))") {
+fn unweighted_preferences_are_dropped_and_bad_conditions_refused_by_name() {
+    // No metric reads `p1`: the preference cannot change a plan's value.
+    let g = boxes("(and (sometime (at b1 r2)) (preference p1 (always (at b1 r1))))").unwrap();
+    assert!(g.task.preferences.is_empty(), "{:?}", g.task.preferences);
+    assert_eq!(constraints(&g.task).len(), 1);
+    match boxes("(preference p1 (and (always (at b1 r1)) (sometime (at b1 r2))))") {
         Err(GroundError::Unsupported { feature, span }) => {
-            assert_eq!(feature, "PDDL3 preferences (`preference` in :constraints)");
+            assert!(feature.starts_with("PDDL3 preferences"), "{feature}");
             assert!(!span.is_dummy());
         }
         other => panic!("{:?}", other.map(|g| g.stats)),
@@ -261,15 +265,23 @@ fn corpus_constraint_instances_ground() {
 }
 
 #[test]
-fn corpus_preference_instances_are_refused_by_name() {
+fn corpus_preference_instances_ground_their_preferences() {
     let Some(all) = group("ipc2006-complexpreferences") else {
         return;
     };
-    for (prob, dom) in &all {
+    // The first three problems of each domain (the rest only grow).
+    for (prob, dom) in all.iter().filter(|(p, _)| {
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        ["p01.pddl", "p02.pddl", "p03.pddl"].contains(&name)
+    }) {
         match ground_files(prob, dom) {
-            Err(GroundError::Unsupported { feature, .. })
-                if feature.starts_with("PDDL3 preferences") => {}
-            other => panic!("{}: {:?}", prob.display(), other.map(|g| g.stats)),
+            Ok(g) => assert!(
+                !g.task.preferences.is_empty()
+                    || g.task.vars.iter().any(|v| v.name.contains("tplan-violated-")),
+                "{}: no preference left",
+                prob.display()
+            ),
+            Err(e) => panic!("{}: {e}", prob.display()),
         }
     }
 }

@@ -264,6 +264,18 @@ impl Task {
                 let _ = writeln!(out, "  {}", self.constraint_to_string(c));
             }
         }
+        if !self.preferences.is_empty() {
+            let _ = writeln!(out, "preferences {}", self.preferences.len());
+            for p in &self.preferences {
+                let _ = writeln!(
+                    out,
+                    "  {} x{}: {}",
+                    p.name,
+                    num(p.weight),
+                    self.constraint_to_string(&p.constraint)
+                );
+            }
+        }
         match &self.metric {
             Some(m) => {
                 let dir = match m.direction {

@@ -90,7 +90,8 @@ pub fn rewrite(d: &Domain, p: &Problem) -> Result<Option<Rewritten>, GroundError
             }
             let name = f.name.expect("weighted preferences are named");
             let fl = counter_of(name, &mut counters);
-            extra.push(quantified_effect(&f.vars, count_effect(&f.body, fl, f.span)));
+            let body = tolerant_gd(&f.body);
+            extra.push(quantified_effect(&f.vars, count_effect(&body, fl, f.span)));
         }
         if !extra.is_empty() {
             let span = a.span;
@@ -120,7 +121,7 @@ pub fn rewrite(d: &Domain, p: &Problem) -> Result<Option<Rewritten>, GroundError
             let when = DurEffect {
                 kind: DurEffectKind::When(
                     DurGd {
-                        kind: DurGdKind::At(t, not(&f.body)),
+                        kind: DurGdKind::At(t, not(&tolerant_gd(&f.body))),
                         span,
                     },
                     Box::new(DurEffect {
@@ -269,6 +270,49 @@ fn count_effect(body: &Gd, f: FluentTerm, span: Span) -> Effect {
     Effect {
         kind: EffectKind::When(not(body), Box::new(increase_one(f, span))),
         span,
+    }
+}
+
+/// `g` with its comparisons read as VAL reads them (with the tolerance
+/// [`crate::constraints::VAL_TOLERANCE`]): `(> a b)` becomes
+/// `(> a (- b t))`, `(= a b)` becomes `(and (> a (- b t)) (< a (+ b t)))`.
+fn tolerant_gd(g: &Gd) -> Gd {
+    let span = g.span;
+    let wrap = |kind| Gd { kind, span };
+    let shift = |e: &NumExpr, op: BinOp| NumExpr {
+        kind: NumExprKind::Op(
+            op,
+            vec![
+                e.clone(),
+                NumExpr {
+                    kind: NumExprKind::Number(crate::constraints::VAL_TOLERANCE),
+                    span: e.span,
+                },
+            ],
+        ),
+        span: e.span,
+    };
+    let below = |e: &NumExpr| shift(e, BinOp::Sub);
+    let above = |e: &NumExpr| shift(e, BinOp::Add);
+    match &g.kind {
+        GdKind::Compare(op, a, b) => match op {
+            CompOp::Gt | CompOp::Ge => wrap(GdKind::Compare(*op, a.clone(), below(b))),
+            CompOp::Lt | CompOp::Le => wrap(GdKind::Compare(*op, a.clone(), above(b))),
+            CompOp::Eq => wrap(GdKind::And(vec![
+                wrap(GdKind::Compare(CompOp::Gt, a.clone(), below(b))),
+                wrap(GdKind::Compare(CompOp::Lt, a.clone(), above(b))),
+            ])),
+        },
+        GdKind::And(xs) => wrap(GdKind::And(xs.iter().map(tolerant_gd).collect())),
+        GdKind::Or(xs) => wrap(GdKind::Or(xs.iter().map(tolerant_gd).collect())),
+        GdKind::Not(x) => wrap(GdKind::Not(Box::new(tolerant_gd(x)))),
+        GdKind::Imply(a, b) => wrap(GdKind::Imply(
+            Box::new(tolerant_gd(a)),
+            Box::new(tolerant_gd(b)),
+        )),
+        GdKind::Exists(v, x) => wrap(GdKind::Exists(v.clone(), Box::new(tolerant_gd(x)))),
+        GdKind::Forall(v, x) => wrap(GdKind::Forall(v.clone(), Box::new(tolerant_gd(x)))),
+        _ => g.clone(),
     }
 }
 

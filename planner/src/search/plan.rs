@@ -108,11 +108,13 @@ pub fn soft_penalty(task: &Task, s: &State) -> f64 {
         values: &s.values,
         duration: 0.0,
     };
-    task.soft_goals
+    let by_state: f64 = task
+        .soft_goals
         .iter()
         .filter(|g| !view.formula(&g.holds))
         .map(|g| g.weight)
-        .sum()
+        .sum();
+    by_state + crate::constraints::trajectory::penalty(task, s)
 }
 
 /// Formats a metric value compactly (at most 6 decimals, no trailing zeros).
