@@ -39,6 +39,17 @@
 //! opens (stricter than a check at happenings only: a plan found is valid,
 //! but one that relies on a violation between happenings is not found).
 //! `always-within` needs a clock per triggering state and is refused by name.
+//!
+//! # Preferences
+//! Soft constraints ([`Task::preferences`], from constraint and goal
+//! preferences) get the same monitors, but never prune: a failed check sets
+//! a violation flag (a conditional effect of every happening) instead of
+//! blocking the step, and the final formula with the flag absent becomes a
+//! [`SoftGoal`] whose weight the plan's metric adds when it is false in the
+//! final state. `always-within` preferences go to
+//! [`Task::trajectory_preferences`], valued on the replayed plan
+//! ([`trajectory`]). Every formula of a constraint or preference reads its
+//! comparisons with VAL's tolerance ([`val_tolerant`]).
 
 use crate::search::limits::{LimitHit, Watch};
 use crate::task::*;
