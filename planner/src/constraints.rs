@@ -46,9 +46,9 @@
 //! a violation flag (a conditional effect of every happening) instead of
 //! blocking the step, and the final formula with the flag absent becomes a
 //! [`SoftGoal`] whose weight the plan's metric adds when it is false in the
-//! final state. `always-within` preferences go to
-//! [`Task::trajectory_preferences`], valued on the replayed plan
-//! ([`trajectory`]). Every formula of a constraint or preference reads its
+//! final state. `always-within` preferences, and all of them when monitors
+//! would exceed [`MONITOR_BUDGET`], go to [`Task::trajectory_preferences`],
+//! valued on the replayed plan ([`trajectory`]). Every formula of a constraint or preference reads its
 //! comparisons with VAL's tolerance ([`val_tolerant`]).
 
 use crate::search::limits::{LimitHit, Watch};
@@ -109,6 +109,16 @@ fn tolerant_constraint(c: &Constraint) -> Constraint {
         Constraint::HoldAfter(d, f) => Constraint::HoldAfter(*d, t(f)),
     }
 }
+
+/// The most conditional effects (soft preference instances times snap
+/// actions and timed events) the compilation spends on monitoring
+/// preferences; beyond it, every preference is judged on the replayed
+/// trajectory instead ([`trajectory`]). Monitors let the search tell
+/// histories apart, but each is a conditional effect of every happening,
+/// which the relaxation pays for in every state: on the 2006 preference
+/// sets (35 to 1,200 instances over hundreds of actions) they slowed state
+/// evaluation a hundredfold.
+pub const MONITOR_BUDGET: usize = 4_000;
 
 /// A constraint the compilation cannot express.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -316,11 +326,21 @@ pub fn compile(task: &Task) -> Result<Task, CompileError> {
 /// raised cancel token ends it with [`CompileError::Limit`]. The partial task
 /// is freed on another thread, so that the caller gets the error at once.
 pub fn compile_watched(task: &Task, watch: &Watch) -> Result<Task, CompileError> {
+    compile_with_budget(task, watch, MONITOR_BUDGET)
+}
+
+/// [`compile_watched`] with `monitor_budget` in place of [`MONITOR_BUDGET`]
+/// (0: every preference judged on the replayed trajectory).
+pub fn compile_with_budget(
+    task: &Task,
+    watch: &Watch,
+    monitor_budget: usize,
+) -> Result<Task, CompileError> {
     if let Some(hit) = watch.poll() {
         return Err(CompileError::Limit(hit));
     }
     let mut out = task.clone();
-    let result = compile_into(task, &mut out, watch);
+    let result = compile_into(task, &mut out, watch, monitor_budget);
     match result {
         Ok(()) => Ok(out),
         Err(e) => {
@@ -330,7 +350,12 @@ pub fn compile_watched(task: &Task, watch: &Watch) -> Result<Task, CompileError>
     }
 }
 
-fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), CompileError> {
+fn compile_into(
+    task: &Task,
+    out: &mut Task,
+    watch: &Watch,
+    monitor_budget: usize,
+) -> Result<(), CompileError> {
     let stop = |watch: &Watch| match watch.poll() {
         Some(hit) => Err(CompileError::Limit(hit)),
         None => Ok(()),
@@ -341,6 +366,8 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
         return Ok(());
     }
     let hard_count = task.constraints.len();
+    let happenings = task.actions.len() + task.timeline.len();
+    let monitored = task.preferences.len().saturating_mul(happenings) <= monitor_budget;
     let mut monitors = Vec::new();
     let mut soft = Vec::new();
     {
@@ -353,10 +380,10 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
                 constraint: tolerant_constraint(&p.constraint),
                 ..p.clone()
             };
-            if matches!(p.constraint, Constraint::AlwaysWithin(..)) {
+            if !monitored || matches!(p.constraint, Constraint::AlwaysWithin(..)) {
                 if task.actions.iter().any(|a| !a.continuous.is_empty()) {
                     return Err(CompileError::Unsupported(
-                        "always-within preferences with continuous effects",
+                        "PDDL3 preferences judged on the trajectory (always-within, or too many to monitor) with continuous effects",
                     ));
                 }
                 facts.task.trajectory_preferences.push(p.clone());

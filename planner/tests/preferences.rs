@@ -214,8 +214,8 @@ fn unsupported_preferences_are_refused_by_name() {
     let p = problem(
         "",
         "(at b)",
-        "(:constraints (preference late (always-within 3 (at a) (at b))))",
-        "(is-violated late)",
+        "(:constraints (always-within 3 (at a) (at b)))",
+        "(total-time)",
     );
     assert!(refused(&p, DOMAIN).contains("always-within"));
     let over_all = DOMAIN.replace(
@@ -278,5 +278,47 @@ fn corpus_preference_problems_are_planned_and_valued_exactly() {
         assert!(report.is_valid(), "{set} p01: invalid\n{text}");
         let (ours, theirs) = (best.plan.metric.expect("metric"), report.value().expect("value"));
         assert!((ours - theirs).abs() < 1e-6, "{set} p01: {ours} vs {theirs}");
+    }
+}
+
+/// Every preference judged on the replayed trajectory instead of by
+/// monitors (what large tasks get): the same plans are valued as the
+/// validator values them, and the best one is as good.
+#[test]
+fn preferences_judged_on_the_replayed_trajectory_are_valued_exactly() {
+    let text = problem(
+        "(wet)",
+        "(at c) (forall (?k - parcel) (preference all (has ?k)))",
+        "(:constraints (and (preference early (within 3 (at b)))
+                            (preference never-c (always (not (at c))))
+                            (preference order (sometime-before (has k2) (has k1)))
+                            (preference once (at-most-once (at b)))
+                            (preference soon (always-within 2.5 (at a) (at b)))))",
+        "(+ (* 2 (is-violated early)) (* 7 (is-violated never-c)) (* 0.5 (is-violated all))
+            (is-violated order) (* 3 (is-violated once)) (is-violated dry) (* 4 (is-violated soon)))",
+    );
+    let d = pddl::parse::parse_domain(DOMAIN, pddl::FileId(0)).expect("domain");
+    let p = pddl::parse::parse_problem(&text, pddl::FileId(1)).expect("problem");
+    let g = planner::ground::ground(&d, &p, &planner::ground::GroundOptions::default())
+        .expect("grounds");
+    let task = planner::constraints::compile_with_budget(
+        &g.task,
+        &planner::search::Watch::unlimited(),
+        0,
+    )
+    .expect("compiles");
+    assert!(task.soft_goals.is_empty() && !task.trajectory_preferences.is_empty());
+    let mut opts = planner::search::SearchOptions::default();
+    opts.limits.deadline = Some(std::time::Instant::now() + Duration::from_secs(20));
+    let result = planner::search::solve_anytime(&task, &opts, false, &mut |_| {}).expect("runs");
+    assert!(!result.plans.is_empty(), "no plan");
+    for found in &result.plans {
+        let text = print_ipc(&found.plan);
+        let plans = pddl::parse::parse_plans(&text, pddl::FileId(2)).expect("plan parses");
+        let report = validator::validate_plan(&d, &p, &plans[0], &validator::Options::default())
+            .expect("validates");
+        assert!(report.is_valid(), "invalid plan\n{text}");
+        let (ours, theirs) = (found.plan.metric.expect("metric"), report.value().expect("value"));
+        assert!((ours - theirs).abs() < 1e-6, "planner {ours}, validator {theirs}\n{text}");
     }
 }

@@ -1,6 +1,8 @@
 //! Preferences judged on a goal state's whole trajectory rather than by
-//! monitor facts: `always-within`, whose deadline starts whenever its
-//! trigger is seen, which no fixed timed literal can mark.
+//! monitor facts: `always-within` (whose deadline starts whenever its
+//! trigger is seen, which no fixed timed literal can mark), and every
+//! preference when monitors would cost too much (see
+//! [`super::MONITOR_BUDGET`]).
 //!
 //! The plan of the goal state is replayed from the initial state: its
 //! happenings (snap actions and timeline events, at the times the schedule
@@ -21,7 +23,7 @@ use crate::task::{Constraint, Effects, Formula, Task};
 use rustc_hash::FxHashMap;
 
 /// One state of a trajectory and its time (plan units).
-struct Point {
+pub(super) struct Point {
     time: f64,
     facts: FactSet,
     values: Vec<Option<f64>>,
@@ -108,23 +110,76 @@ fn trajectory(task: &Task, s: &State) -> Option<Vec<Point>> {
     Some(points)
 }
 
+fn view(p: &Point) -> View<'_> {
+    View {
+        facts: &p.facts,
+        values: &p.values,
+        duration: 0.0,
+    }
+}
+
+/// Whether `c` holds on `points` (the initial state first, the final state
+/// last), read as the validator reads each operator.
+pub(super) fn holds(points: &[Point], c: &Constraint) -> bool {
+    let f = |p: &Point, x: &Formula| view(p).formula(x);
+    match c {
+        Constraint::AtEnd(a) => points.last().is_some_and(|p| f(p, a)),
+        Constraint::Always(a) => points.iter().all(|p| f(p, a)),
+        Constraint::Sometime(a) => points.iter().any(|p| f(p, a)),
+        Constraint::Within(d, a) => points.iter().any(|p| p.time <= *d && f(p, a)),
+        Constraint::AtMostOnce(a) => {
+            let (mut was, mut rises) = (false, 0);
+            for p in points {
+                let now = f(p, a);
+                if now && !was {
+                    rises += 1;
+                }
+                was = now;
+            }
+            rises <= 1
+        }
+        Constraint::SometimeAfter(a, b) => {
+            let mut pending = false;
+            for p in points {
+                if f(p, b) {
+                    pending = false;
+                } else if f(p, a) {
+                    pending = true;
+                }
+            }
+            !pending
+        }
+        Constraint::SometimeBefore(a, b) => {
+            let mut seen_b = false;
+            for p in points {
+                if f(p, a) && !seen_b {
+                    return false;
+                }
+                seen_b |= f(p, b);
+            }
+            true
+        }
+        Constraint::AlwaysWithin(d, a, b) => always_within(points, *d, a, b),
+        Constraint::HoldDuring(t0, t1, a) => points
+            .iter()
+            .filter(|p| p.time >= *t0 && p.time < *t1)
+            .all(|p| f(p, a)),
+        Constraint::HoldAfter(t, a) => points.iter().filter(|p| p.time > *t).all(|p| f(p, a)),
+    }
+}
+
 /// Whether `(always-within d trigger response)` holds on `points`: every
 /// state where the trigger holds is answered by the response in it or in a
 /// later state no more than `d` later (the validator's reading).
 fn always_within(points: &[Point], d: f64, trigger: &Formula, response: &Formula) -> bool {
     let mut deadline: Option<f64> = None;
     for p in points {
-        let view = View {
-            facts: &p.facts,
-            values: &p.values,
-            duration: 0.0,
-        };
         if deadline.is_some_and(|dl| p.time > dl) {
             return false;
         }
-        if view.formula(response) {
+        if view(p).formula(response) {
             deadline = None;
-        } else if deadline.is_none() && view.formula(trigger) {
+        } else if deadline.is_none() && view(p).formula(trigger) {
             deadline = Some(p.time + d);
         }
     }
@@ -141,9 +196,9 @@ pub fn penalty(task: &Task, s: &State) -> f64 {
     let points = trajectory(task, s);
     task.trajectory_preferences
         .iter()
-        .filter(|p| match (&points, &p.constraint) {
-            (Some(points), Constraint::AlwaysWithin(d, a, b)) => !always_within(points, *d, a, b),
-            _ => true,
+        .filter(|p| match &points {
+            Some(points) => !holds(points, &p.constraint),
+            None => true,
         })
         .map(|p| p.weight)
         .sum()
