@@ -500,7 +500,11 @@ struct SoftMonitor {
     goal: SoftGoal,
 }
 
-fn soft_monitor(p: &Preference, k: usize, facts: &mut Facts<'_>) -> Result<SoftMonitor, CompileError> {
+fn soft_monitor(
+    p: &Preference,
+    k: usize,
+    facts: &mut Facts<'_>,
+) -> Result<SoftMonitor, CompileError> {
     let mut monitor = monitor(&p.constraint, k, facts)?;
     let mut holds = vec![monitor.fin.take().unwrap_or(Formula::True)];
     let flag = match monitor.check.take() {

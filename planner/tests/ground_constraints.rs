@@ -277,7 +277,10 @@ fn corpus_preference_instances_ground_their_preferences() {
         match ground_files(prob, dom) {
             Ok(g) => assert!(
                 !g.task.preferences.is_empty()
-                    || g.task.vars.iter().any(|v| v.name.contains("tplan-violated-")),
+                    || g.task
+                        .vars
+                        .iter()
+                        .any(|v| v.name.contains("tplan-violated-")),
                 "{}: no preference left",
                 prob.display()
             ),

@@ -76,7 +76,10 @@ fn plan(problem_text: &str) -> (f64, String) {
         let report = validator::validate_plan(&d, &p, &plans[0], &validator::Options::default())
             .expect("validates");
         assert!(report.is_valid(), "invalid plan\n{text}\n{report:?}");
-        let (ours, theirs) = (found.plan.metric.expect("metric"), report.value().expect("value"));
+        let (ours, theirs) = (
+            found.plan.metric.expect("metric"),
+            report.value().expect("value"),
+        );
         assert!(
             (ours - theirs).abs() < 1e-6,
             "planner says {ours}, validator {theirs}\n{text}"
@@ -159,7 +162,10 @@ fn every_forall_instance_of_a_goal_preference_counts() {
         "(* 4 (is-violated all))",
     ));
     assert!((value - 4.0).abs() < 1e-6, "{value}\n{text}");
-    assert!(text.contains("(pick k1 a)") && text.contains("(pick k2 b)"), "{text}");
+    assert!(
+        text.contains("(pick k1 a)") && text.contains("(pick k2 b)"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -179,7 +185,10 @@ fn constraint_preferences_are_judged_on_the_trajectory() {
             (* 0.5 (is-violated held)))",
     ));
     assert!((value - 7.5).abs() < 1e-6, "{value}\n{text}");
-    assert!(text.contains("(pick k1 a)") && text.contains("(pick k2 b)"), "{text}");
+    assert!(
+        text.contains("(pick k1 a)") && text.contains("(pick k2 b)"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -276,8 +285,14 @@ fn corpus_preference_problems_are_planned_and_valued_exactly() {
         let report = validator::validate_plan(&d, &p, &plans[0], &validator::Options::default())
             .expect("validates");
         assert!(report.is_valid(), "{set} p01: invalid\n{text}");
-        let (ours, theirs) = (best.plan.metric.expect("metric"), report.value().expect("value"));
-        assert!((ours - theirs).abs() < 1e-6, "{set} p01: {ours} vs {theirs}");
+        let (ours, theirs) = (
+            best.plan.metric.expect("metric"),
+            report.value().expect("value"),
+        );
+        assert!(
+            (ours - theirs).abs() < 1e-6,
+            "{set} p01: {ours} vs {theirs}"
+        );
     }
 }
 
@@ -301,12 +316,9 @@ fn preferences_judged_on_the_replayed_trajectory_are_valued_exactly() {
     let p = pddl::parse::parse_problem(&text, pddl::FileId(1)).expect("problem");
     let g = planner::ground::ground(&d, &p, &planner::ground::GroundOptions::default())
         .expect("grounds");
-    let task = planner::constraints::compile_with_budget(
-        &g.task,
-        &planner::search::Watch::unlimited(),
-        0,
-    )
-    .expect("compiles");
+    let task =
+        planner::constraints::compile_with_budget(&g.task, &planner::search::Watch::unlimited(), 0)
+            .expect("compiles");
     assert!(task.soft_goals.is_empty() && !task.trajectory_preferences.is_empty());
     let mut opts = planner::search::SearchOptions::default();
     opts.limits.deadline = Some(std::time::Instant::now() + Duration::from_secs(20));
@@ -318,7 +330,13 @@ fn preferences_judged_on_the_replayed_trajectory_are_valued_exactly() {
         let report = validator::validate_plan(&d, &p, &plans[0], &validator::Options::default())
             .expect("validates");
         assert!(report.is_valid(), "invalid plan\n{text}");
-        let (ours, theirs) = (found.plan.metric.expect("metric"), report.value().expect("value"));
-        assert!((ours - theirs).abs() < 1e-6, "planner {ours}, validator {theirs}\n{text}");
+        let (ours, theirs) = (
+            found.plan.metric.expect("metric"),
+            report.value().expect("value"),
+        );
+        assert!(
+            (ours - theirs).abs() < 1e-6,
+            "planner {ours}, validator {theirs}\n{text}"
+        );
     }
 }

@@ -386,15 +386,16 @@ fn strip_dur(
             inner.extend(vs.iter().cloned());
             DurGdKind::Forall(vs.clone(), Box::new(strip_dur(body, &inner, found)?))
         }
-        DurGdKind::At(_, gd) if gd_has_pref(gd) => {
-            return Err(unsupported(
-                "a preference inside `at start`/`at end`; PDDL3 writes `(preference p (at start φ))`, \
+        DurGdKind::At(_, gd) if gd_has_pref(gd) => return Err(unsupported(
+            "a preference inside `at start`/`at end`; PDDL3 writes `(preference p (at start φ))`, \
                  and VAL refuses this form",
+            g.span,
+        )),
+        DurGdKind::OverAll(gd) if gd_has_pref(gd) => {
+            return Err(unsupported(
+                "a preference on an `over all` condition",
                 g.span,
             ))
-        }
-        DurGdKind::OverAll(gd) if gd_has_pref(gd) => {
-            return Err(unsupported("a preference on an `over all` condition", g.span))
         }
         DurGdKind::Preference(name, body) => {
             let (t, body) = timed_body(body, g.span)?;
@@ -429,10 +430,7 @@ fn timed_body(body: &DurGd, span: Span) -> Result<(TimeSpec, Gd), GroundError> {
                 },
             ))
         }
-        DurGdKind::OverAll(_) => Err(unsupported(
-            "a preference on an `over all` condition",
-            span,
-        )),
+        DurGdKind::OverAll(_) => Err(unsupported("a preference on an `over all` condition", span)),
         _ => Err(unsupported(
             "a durative preference over more than one time point, or nested",
             span,
