@@ -261,18 +261,24 @@ fn unsupported_features_are_named() {
       (:durative-action d :parameters (?x) :duration (at end (<= ?duration 3))
         :condition (at start (p ?x)) :effect (at end (q ?x))))";
     assert!(unsupported(timed_duration, MINI_PROBLEM).contains("duration constraint"));
-    let pref_goal = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (preference g1 (q a))))";
+    // Preferences ground (see tests/preferences.rs); the forms the rewrite
+    // cannot express are refused by name.
     let simple =
         "(define (domain m) (:requirements :strips :preferences) (:predicates (p ?x) (q ?x))
       (:action s :parameters (?x) :precondition (p ?x) :effect (q ?x)))";
-    assert!(unsupported(simple, pref_goal).contains("preferences"));
-    let pref_constraint = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (q a)) (:constraints (and (always (p a)) (preference c1 (sometime (q b))))))";
+    let pref_goal = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (preference g1 (q a))) (:metric minimize (is-violated g1)))";
+    let t = inline(simple, pref_goal).unwrap().task;
+    assert_eq!(t.preferences.len(), 1);
     assert_eq!(
-        unsupported(simple, pref_constraint),
-        "PDDL3 preferences (`preference` in :constraints)"
+        (t.preferences[0].name.as_str(), t.preferences[0].weight),
+        ("g1", 1.0)
     );
-    let pref_metric = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (q a)) (:metric minimize (is-violated c1)))";
-    assert!(unsupported(simple, pref_metric).contains("PDDL3 preferences"));
+    let pref_or = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (or (q b) (preference g1 (q a)))) (:metric minimize (is-violated g1)))";
+    assert!(unsupported(simple, pref_or).contains("under `or`"));
+    let pref_constraint = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (q a)) (:constraints (and (always (p a)) (preference c1 (and (sometime (q b)) (sometime (q a)))))))";
+    assert!(unsupported(simple, pref_constraint).starts_with("PDDL3 preferences"));
+    let pref_metric = "(define (problem m) (:domain m) (:objects a b) (:init (p a)) (:goal (preference c1 (q a))) (:metric minimize (* (is-violated c1) (is-violated c1))))";
+    assert!(unsupported(simple, pref_metric).contains("is-violated"));
 }
 
 #[test]
