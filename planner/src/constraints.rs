@@ -39,6 +39,17 @@
 //! opens (stricter than a check at happenings only: a plan found is valid,
 //! but one that relies on a violation between happenings is not found).
 //! `always-within` needs a clock per triggering state and is refused by name.
+//!
+//! # Preferences
+//! Soft constraints ([`Task::preferences`], from constraint and goal
+//! preferences) get the same monitors, but never prune: a failed check sets
+//! a violation flag (a conditional effect of every happening) instead of
+//! blocking the step, and the final formula with the flag absent becomes a
+//! [`SoftGoal`] whose weight the plan's metric adds when it is false in the
+//! final state. `always-within` preferences, and all of them when monitors
+//! would exceed [`MONITOR_BUDGET`], go to [`Task::trajectory_preferences`],
+//! valued on the replayed plan ([`trajectory`]). Every formula of a constraint or preference reads its
+//! comparisons with VAL's tolerance ([`val_tolerant`]).
 
 use crate::search::limits::{LimitHit, Watch};
 use crate::task::*;
@@ -50,6 +61,64 @@ use pddl::Symbol;
 fn tick() -> f64 {
     crate::schedule::to_units(crate::schedule::EPSILON)
 }
+
+/// The tolerance VAL (run with `-t 0.001`, as every figure here is) and
+/// the validator give numeric comparisons: `x > y` holds when
+/// `x > y - 0.001`, `x = y` when `|x - y| < 0.001`. Constraints and
+/// preferences read their comparisons this way, so that what they see is
+/// what VAL sees (`(> (f) 0)` holds where `f` is 0); the hard conditions of
+/// actions and the goal keep the planner's strict reading, which is safe.
+pub const VAL_TOLERANCE: f64 = 0.001;
+
+/// `f` with its numeric comparisons read as VAL reads them (see
+/// [`VAL_TOLERANCE`]).
+pub fn val_tolerant(f: &Formula) -> Formula {
+    let shifted = |n: &NumCond, by: f64, op: CompOp| {
+        let mut expr = n.expr.clone();
+        expr.constant += by;
+        Formula::Num(NumCond { expr, op })
+    };
+    match f {
+        Formula::Num(n) => match n.op {
+            CompOp::Gt | CompOp::Ge => shifted(n, VAL_TOLERANCE, n.op),
+            CompOp::Lt | CompOp::Le => shifted(n, -VAL_TOLERANCE, n.op),
+            CompOp::Eq => Formula::and(vec![
+                shifted(n, VAL_TOLERANCE, CompOp::Gt),
+                shifted(n, -VAL_TOLERANCE, CompOp::Lt),
+            ]),
+        },
+        Formula::And(v) => Formula::and(v.iter().map(val_tolerant).collect()),
+        Formula::Or(v) => Formula::or(v.iter().map(val_tolerant).collect()),
+        other => other.clone(),
+    }
+}
+
+/// `c` with every formula read as VAL reads it.
+fn tolerant_constraint(c: &Constraint) -> Constraint {
+    let t = val_tolerant;
+    match c {
+        Constraint::AtEnd(f) => Constraint::AtEnd(t(f)),
+        Constraint::Always(f) => Constraint::Always(t(f)),
+        Constraint::Sometime(f) => Constraint::Sometime(t(f)),
+        Constraint::Within(d, f) => Constraint::Within(*d, t(f)),
+        Constraint::AtMostOnce(f) => Constraint::AtMostOnce(t(f)),
+        Constraint::SometimeAfter(a, b) => Constraint::SometimeAfter(t(a), t(b)),
+        Constraint::SometimeBefore(a, b) => Constraint::SometimeBefore(t(a), t(b)),
+        Constraint::AlwaysWithin(d, a, b) => Constraint::AlwaysWithin(*d, t(a), t(b)),
+        Constraint::HoldDuring(t0, t1, f) => Constraint::HoldDuring(*t0, *t1, t(f)),
+        Constraint::HoldAfter(d, f) => Constraint::HoldAfter(*d, t(f)),
+    }
+}
+
+/// The most conditional effects (soft preference instances times snap
+/// actions and timed events) the compilation spends on monitoring
+/// preferences; beyond it, every preference is judged on the replayed
+/// trajectory instead ([`trajectory`]). Monitors let the search tell
+/// histories apart, but each is a conditional effect of every happening,
+/// which the relaxation pays for in every state: on the 2006 preference
+/// sets (35 to 1,200 instances over hundreds of actions) they slowed state
+/// evaluation a hundredfold.
+pub const MONITOR_BUDGET: usize = 4_000;
 
 /// A constraint the compilation cannot express.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -245,8 +314,8 @@ fn monitor(c: &Constraint, k: usize, facts: &mut Facts<'_>) -> Result<Monitor, C
     Ok(m)
 }
 
-/// `task` with its constraints compiled away (see the module docs).
-/// A task without constraints comes back unchanged.
+/// `task` with its constraints and preferences compiled away (see the
+/// module docs). A task without either comes back unchanged.
 pub fn compile(task: &Task) -> Result<Task, CompileError> {
     compile_watched(task, &Watch::unlimited())
 }
@@ -257,11 +326,21 @@ pub fn compile(task: &Task) -> Result<Task, CompileError> {
 /// raised cancel token ends it with [`CompileError::Limit`]. The partial task
 /// is freed on another thread, so that the caller gets the error at once.
 pub fn compile_watched(task: &Task, watch: &Watch) -> Result<Task, CompileError> {
+    compile_with_budget(task, watch, MONITOR_BUDGET)
+}
+
+/// [`compile_watched`] with `monitor_budget` in place of [`MONITOR_BUDGET`]
+/// (0: every preference judged on the replayed trajectory).
+pub fn compile_with_budget(
+    task: &Task,
+    watch: &Watch,
+    monitor_budget: usize,
+) -> Result<Task, CompileError> {
     if let Some(hit) = watch.poll() {
         return Err(CompileError::Limit(hit));
     }
     let mut out = task.clone();
-    let result = compile_into(task, &mut out, watch);
+    let result = compile_into(task, &mut out, watch, monitor_budget);
     match result {
         Ok(()) => Ok(out),
         Err(e) => {
@@ -271,20 +350,46 @@ pub fn compile_watched(task: &Task, watch: &Watch) -> Result<Task, CompileError>
     }
 }
 
-fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), CompileError> {
+fn compile_into(
+    task: &Task,
+    out: &mut Task,
+    watch: &Watch,
+    monitor_budget: usize,
+) -> Result<(), CompileError> {
     let stop = |watch: &Watch| match watch.poll() {
         Some(hit) => Err(CompileError::Limit(hit)),
         None => Ok(()),
     };
     out.constraints.clear();
-    if task.constraints.is_empty() {
+    out.preferences.clear();
+    if task.constraints.is_empty() && task.preferences.is_empty() {
         return Ok(());
     }
+    let hard_count = task.constraints.len();
+    let happenings = task.actions.len() + task.timeline.len();
+    let monitored = task.preferences.len().saturating_mul(happenings) <= monitor_budget;
     let mut monitors = Vec::new();
+    let mut soft = Vec::new();
     {
         let mut facts = Facts { task: out };
         for (k, c) in task.constraints.iter().enumerate() {
-            monitors.push(monitor(c, k, &mut facts)?);
+            monitors.push(monitor(&tolerant_constraint(c), k, &mut facts)?);
+        }
+        for (j, p) in task.preferences.iter().enumerate() {
+            let p = &Preference {
+                constraint: tolerant_constraint(&p.constraint),
+                ..p.clone()
+            };
+            if !monitored || matches!(p.constraint, Constraint::AlwaysWithin(..)) {
+                if task.actions.iter().any(|a| !a.continuous.is_empty()) {
+                    return Err(CompileError::Unsupported(
+                        "PDDL3 preferences judged on the trajectory (always-within, or too many to monitor) with continuous effects",
+                    ));
+                }
+                facts.task.trajectory_preferences.push(p.clone());
+                continue;
+            }
+            soft.push(soft_monitor(p, hard_count + j, &mut facts)?);
         }
     }
     for c in &task.constraints {
@@ -294,6 +399,7 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
     }
     let updates: Vec<ConditionalEffect> = monitors
         .iter()
+        .chain(soft.iter().map(|s| &s.monitor))
         .flat_map(|m| &m.updates)
         .filter(|(f, _, _)| *f != Formula::False)
         .map(|(f, add, del)| ConditionalEffect {
@@ -302,6 +408,7 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
             del: del.clone(),
             num: Vec::new(),
         })
+        .chain(soft.iter().filter_map(|s| s.flag.clone()))
         .collect();
     let check = Formula::and(monitors.iter().filter_map(|m| m.check.clone()).collect());
     // Timed events cannot have conditions: one that sees the check false
@@ -323,7 +430,11 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
     }
     // Timed literals of the monitors, merged into the timeline by time.
     let mut by_time: IndexMap<u64, (f64, Vec<FactId>, Vec<FactId>)> = IndexMap::new();
-    for (t, add, del) in monitors.iter().flat_map(|m| &m.timed) {
+    for (t, add, del) in monitors
+        .iter()
+        .chain(soft.iter().map(|s| &s.monitor))
+        .flat_map(|m| &m.timed)
+    {
         let e = by_time.entry(t.to_bits()).or_insert((*t, vec![], vec![]));
         e.1.extend(add);
         e.2.extend(del);
@@ -370,12 +481,54 @@ fn compile_into(task: &Task, out: &mut Task, watch: &Watch) -> Result<(), Compil
     if let Some(v) = violated {
         out.goal.neg.push(v);
     }
-    for m in &monitors {
+    for m in monitors.iter().chain(soft.iter().map(|s| &s.monitor)) {
         out.init.extend(&m.init);
     }
     out.init.sort_unstable();
     out.init.dedup();
+    out.soft_goals.extend(soft.into_iter().map(|s| s.goal));
     Ok(())
+}
+
+/// A preference's monitor made soft: its check, instead of pruning, sets a
+/// flag (a conditional effect of every happening) and its final formula
+/// is a soft goal, together with the flag's absence.
+struct SoftMonitor {
+    monitor: Monitor,
+    /// `when ¬check: add violated` (`None` without a check).
+    flag: Option<ConditionalEffect>,
+    goal: SoftGoal,
+}
+
+fn soft_monitor(
+    p: &Preference,
+    k: usize,
+    facts: &mut Facts<'_>,
+) -> Result<SoftMonitor, CompileError> {
+    let mut monitor = monitor(&p.constraint, k, facts)?;
+    let mut holds = vec![monitor.fin.take().unwrap_or(Formula::True)];
+    let flag = match monitor.check.take() {
+        Some(check) if check != Formula::True => {
+            let v = facts.new_fact("violated", k);
+            holds.push(Formula::NotFact(v));
+            Some(ConditionalEffect {
+                cond: as_condition(negate(&check)),
+                add: vec![v],
+                del: Vec::new(),
+                num: Vec::new(),
+            })
+        }
+        _ => None,
+    };
+    Ok(SoftMonitor {
+        monitor,
+        flag,
+        goal: SoftGoal {
+            name: p.name.clone(),
+            weight: p.weight,
+            holds: Formula::and(holds),
+        },
+    })
 }
 
 /// True for a constraint no trajectory satisfies, whatever the plan.
@@ -401,6 +554,8 @@ fn extend_condition(c: &mut Condition, extra: &Condition) {
     c.neg.sort_unstable();
     c.neg.dedup();
 }
+
+pub mod trajectory;
 
 #[cfg(test)]
 mod tests;
