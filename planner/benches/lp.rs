@@ -42,10 +42,10 @@ fn bench(c: &mut Criterion) {
     for legs in [2usize, 8, 32] {
         let (stn, rows) = flight(legs, 2.5 * legs as f64);
         let refs: Vec<&Row> = rows.iter().collect();
-        assert!(solve(&stn, &refs, Objective::Makespan).is_ok());
+        assert!(solve(&stn, &refs, &Objective::Makespan).is_ok());
         group.throughput(Throughput::Elements(stn.len() as u64));
         group.bench_with_input(BenchmarkId::new("battery-makespan", legs), &legs, |b, _| {
-            b.iter(|| solve(&stn, &refs, Objective::Makespan).expect("feasible"))
+            b.iter(|| solve(&stn, &refs, &Objective::Makespan).expect("feasible"))
         });
     }
     group.finish();

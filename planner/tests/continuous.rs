@@ -129,6 +129,76 @@ fn duration_read_by_an_effect_is_chosen_by_the_lp() {
     assert!((7.5 - 1e-9..=10.0).contains(&d), "{plan}");
 }
 
+/// The final LP optimises the metric, not the makespan: maximising the
+/// level, the pump runs until the cap (13.333 at rate 3, level 40 less the
+/// rounding); minimising the time, it stops as soon as the goal holds (10).
+#[test]
+fn the_final_lp_optimises_the_metric() {
+    let problem = |metric: &str| {
+        format!(
+            "(define (problem p) (:domain tank)
+      (:init (idle) (= (level) 0) (= (pumped) 0)) (:goal (>= (level) 30)) (:metric {metric}))"
+        )
+    };
+    let plan = solve_valid(TANK, &problem("maximize (level)"));
+    let (_, d) = step(&plan, "pump");
+    assert!((13.33 - 1e-9..=13.334).contains(&d), "{plan}");
+    let plan = solve_valid(TANK, &problem("minimize (total-time)"));
+    let (_, d) = step(&plan, "pump");
+    assert!((10.0 - 1e-9..=10.001).contains(&d), "{plan}");
+    // A metric of the level and the time: each second of pumping gains 3
+    // levels and costs 2, so the pump still runs to the cap.
+    let plan = solve_valid(TANK, &problem("minimize (- (* 2 (total-time)) (level))"));
+    let (_, d) = step(&plan, "pump");
+    assert!((13.33 - 1e-9..=13.334).contains(&d), "{plan}");
+}
+
+/// An unbounded metric (maximise the time) is not optimised by the LP: the
+/// schedule falls back to the shortest, and the plan is still found.
+#[test]
+fn an_unbounded_metric_falls_back_to_the_makespan() {
+    let problem = "(define (problem p) (:domain tank)
+      (:init (idle) (= (level) 0) (= (pumped) 0)) (:goal (>= (pumped) 4))
+      (:metric maximize (total-time)))";
+    let plan = solve_valid(TANK, problem);
+    assert!(plan.contains("(bucket"), "{plan}");
+}
+
+const GENERATOR: &str = "
+(define (domain generator)
+  (:requirements :typing :durative-actions :fluents :continuous-effects)
+  (:types tank)
+  (:predicates (ran) (available ?t - tank))
+  (:functions (fuel) (capacity))
+  (:durative-action generate
+    :parameters ()
+    :duration (= ?duration 100)
+    :condition (over all (>= (fuel) 0))
+    :effect (and (decrease (fuel) (* #t 1)) (at end (ran))))
+  (:durative-action refuel
+    :parameters (?t - tank)
+    :duration (= ?duration 10)
+    :condition (and (at start (available ?t)) (over all (< (fuel) (capacity))))
+    :effect (and (at start (not (available ?t))) (increase (fuel) (* #t 2)))))";
+
+/// The generator needs 100 units over its run and has 40 in a tank of 50:
+/// three refuels of 20, each only while the generator runs (before it
+/// starts, the tank would overflow), leave it exactly empty at the end. The
+/// relaxation sees the run's need at its end and the refuels' gains
+/// during it, so the search goes straight to the plan.
+#[test]
+fn refuels_during_a_run_are_planned_from_the_relaxation() {
+    let problem = "(define (problem p) (:domain generator)
+      (:objects t1 t2 t3 t4 - tank)
+      (:init (= (fuel) 40) (= (capacity) 50) (available t1) (available t2) (available t3) (available t4))
+      (:goal (ran)))";
+    let plan = solve_valid(GENERATOR, problem);
+    assert!(plan.matches("(refuel").count() >= 3, "{plan}");
+    let (gs, gd) = step(&plan, "generate");
+    let (rs, _) = step(&plan, "refuel");
+    assert!(rs > gs && rs < gs + gd, "{plan}");
+}
+
 const RATES: &str = "
 (define (domain rates)
   (:requirements :durative-actions :fluents :continuous-effects)

@@ -2,8 +2,17 @@
 //! rate as an increment at the action's end bounded by rate × the action's
 //! maximum duration (interval relaxation keeps both directions, so a drain
 //! lowers the lower bound and a fill raises the upper one).
+//!
+//! The end snap also checks each invariant that reads a variable the action
+//! itself changes at the value the action's own change leaves at its end
+//! ([`add_invariant_shifts`]): a generator that drains 1 per second for
+//! 1000 s under `(over all (>= (fuel) 0))` needs 1000 units of fuel by its
+//! end, so the relaxed plan contains the refuels that supply them. For an
+//! action already open, the search shows the relaxation the time the action
+//! has left as its `?duration` ([`crate::search::continuous`]), so the shift
+//! covers only the change still to come.
 
-use crate::task::{AssignOp, Effects, GroundAction, LinExpr, NumEffect};
+use crate::task::{AssignOp, Condition, Effects, GroundAction, LinExpr, NumCond, NumEffect, Task};
 use std::borrow::Cow;
 
 /// Duration assumed for an action without a finite upper bound.
@@ -12,11 +21,24 @@ pub const UNBOUNDED_DURATION: f64 = 1e6;
 /// `a`'s end effects with each continuous effect added as an increase by
 /// `rate * max duration` (the end effects unchanged without continuous effects).
 pub fn end_effects_with_rates(a: &GroundAction) -> Cow<'_, Effects> {
+    with_rates(a, &a.end_eff)
+}
+
+/// `a`'s start effects with the same increments: the change begins at the
+/// start, so any part of it may have happened at any later point (a
+/// generator's drain lets a refuel that needs room in the tank start
+/// before the generator ends). In the interval relaxation an increment only
+/// widens a variable's interval, so counting it at both ends only loosens.
+pub fn start_effects_with_rates(a: &GroundAction) -> Cow<'_, Effects> {
+    with_rates(a, &a.start_eff)
+}
+
+fn with_rates<'a>(a: &GroundAction, base: &'a Effects) -> Cow<'a, Effects> {
     if a.continuous.is_empty() {
-        return Cow::Borrowed(&a.end_eff);
+        return Cow::Borrowed(base);
     }
     let max = max_duration(a);
-    let mut eff = a.end_eff.clone();
+    let mut eff = base.clone();
     for c in &a.continuous {
         let rate = &c.rate;
         eff.num.push(NumEffect {
@@ -31,6 +53,68 @@ pub fn end_effects_with_rates(a: &GroundAction) -> Cow<'_, Effects> {
         });
     }
     Cow::Owned(eff)
+}
+
+/// Adds to `cond` (the end snap's condition, invariants included) a copy of
+/// each of `a`'s numeric invariants that reads a variable `a` changes at a
+/// constant rate, shifted by that change over `?duration`: `v >= 0` under
+/// a rate of -1 becomes `v - ?duration >= 0`, read against the value before
+/// the action's own change.
+///
+/// Other actions that change the variable the other way and last at least
+/// as long as `a` may run across all of it (a generator draining the tank a
+/// refuel fills): their change over `a`'s duration is credited, so the
+/// shifted copy never demands more than `a` with them running alongside
+/// (without the credit, a refuel that would overfill the tank alone, but
+/// not with the generator running, would look impossible). Shorter actions
+/// get no credit: the relaxation reaches their change through their ends.
+pub fn add_invariant_shifts(task: &Task, a: &GroundAction, cond: &mut Condition) {
+    if a.continuous.is_empty() {
+        return;
+    }
+    let own_max = max_duration(a);
+    for inv in &a.inv.num {
+        let mut shift = 0.0;
+        for c in &a.continuous {
+            if !c.rate.is_constant() {
+                continue;
+            }
+            if let Some(&(_, k)) = inv.expr.terms.iter().find(|&&(v, _)| v == c.var) {
+                shift += k * c.rate.constant;
+            }
+        }
+        if shift == 0.0 {
+            continue;
+        }
+        let mut credit = 0.0;
+        for other in &task.actions {
+            if std::ptr::eq(other, a) || max_duration(other) < own_max {
+                continue;
+            }
+            for c in &other.continuous {
+                if !c.rate.is_constant() {
+                    continue;
+                }
+                if let Some(&(_, k)) = inv.expr.terms.iter().find(|&&(v, _)| v == c.var) {
+                    let change = k * c.rate.constant;
+                    if change * shift < 0.0 {
+                        credit += change;
+                    }
+                }
+            }
+        }
+        // The credit can cancel the shift, never reverse it.
+        let net = if shift > 0.0 {
+            (shift + credit).max(0.0)
+        } else {
+            (shift + credit).min(0.0)
+        };
+        if net != 0.0 {
+            let mut expr = inv.expr.clone();
+            expr.duration += net;
+            cond.num.push(NumCond { expr, op: inv.op });
+        }
+    }
 }
 
 /// The smallest constant upper bound on `a`'s duration ([`UNBOUNDED_DURATION`]
@@ -73,5 +157,49 @@ mod tests {
         let eff = end_effects_with_rates(&a);
         assert_eq!(eff.num.len(), 1);
         assert_eq!(eff.num[0].expr.constant, -300.0);
+    }
+
+    #[test]
+    fn an_invariant_on_the_drained_variable_is_checked_after_the_drain() {
+        use crate::task::CompOp;
+        let battery = LinExpr {
+            constant: 0.0,
+            duration: 0.0,
+            terms: vec![(VarId(0), 1.0)],
+            nonlinear: None,
+        };
+        let a = GroundAction {
+            schema: pddl::Symbol::intern("fly"),
+            args: Vec::new(),
+            durative: true,
+            start_cond: Default::default(),
+            start_eff: Default::default(),
+            inv: Condition {
+                num: vec![NumCond {
+                    expr: battery,
+                    op: CompOp::Ge,
+                }],
+                ..Default::default()
+            },
+            end_cond: Default::default(),
+            end_eff: Default::default(),
+            duration: DurationBounds {
+                min: vec![LinExpr::constant(5.0)],
+                max: vec![LinExpr::constant(5.0)],
+            },
+            continuous: vec![ContinuousEffect {
+                var: VarId(0),
+                rate: LinExpr::constant(-3.0),
+            }],
+        };
+        let mut cond = a.inv.clone();
+        let task = Task {
+            actions: vec![a.clone()],
+            ..Default::default()
+        };
+        add_invariant_shifts(&task, &a, &mut cond);
+        assert_eq!(cond.num.len(), 2);
+        assert_eq!(cond.num[1].expr.duration, -3.0);
+        assert_eq!(cond.num[1].expr.terms, vec![(VarId(0), 1.0)]);
     }
 }

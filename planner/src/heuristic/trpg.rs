@@ -339,12 +339,13 @@ impl<'t> Trpg<'t> {
             let dur = a.durative.then_some(id);
             let mut extra_add = Vec::new();
             extra_add.extend(pseudo);
+            let start_eff = super::continuous::start_effects_with_rates(a);
             let si = t.push(
                 Origin::Snap(snap),
                 dur,
                 &a.start_cond,
                 &[],
-                &a.start_eff,
+                &start_eff,
                 &extra_add,
                 1,
             );
@@ -352,6 +353,7 @@ impl<'t> Trpg<'t> {
             if let Some(p) = pseudo {
                 let mut cond = a.end_cond.clone();
                 merge(&mut cond, &a.inv);
+                super::continuous::add_invariant_shifts(task, a, &mut cond);
                 // Continuous effects as bounded increments ([`super::continuous`]).
                 let end_eff = super::continuous::end_effects_with_rates(a);
                 let ei = t.push(
@@ -1213,13 +1215,17 @@ impl Extraction<'_, '_> {
                 }
             }
             Goal::Num(owner, k) => {
-                let cond = if owner == usize::MAX {
-                    self.t.goal_num.get(k)
+                let (cond, action) = if owner == usize::MAX {
+                    (self.t.goal_num.get(k), None)
                 } else {
-                    self.t.actions.get(owner).and_then(|a| a.num.get(k))
+                    let a = self.t.actions.get(owner);
+                    (a.and_then(|a| a.num.get(k)), a.and_then(|a| a.action))
                 };
                 if let Some(c) = cond.cloned() {
-                    self.numeric(&c, layer);
+                    // `?duration` (an invariant shifted by the action's own
+                    // continuous change reads it) at its most helpful value.
+                    let d = self.t.duration_of(self.s, action);
+                    self.numeric(&c, layer, d);
                 }
             }
         }
@@ -1227,8 +1233,14 @@ impl Extraction<'_, '_> {
 
     /// Chooses the action contributing most to `c` and repeats it as often as
     /// the deficit in the current state needs.
-    fn numeric(&mut self, c: &NumCond, layer: u32) {
-        let value = eval_expr(&c.expr, self.s.values, 0.0);
+    fn numeric(&mut self, c: &NumCond, layer: u32, duration: Interval) {
+        let grow = matches!(c.op, CompOp::Ge | CompOp::Gt);
+        let d = if (c.expr.duration > 0.0) == grow && duration.hi.is_finite() {
+            duration.hi
+        } else {
+            duration.lo
+        };
+        let value = eval_expr(&c.expr, self.s.values, d);
         if value.is_some_and(|v| compare_zero(v, c.op)) {
             return;
         }

@@ -10,7 +10,7 @@
 //! exactly (rows with [`super::linear::ROW_TOLERANCE`]). A schedule that
 //! fails the check is never returned.
 
-use super::linear::{Row, RowOp};
+use super::linear::{Form, Row, RowOp};
 use super::stn::{Stn, Ticks, TICKS_PER_UNIT};
 use good_lp::{microlp, variable, Expression, ProblemVariables, SolverModel, Variable};
 use good_lp::{Solution, WithTimeLimit};
@@ -18,13 +18,20 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// What the schedule optimises.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Objective {
     /// The sum of all times (every node as early as the rows allow).
     Earliest,
     /// The latest time of any node, then the sum of times.
     Makespan,
+    /// A plan metric: `total_time` × the latest time of any node plus
+    /// `form` (over node times), minimised; ties go to earlier times.
+    Minimise { form: Form, total_time: f64 },
 }
+
+/// Weight of the sum of times under [`Objective::Minimise`]: it only breaks
+/// ties between schedules of (almost) the same metric.
+const TIE_BREAK: f64 = 1e-7;
 
 /// Why no schedule was returned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,7 +83,7 @@ const SOLVE_SECONDS: f64 = 2.0;
 
 /// Solves `stn`'s constraints with `rows`, returning one snapped time per
 /// STN node (ticks; index 0 is the origin at 0) that satisfies all of them.
-pub fn solve(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks>, LpFailure> {
+pub fn solve(stn: &Stn, rows: &[&Row], objective: &Objective) -> Result<Vec<Ticks>, LpFailure> {
     let t0 = Instant::now();
     // With rounding slack first; a problem tight at a grid point (a battery
     // exactly empty at an end) has no slack, so it is solved again without
@@ -102,7 +109,7 @@ pub fn solve(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks
 fn solve_inner(
     stn: &Stn,
     rows: &[&Row],
-    objective: Objective,
+    objective: &Objective,
     with_slack: bool,
 ) -> Result<Vec<Ticks>, LpFailure> {
     let unit = TICKS_PER_UNIT as f64;
@@ -118,10 +125,25 @@ fn solve_inner(
         })
         .collect();
     let sum: Expression = times.iter().skip(1).sum();
-    let makespan = (objective == Objective::Makespan).then(|| vars.add(variable().min(0.0)));
-    let goal = match makespan {
-        Some(m) => Expression::from(m) * (n as f64 + 1.0) + sum,
-        None => sum,
+    let needs_makespan = match objective {
+        Objective::Earliest => false,
+        Objective::Makespan => true,
+        Objective::Minimise { total_time, .. } => *total_time != 0.0,
+    };
+    let makespan = needs_makespan.then(|| vars.add(variable().min(0.0)));
+    let goal = match (objective, makespan) {
+        (Objective::Makespan, Some(m)) => Expression::from(m) * (n as f64 + 1.0) + sum,
+        (Objective::Minimise { form, total_time }, m) => {
+            let mut goal = sum * TIE_BREAK;
+            if let Some(m) = m {
+                goal += Expression::from(m) * *total_time;
+            }
+            for &(c, k) in &form.terms {
+                goal += *times.get(c as usize).ok_or(LpFailure::Infeasible)? * k;
+            }
+            goal
+        }
+        _ => sum,
     };
     let mut problem = vars.minimise(goal).using(microlp);
     problem = problem.with_time_limit(SOLVE_SECONDS);
@@ -210,14 +232,14 @@ mod tests {
             form: battery,
             op: RowOp::Ge,
         };
-        let t = solve(&stn, &[&row], Objective::Makespan).unwrap();
+        let t = solve(&stn, &[&row], &Objective::Makespan).unwrap();
         assert_eq!(t[start as usize], 0);
         assert_eq!(t[end as usize], 1000);
         // Pin the start at 0 and force the end late: infeasible.
         stn.fix(start, 0).unwrap();
         stn.add(0, end, 3334).unwrap();
         assert_eq!(
-            solve(&stn, &[&row], Objective::Earliest),
+            solve(&stn, &[&row], &Objective::Earliest),
             Err(LpFailure::Infeasible)
         );
     }
@@ -247,7 +269,7 @@ mod tests {
             }).collect();
             let refs: Vec<&Row> = built.iter().collect();
             for objective in [Objective::Earliest, Objective::Makespan] {
-                if let Ok(times) = solve(&stn, &refs, objective) {
+                if let Ok(times) = solve(&stn, &refs, &objective) {
                     // Checked here independently of `schedule_holds`.
                     proptest::prop_assert_eq!(times[0], 0);
                     for e in stn.edges() {

@@ -28,7 +28,7 @@ pub trait Scheduler {
         &self,
         stn: &Stn,
         rows: &[&Row],
-        objective: Objective,
+        objective: &Objective,
     ) -> Result<Vec<Ticks>, LpFailure>;
 }
 
@@ -42,7 +42,7 @@ impl Scheduler for EarliestStn {
         &self,
         stn: &Stn,
         rows: &[&Row],
-        _objective: Objective,
+        _objective: &Objective,
     ) -> Result<Vec<Ticks>, LpFailure> {
         let times = stn.earliest_all().to_vec();
         if rows.iter().all(|r| r.holds_at(&times)) {
@@ -62,7 +62,7 @@ impl Scheduler for LpScheduler {
         &self,
         stn: &Stn,
         rows: &[&Row],
-        objective: Objective,
+        objective: &Objective,
     ) -> Result<Vec<Ticks>, LpFailure> {
         lp::solve(stn, rows, objective)
     }

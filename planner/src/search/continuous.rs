@@ -29,8 +29,10 @@
 //! `?duration` (that would be non-linear change): such tasks are refused.
 
 use super::eval::View;
-use super::state::{OpenAction, State};
-use crate::schedule::{scheduler_for, Form, LpFailure, Objective, Row, RowOp, Ticks, EPSILON};
+use super::state::{OpenAction, State, NO_MAX};
+use crate::schedule::{
+    scheduler_for, to_units, Form, LpFailure, Objective, Row, RowOp, Ticks, EPSILON,
+};
 use crate::task::{
     ActionId, AssignOp, Condition, Effects, Formula, LinExpr, NumCond, NumEffect, Task, VarId,
 };
@@ -62,6 +64,15 @@ pub struct ContState {
     pub row_count: usize,
     /// The schedule of the last LP solved for this state (ticks per STN node).
     pub schedule: Option<Rc<Vec<Ticks>>>,
+    /// The values the relaxation reads: the state's on a 1e-9 grid (`None`
+    /// when that changes nothing), so float error in the forms (979.999...
+    /// for 980) cannot make a relaxed condition fail that holds exactly.
+    pub relaxed_values: Option<Rc<Vec<Option<f64>>>>,
+    /// Per open action with continuous effects (by start node): the time it
+    /// has left at the last chain step, which the relaxation reads as its
+    /// `?duration` (its change so far is in the values already; see
+    /// [`crate::heuristic::continuous::add_invariant_shifts`]).
+    pub remaining: Rc<Vec<(u32, f64)>>,
 }
 
 #[derive(Debug)]
@@ -122,7 +133,11 @@ impl ContinuousModel {
                 }
                 rates[i].push((c.var, c.rate.clone()));
             }
-            lp_duration[i] = a.durative && reads_duration(a) && !point_duration(a);
+            // A duration that effects read, or over which a rate acts, is the
+            // LP's to choose (within its bounds).
+            lp_duration[i] = a.durative
+                && (reads_duration(a) || !a.continuous.is_empty())
+                && !point_duration(a);
         }
         let any_continuous = continuous_vars.iter().any(|&c| c);
         if !any_continuous && !lp_duration.iter().any(|&d| d) {
@@ -302,6 +317,8 @@ impl ContinuousModel {
             rows: None,
             row_count: 0,
             schedule: None,
+            relaxed_values: None,
+            remaining: Rc::new(Vec::new()),
         }
     }
 
@@ -434,6 +451,7 @@ impl ContinuousModel {
         let mut cs = prev.cont.clone()?;
         if self.is_chain(task, step) {
             next.stn.add(cs.last_chain, node, EPSILON).ok()?;
+            self.bound_open_ends(task, next, node)?;
             let mut rows = Vec::new();
             // Values just before the step.
             let mut pre = cs.forms.clone();
@@ -523,9 +541,31 @@ impl ContinuousModel {
         cs.schedule = None;
         next.cont = Some(cs);
         if next.cont.as_ref()?.row_count > 0 {
-            self.reschedule(next, &[], Objective::Earliest).ok()?;
+            self.reschedule(next, &[], &Objective::Earliest).ok()?;
         } else {
             self.refresh_values(next, None);
+        }
+        Some(())
+    }
+
+    /// Every open action whose end is a chain step ends after the chain
+    /// step at `node`, so it cannot have started more than its maximum
+    /// duration before it: without this the LP could schedule a state no
+    /// end can follow, and show the heuristic values of that schedule.
+    fn bound_open_ends(&self, task: &Task, next: &mut State, node: u32) -> Option<()> {
+        let mut bounds = Vec::new();
+        for o in &next.open {
+            if o.start_node == node || !self.is_chain(task, &StepInfo::End(o.action, o)) {
+                continue;
+            }
+            match o.end_node {
+                Some(end) => bounds.push((node, end, EPSILON)),
+                None if o.hi < NO_MAX => bounds.push((node, o.start_node, EPSILON - o.hi)),
+                None => {}
+            }
+        }
+        for (from, to, weight) in bounds {
+            next.stn.add(from, to, weight).ok()?;
         }
         Some(())
     }
@@ -579,7 +619,7 @@ impl ContinuousModel {
         &self,
         s: &mut State,
         extra: &[Row],
-        objective: Objective,
+        objective: &Objective,
     ) -> Result<(), LpFailure> {
         let cs = s.cont.as_ref().ok_or(LpFailure::Infeasible)?;
         let mut rows = cs.rows();
@@ -613,6 +653,91 @@ impl ContinuousModel {
                 *x = value;
             }
         }
+        let (relaxed, remaining) = self.relaxed_view(s, times, cs.last_chain);
+        if let Some(cs) = s.cont.as_mut() {
+            cs.relaxed_values = relaxed;
+            cs.remaining = remaining;
+        }
+    }
+
+    /// The values the relaxation reads (the state's on a 1e-9 grid, `None`
+    /// when that changes nothing), and the remaining duration of each open
+    /// action with continuous effects (by start node), at `times` with the
+    /// last chain step at `now_node`.
+    #[allow(clippy::type_complexity)]
+    fn relaxed_view(
+        &self,
+        s: &State,
+        times: &[Ticks],
+        now_node: u32,
+    ) -> (Option<Rc<Vec<Option<f64>>>>, Rc<Vec<(u32, f64)>>) {
+        let now = times.get(now_node as usize).copied().unwrap_or(0);
+        let mut remaining = Vec::new();
+        for o in &s.open {
+            if !self.has_rates(o.action) {
+                continue;
+            }
+            let Some(&start) = times.get(o.start_node as usize) else {
+                continue;
+            };
+            remaining.push((o.start_node, (o.value - to_units(now - start)).max(0.0)));
+        }
+        let mut out: Option<Vec<Option<f64>>> = None;
+        // The forms' float error (979.9999999999999 for 980) must not make
+        // a relaxed condition that holds exactly fail: tracked values are
+        // shown to the relaxation on a 1e-9 grid.
+        for v in &self.tracked {
+            let Some(Some(x)) = out.as_ref().unwrap_or(&s.values).get(v.index()).copied() else {
+                continue;
+            };
+            let snapped = (x * 1e9).round() / 1e9;
+            if snapped != x {
+                let values = out.get_or_insert_with(|| s.values.clone());
+                if let Some(slot) = values.get_mut(v.index()) {
+                    *slot = Some(snapped);
+                }
+            }
+        }
+        (out.map(Rc::new), Rc::new(remaining))
+    }
+
+    /// The final LP of a goal state `s` (nothing open): the goal's rows
+    /// added, and the task's metric optimised when it reads `total-time` or a
+    /// tracked variable (OPTIC's final LP), else the makespan. A metric the
+    /// LP cannot optimise (unbounded) falls back to the makespan. `None` when
+    /// the goal's rows cannot be met.
+    pub fn final_schedule(&self, task: &Task, s: &mut State) -> Option<()> {
+        let rows = self.goal_rows(task, s)?.ok()?;
+        if let Some(objective) = self.metric_objective(task, s) {
+            if self.reschedule(s, &rows, &objective).is_ok() {
+                return Some(());
+            }
+        }
+        self.reschedule(s, &rows, &Objective::Makespan).ok()
+    }
+
+    /// The task's metric as an LP objective over the node times (minimised),
+    /// when it depends on the schedule.
+    fn metric_objective(&self, task: &Task, s: &State) -> Option<Objective> {
+        let metric = task.metric.as_ref()?;
+        if !metric.expr.is_linear() {
+            return None;
+        }
+        let cs = s.cont.as_ref()?;
+        let form = self.expr_form(&metric.expr, &cs.forms, &s.values, &Form::constant(0.0))?;
+        if form.is_constant() && metric.total_time == 0.0 {
+            return None;
+        }
+        let sign = match metric.direction {
+            pddl::ast::Optimization::Minimize => 1.0,
+            pddl::ast::Optimization::Maximize => -1.0,
+        };
+        let mut scaled = Form::constant(0.0);
+        scaled.add_scaled(&form, sign);
+        Some(Objective::Minimise {
+            form: scaled,
+            total_time: sign * metric.total_time,
+        })
     }
 
     /// The goal's numeric conditions on tracked values, as rows (after the

@@ -184,7 +184,12 @@ impl crate::heuristic::view::StateView for State {
     }
 
     fn values(&self) -> &[Option<f64>] {
-        &self.values
+        // With continuous change: on a 1e-9 grid
+        // (see [`super::continuous::ContState::relaxed_values`]).
+        match self.cont.as_ref().and_then(|c| c.relaxed_values.as_deref()) {
+            Some(v) => v,
+            None => &self.values,
+        }
     }
 
     fn next_event(&self) -> u32 {
@@ -192,11 +197,16 @@ impl crate::heuristic::view::StateView for State {
     }
 
     fn open_steps(&self, out: &mut Vec<crate::heuristic::view::OpenStep>) {
+        // With continuous change, an action with rates shows the time it
+        // has left (see [`super::continuous::ContState::remaining`]).
+        let remaining = self.cont.as_ref().map(|c| c.remaining.as_slice());
         out.extend(self.open.iter().map(|o| crate::heuristic::view::OpenStep {
             action: o.action,
             start: self.stn.earliest(o.start_node),
             min_duration: o.lo,
-            duration: o.value,
+            duration: remaining
+                .and_then(|r| r.iter().find(|&&(n, _)| n == o.start_node))
+                .map_or(o.value, |&(_, left)| left),
         }));
     }
 

@@ -16,7 +16,7 @@ use super::limits::{LimitHit, Watch};
 use super::snap::{SnapTable, SnapTouch};
 use super::state::{trace_iter, OpenAction, State, StepKind, TraceNode};
 use crate::schedule::duration::{choose_duration, DurationChoice, DurationMode};
-use crate::schedule::{Objective, Stn, Ticks, EPSILON};
+use crate::schedule::{Stn, Ticks, EPSILON};
 use crate::task::{ActionId, AssignOp, Condition, Effects, GroundAction, Task};
 use std::rc::Rc;
 
@@ -328,9 +328,8 @@ impl<'t> Successors<'t> {
             return None;
         }
         if let Some(m) = &self.continuous {
-            // The final LP: the goal's rows, the makespan minimised.
-            let rows = m.goal_rows(self.task(), &cur)?.ok()?;
-            m.reschedule(&mut cur, &rows, Objective::Makespan).ok()?;
+            // The final LP: the goal's rows, the metric (or makespan) optimised.
+            m.final_schedule(self.task(), &mut cur)?;
             let metric_values = cur.values.clone();
             return Some(Finished {
                 state: cur,
