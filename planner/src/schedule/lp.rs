@@ -54,6 +54,8 @@ pub struct LpStats {
     /// Sums over the calls, for averages.
     pub columns: u64,
     pub rows: u64,
+    /// Schedules found without an LP ([`fits_without_lp`]).
+    pub avoided: u64,
 }
 
 static CALLS: AtomicU64 = AtomicU64::new(0);
@@ -62,6 +64,7 @@ static SNAP_FAILED: AtomicU64 = AtomicU64::new(0);
 static NANOS: AtomicU64 = AtomicU64::new(0);
 static COLUMNS: AtomicU64 = AtomicU64::new(0);
 static ROWS: AtomicU64 = AtomicU64::new(0);
+static AVOIDED: AtomicU64 = AtomicU64::new(0);
 
 /// The counters so far.
 pub fn lp_stats() -> LpStats {
@@ -72,7 +75,67 @@ pub fn lp_stats() -> LpStats {
         nanos: NANOS.load(Ordering::Relaxed),
         columns: COLUMNS.load(Ordering::Relaxed),
         rows: ROWS.load(Ordering::Relaxed),
+        avoided: AVOIDED.load(Ordering::Relaxed),
     }
+}
+
+/// A schedule meeting `stn` and `rows` found without an LP, when there is
+/// an easy one: the STN's earliest times when every row holds there (then
+/// they are also the LP's [`Objective::Earliest`] optimum, since every
+/// feasible schedule is at least as late), else `base` (a previous
+/// schedule, e.g. the parent state's) raised just enough to meet every STN
+/// constraint (a few passes, no LP) when every row holds there. Exact: the
+/// rows and constraints are checked on the tick grid.
+pub fn fits_without_lp(stn: &Stn, rows: &[&Row], base: Option<&[Ticks]>) -> Option<Vec<Ticks>> {
+    let earliest = stn.earliest_all();
+    if rows.iter().all(|r| r.holds_at(earliest)) {
+        AVOIDED.fetch_add(1, Ordering::Relaxed);
+        return Some(earliest.to_vec());
+    }
+    let times = raise_to_fit(stn, base?)?;
+    if rows.iter().all(|r| r.holds_at(&times)) {
+        AVOIDED.fetch_add(1, Ordering::Relaxed);
+        return Some(times);
+    }
+    None
+}
+
+/// Most passes over the constraints [`raise_to_fit`] makes.
+const RAISE_PASSES: usize = 8;
+
+/// `base` (ticks per node; nodes past its end start at their earliest
+/// time) raised until every STN constraint holds; `None` when that does not
+/// settle within [`RAISE_PASSES`] passes or would move the origin.
+fn raise_to_fit(stn: &Stn, base: &[Ticks]) -> Option<Vec<Ticks>> {
+    let earliest = stn.earliest_all();
+    let mut times: Vec<Ticks> = earliest
+        .iter()
+        .enumerate()
+        .map(|(k, &e)| base.get(k).copied().unwrap_or(e).max(e))
+        .collect();
+    *times.first_mut()? = 0;
+    let edges = stn.edges();
+    for _ in 0..RAISE_PASSES {
+        let mut changed = false;
+        for e in &edges {
+            if e.weight.abs() >= UNBOUNDED {
+                continue;
+            }
+            let need = times.get(e.from as usize)? + e.weight;
+            let to = times.get_mut(e.to as usize)?;
+            if *to < need {
+                if e.to == 0 {
+                    return None;
+                }
+                *to = need;
+                changed = true;
+            }
+        }
+        if !changed {
+            return Some(times);
+        }
+    }
+    None
 }
 
 /// Weights at or beyond this many ticks are "no bound".

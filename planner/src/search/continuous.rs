@@ -30,6 +30,7 @@
 
 use super::eval::View;
 use super::state::{OpenAction, State, NO_MAX};
+use crate::schedule::lp::fits_without_lp;
 use crate::schedule::{
     scheduler_for, to_units, Form, LpFailure, Objective, Row, RowOp, Ticks, EPSILON,
 };
@@ -135,9 +136,8 @@ impl ContinuousModel {
             }
             // A duration that effects read, or over which a rate acts, is the
             // LP's to choose (within its bounds).
-            lp_duration[i] = a.durative
-                && (reads_duration(a) || !a.continuous.is_empty())
-                && !point_duration(a);
+            lp_duration[i] =
+                a.durative && (reads_duration(a) || !a.continuous.is_empty()) && !point_duration(a);
         }
         let any_continuous = continuous_vars.iter().any(|&c| c);
         if !any_continuous && !lp_duration.iter().any(|&d| d) {
@@ -526,22 +526,26 @@ impl ContinuousModel {
             cs.forms = post;
             cs.rates = rates;
             cs.last_chain = node;
-            let mut timed = Vec::with_capacity(rows.len());
+            let mut timed: Vec<Row> = Vec::with_capacity(rows.len());
             for r in rows {
                 if r.form.is_constant() {
                     if !r.holds_constant() {
                         return None;
                     }
-                } else {
+                } else if !timed.contains(&r) {
+                    // An invariant of an action open on both sides of a step
+                    // that leaves its variables alone gives the same row
+                    // before and after: one is enough.
                     timed.push(r);
                 }
             }
             cs.push_rows(timed);
         }
-        cs.schedule = None;
+        let base = cs.schedule.take();
         next.cont = Some(cs);
         if next.cont.as_ref()?.row_count > 0 {
-            self.reschedule(next, &[], &Objective::Earliest).ok()?;
+            self.reschedule_step(next, base.as_deref().map(Vec::as_slice))
+                .ok()?;
         } else {
             self.refresh_values(next, None);
         }
@@ -611,6 +615,25 @@ impl ContinuousModel {
             }
         };
         Some(Some(out))
+    }
+
+    /// A schedule for a state during the search: one that meets every row
+    /// without an LP when there is an easy one ([`fits_without_lp`]: the
+    /// earliest times, or the parent's schedule `base` raised to meet the
+    /// new constraints), else the LP's earliest schedule. Only feasibility
+    /// matters here; the final LP at a goal chooses the plan's times.
+    fn reschedule_step(&self, s: &mut State, base: Option<&[Ticks]>) -> Result<(), LpFailure> {
+        let cs = s.cont.as_ref().ok_or(LpFailure::Infeasible)?;
+        let rows = cs.rows();
+        if let Some(times) = fits_without_lp(&s.stn, &rows, base) {
+            let times = Rc::new(times);
+            self.refresh_values(s, Some(&times));
+            if let Some(cs) = s.cont.as_mut() {
+                cs.schedule = Some(times);
+            }
+            return Ok(());
+        }
+        self.reschedule(s, &[], &Objective::Earliest)
     }
 
     /// Solves the state's LP (its rows plus `extra`) and stores the schedule

@@ -31,6 +31,8 @@ pub struct SearchStats {
     /// [`crate::schedule::lp_stats`]).
     pub lp_calls: u64,
     pub lp_micros: u64,
+    /// States scheduled without an LP (see [`crate::schedule::lp::fits_without_lp`]).
+    pub lp_avoided: u64,
 }
 
 impl SearchStats {
@@ -46,6 +48,7 @@ impl SearchStats {
         self.ehc_failed |= o.ehc_failed;
         self.lp_calls += o.lp_calls;
         self.lp_micros += o.lp_micros;
+        self.lp_avoided += o.lp_avoided;
     }
 }
 

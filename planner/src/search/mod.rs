@@ -166,6 +166,7 @@ pub fn solve_anytime(
     let lp_after = crate::schedule::lp_stats();
     result.stats.lp_calls = lp_after.calls.saturating_sub(lp_before.calls);
     result.stats.lp_micros = lp_after.nanos.saturating_sub(lp_before.nanos) / 1000;
+    result.stats.lp_avoided = lp_after.avoided.saturating_sub(lp_before.avoided);
     Ok(result)
 }
 

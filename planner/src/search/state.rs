@@ -200,13 +200,15 @@ impl crate::heuristic::view::StateView for State {
         // With continuous change, an action with rates shows the time it
         // has left (see [`super::continuous::ContState::remaining`]).
         let remaining = self.cont.as_ref().map(|c| c.remaining.as_slice());
-        out.extend(self.open.iter().map(|o| crate::heuristic::view::OpenStep {
-            action: o.action,
-            start: self.stn.earliest(o.start_node),
-            min_duration: o.lo,
-            duration: remaining
-                .and_then(|r| r.iter().find(|&&(n, _)| n == o.start_node))
-                .map_or(o.value, |&(_, left)| left),
+        out.extend(self.open.iter().map(|o| {
+            crate::heuristic::view::OpenStep {
+                action: o.action,
+                start: self.stn.earliest(o.start_node),
+                min_duration: o.lo,
+                duration: remaining
+                    .and_then(|r| r.iter().find(|&&(n, _)| n == o.start_node))
+                    .map_or(o.value, |&(_, left)| left),
+            }
         }));
     }
 
