@@ -307,6 +307,35 @@ mod tests {
         );
     }
 
+    /// Without an LP: the earliest times when they meet the rows, else the
+    /// base schedule raised to the constraints, else nothing.
+    #[test]
+    fn schedules_without_lp_meet_every_row() {
+        let mut stn = Stn::new();
+        let a = stn.add_node();
+        let b = stn.add_node();
+        stn.add(a, b, 1000).unwrap();
+        // t[b] >= 2: not at the earliest times (b at 1).
+        let mut late = Form::time(b);
+        late.constant = -2.0;
+        let row = Row {
+            form: late,
+            op: RowOp::Ge,
+        };
+        assert_eq!(fits_without_lp(&stn, &[], None), Some(vec![0, 0, 1000]));
+        assert_eq!(fits_without_lp(&stn, &[&row], None), None);
+        // A base with b at 2.5 meets it; a with a later constraint is raised.
+        let base = vec![0, 0, 2500];
+        let c = stn.add_node();
+        stn.add(b, c, 1).unwrap();
+        let times = fits_without_lp(&stn, &[&row], Some(&base)).unwrap();
+        assert_eq!(times, vec![0, 0, 2500, 2501]);
+        let refs = [&row];
+        assert!(schedule_holds(&times, &stn.edges(), &refs));
+        // A base too early for the row is not accepted.
+        assert_eq!(fits_without_lp(&stn, &[&row], Some(&[0, 0, 1500])), None);
+    }
+
     proptest::proptest! {
         /// Whatever rows and constraints, a returned schedule satisfies every
         /// STN constraint and every row exactly on the tick grid.
