@@ -194,6 +194,14 @@ fn refuels_during_a_run_are_planned_from_the_relaxation() {
       (:goal (ran)))";
     let plan = solve_valid(GENERATOR, problem);
     assert!(plan.matches("(refuel").count() >= 3, "{plan}");
+    // Most states are scheduled without an LP (the rows hold at the
+    // earliest times or at the parent's schedule raised).
+    let (d, p) = parse(GENERATOR, problem);
+    let g = ground(&d, &p, &GroundOptions::default()).expect("grounds");
+    let mut opts = SearchOptions::default();
+    opts.limits.deadline = Some(std::time::Instant::now() + std::time::Duration::from_secs(60));
+    let stats = solve(&g.task, &opts).expect("supported").stats;
+    assert!(stats.lp_avoided > stats.lp_calls, "{stats:?}");
     let (gs, gd) = step(&plan, "generate");
     let (rs, _) = step(&plan, "refuel");
     assert!(rs > gs && rs < gs + gd, "{plan}");
