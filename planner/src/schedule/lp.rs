@@ -10,7 +10,7 @@
 //! exactly (rows with [`super::linear::ROW_TOLERANCE`]). A schedule that
 //! fails the check is never returned.
 
-use super::linear::{Row, RowOp};
+use super::linear::{Form, Row, RowOp};
 use super::stn::{Stn, Ticks, TICKS_PER_UNIT};
 use good_lp::{microlp, variable, Expression, ProblemVariables, SolverModel, Variable};
 use good_lp::{Solution, WithTimeLimit};
@@ -18,13 +18,20 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// What the schedule optimises.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Objective {
     /// The sum of all times (every node as early as the rows allow).
     Earliest,
     /// The latest time of any node, then the sum of times.
     Makespan,
+    /// A plan metric: `total_time` × the latest time of any node plus
+    /// `form` (over node times), minimised; ties go to earlier times.
+    Minimise { form: Form, total_time: f64 },
 }
+
+/// Weight of the sum of times under [`Objective::Minimise`]: it only breaks
+/// ties between schedules of (almost) the same metric.
+const TIE_BREAK: f64 = 1e-7;
 
 /// Why no schedule was returned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,6 +54,8 @@ pub struct LpStats {
     /// Sums over the calls, for averages.
     pub columns: u64,
     pub rows: u64,
+    /// Schedules found without an LP ([`fits_without_lp`]).
+    pub avoided: u64,
 }
 
 static CALLS: AtomicU64 = AtomicU64::new(0);
@@ -55,6 +64,7 @@ static SNAP_FAILED: AtomicU64 = AtomicU64::new(0);
 static NANOS: AtomicU64 = AtomicU64::new(0);
 static COLUMNS: AtomicU64 = AtomicU64::new(0);
 static ROWS: AtomicU64 = AtomicU64::new(0);
+static AVOIDED: AtomicU64 = AtomicU64::new(0);
 
 /// The counters so far.
 pub fn lp_stats() -> LpStats {
@@ -65,7 +75,67 @@ pub fn lp_stats() -> LpStats {
         nanos: NANOS.load(Ordering::Relaxed),
         columns: COLUMNS.load(Ordering::Relaxed),
         rows: ROWS.load(Ordering::Relaxed),
+        avoided: AVOIDED.load(Ordering::Relaxed),
     }
+}
+
+/// A schedule meeting `stn` and `rows` found without an LP, when there is
+/// an easy one: the STN's earliest times when every row holds there (then
+/// they are also the LP's [`Objective::Earliest`] optimum, since every
+/// feasible schedule is at least as late), else `base` (a previous
+/// schedule, e.g. the parent state's) raised just enough to meet every STN
+/// constraint (a few passes, no LP) when every row holds there. Exact: the
+/// rows and constraints are checked on the tick grid.
+pub fn fits_without_lp(stn: &Stn, rows: &[&Row], base: Option<&[Ticks]>) -> Option<Vec<Ticks>> {
+    let earliest = stn.earliest_all();
+    if rows.iter().all(|r| r.holds_at(earliest)) {
+        AVOIDED.fetch_add(1, Ordering::Relaxed);
+        return Some(earliest.to_vec());
+    }
+    let times = raise_to_fit(stn, base?)?;
+    if rows.iter().all(|r| r.holds_at(&times)) {
+        AVOIDED.fetch_add(1, Ordering::Relaxed);
+        return Some(times);
+    }
+    None
+}
+
+/// Most passes over the constraints [`raise_to_fit`] makes.
+const RAISE_PASSES: usize = 8;
+
+/// `base` (ticks per node; nodes past its end start at their earliest
+/// time) raised until every STN constraint holds; `None` when that does not
+/// settle within [`RAISE_PASSES`] passes or would move the origin.
+fn raise_to_fit(stn: &Stn, base: &[Ticks]) -> Option<Vec<Ticks>> {
+    let earliest = stn.earliest_all();
+    let mut times: Vec<Ticks> = earliest
+        .iter()
+        .enumerate()
+        .map(|(k, &e)| base.get(k).copied().unwrap_or(e).max(e))
+        .collect();
+    *times.first_mut()? = 0;
+    let edges = stn.edges();
+    for _ in 0..RAISE_PASSES {
+        let mut changed = false;
+        for e in &edges {
+            if e.weight.abs() >= UNBOUNDED {
+                continue;
+            }
+            let need = times.get(e.from as usize)? + e.weight;
+            let to = times.get_mut(e.to as usize)?;
+            if *to < need {
+                if e.to == 0 {
+                    return None;
+                }
+                *to = need;
+                changed = true;
+            }
+        }
+        if !changed {
+            return Some(times);
+        }
+    }
+    None
 }
 
 /// Weights at or beyond this many ticks are "no bound".
@@ -76,7 +146,7 @@ const SOLVE_SECONDS: f64 = 2.0;
 
 /// Solves `stn`'s constraints with `rows`, returning one snapped time per
 /// STN node (ticks; index 0 is the origin at 0) that satisfies all of them.
-pub fn solve(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks>, LpFailure> {
+pub fn solve(stn: &Stn, rows: &[&Row], objective: &Objective) -> Result<Vec<Ticks>, LpFailure> {
     let t0 = Instant::now();
     // With rounding slack first; a problem tight at a grid point (a battery
     // exactly empty at an end) has no slack, so it is solved again without
@@ -102,7 +172,7 @@ pub fn solve(stn: &Stn, rows: &[&Row], objective: Objective) -> Result<Vec<Ticks
 fn solve_inner(
     stn: &Stn,
     rows: &[&Row],
-    objective: Objective,
+    objective: &Objective,
     with_slack: bool,
 ) -> Result<Vec<Ticks>, LpFailure> {
     let unit = TICKS_PER_UNIT as f64;
@@ -118,10 +188,25 @@ fn solve_inner(
         })
         .collect();
     let sum: Expression = times.iter().skip(1).sum();
-    let makespan = (objective == Objective::Makespan).then(|| vars.add(variable().min(0.0)));
-    let goal = match makespan {
-        Some(m) => Expression::from(m) * (n as f64 + 1.0) + sum,
-        None => sum,
+    let needs_makespan = match objective {
+        Objective::Earliest => false,
+        Objective::Makespan => true,
+        Objective::Minimise { total_time, .. } => *total_time != 0.0,
+    };
+    let makespan = needs_makespan.then(|| vars.add(variable().min(0.0)));
+    let goal = match (objective, makespan) {
+        (Objective::Makespan, Some(m)) => Expression::from(m) * (n as f64 + 1.0) + sum,
+        (Objective::Minimise { form, total_time }, m) => {
+            let mut goal = sum * TIE_BREAK;
+            if let Some(m) = m {
+                goal += Expression::from(m) * *total_time;
+            }
+            for &(c, k) in &form.terms {
+                goal += *times.get(c as usize).ok_or(LpFailure::Infeasible)? * k;
+            }
+            goal
+        }
+        _ => sum,
     };
     let mut problem = vars.minimise(goal).using(microlp);
     problem = problem.with_time_limit(SOLVE_SECONDS);
@@ -210,16 +295,45 @@ mod tests {
             form: battery,
             op: RowOp::Ge,
         };
-        let t = solve(&stn, &[&row], Objective::Makespan).unwrap();
+        let t = solve(&stn, &[&row], &Objective::Makespan).unwrap();
         assert_eq!(t[start as usize], 0);
         assert_eq!(t[end as usize], 1000);
         // Pin the start at 0 and force the end late: infeasible.
         stn.fix(start, 0).unwrap();
         stn.add(0, end, 3334).unwrap();
         assert_eq!(
-            solve(&stn, &[&row], Objective::Earliest),
+            solve(&stn, &[&row], &Objective::Earliest),
             Err(LpFailure::Infeasible)
         );
+    }
+
+    /// Without an LP: the earliest times when they meet the rows, else the
+    /// base schedule raised to the constraints, else nothing.
+    #[test]
+    fn schedules_without_lp_meet_every_row() {
+        let mut stn = Stn::new();
+        let a = stn.add_node();
+        let b = stn.add_node();
+        stn.add(a, b, 1000).unwrap();
+        // t[b] >= 2: not at the earliest times (b at 1).
+        let mut late = Form::time(b);
+        late.constant = -2.0;
+        let row = Row {
+            form: late,
+            op: RowOp::Ge,
+        };
+        assert_eq!(fits_without_lp(&stn, &[], None), Some(vec![0, 0, 1000]));
+        assert_eq!(fits_without_lp(&stn, &[&row], None), None);
+        // A base with b at 2.5 meets it; a with a later constraint is raised.
+        let base = vec![0, 0, 2500];
+        let c = stn.add_node();
+        stn.add(b, c, 1).unwrap();
+        let times = fits_without_lp(&stn, &[&row], Some(&base)).unwrap();
+        assert_eq!(times, vec![0, 0, 2500, 2501]);
+        let refs = [&row];
+        assert!(schedule_holds(&times, &stn.edges(), &refs));
+        // A base too early for the row is not accepted.
+        assert_eq!(fits_without_lp(&stn, &[&row], Some(&[0, 0, 1500])), None);
     }
 
     proptest::proptest! {
@@ -247,7 +361,7 @@ mod tests {
             }).collect();
             let refs: Vec<&Row> = built.iter().collect();
             for objective in [Objective::Earliest, Objective::Makespan] {
-                if let Ok(times) = solve(&stn, &refs, objective) {
+                if let Ok(times) = solve(&stn, &refs, &objective) {
                     // Checked here independently of `schedule_holds`.
                     proptest::prop_assert_eq!(times[0], 0);
                     for e in stn.edges() {
