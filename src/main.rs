@@ -41,6 +41,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    restore_default_sigpipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Check(args)) => cmd::check::run(args),
@@ -58,5 +59,18 @@ fn main() -> ExitCode {
             eprintln!("error: {err:#}");
             exit::Code::InputError.into()
         }
+    }
+}
+
+/// Rust ignores SIGPIPE, so a write to a closed pipe (`tplan validate -v ... |
+/// head`) fails, and `println!` panics on the failure. A command-line tool
+/// should end quietly as `cat` does: with the default action a closed stdout
+/// ends the process by SIGPIPE (docs/exit-codes.md). Files written through
+/// `pddl::output` are replaced whole, so none is left half-written.
+fn restore_default_sigpipe() {
+    // SAFETY: called first thing in `main`, before any thread exists; it sets
+    // the disposition of one signal to its default, which has no handler.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }

@@ -141,3 +141,36 @@ fn input_errors_and_unsupported_features_have_their_exit_codes() {
     // (exponential change) is refused by name.
     assert!(err.contains("exponential continuous change"), "{err}");
 }
+
+/// A reader that stops early (`tplan validate -v ... | head -1`) ends the
+/// process by SIGPIPE, never with a panic.
+#[test]
+fn a_closed_stdout_ends_quietly_by_sigpipe() {
+    use std::io::Read;
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::{Command, Stdio};
+    // A hundred copies of the plan: a trace of about 230 KB, well beyond a
+    // pipe's buffer, so the writer must meet the closed pipe.
+    let plan = uav("plan.valid.txt");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tplan"))
+        .args(["validate", "-v", &uav("domain.pddl"), &uav("problem.pddl")])
+        .args(std::iter::repeat_n(&plan, 100))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the tplan binary runs");
+    // Read one byte, then close the pipe before the trace is written.
+    let mut stdout = child.stdout.take().expect("piped stdout");
+    let mut first = [0u8; 1];
+    let _ = stdout.read(&mut first);
+    drop(stdout);
+    let mut stderr = String::new();
+    let _ = child
+        .stderr
+        .take()
+        .expect("piped stderr")
+        .read_to_string(&mut stderr);
+    let status = child.wait().expect("tplan ends");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(status.signal(), Some(libc::SIGPIPE), "{status:?}\n{stderr}");
+}
