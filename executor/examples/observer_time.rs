@@ -71,14 +71,14 @@ fn main() {
                     continue;
                 };
                 lap(1, &mut t);
-                let belief = gm::predict(&m, &area, &sim);
+                let belief = gm::predict(&m, &area, Some(&sim));
                 lap(2, &mut t);
-                let centres = gm::pattern_centres(&m, &area, &sim, &belief);
+                let centres = gm::pattern_centres(&m, &area, Some(&sim), &belief);
                 lap(3, &mut t);
                 let mut placed = gm::place_patterns(&m, &area, centres);
-                placed.extend(gm::contour_patterns(&m, &area, &sim, &belief));
+                placed.extend(gm::contour_patterns(&m, &area, Some(&sim), &belief));
                 lap(4, &mut t);
-                let rated = gm::rate_patterns(&m, &area, &sim, placed);
+                let rated = gm::rate_patterns(&m, &area, Some(&sim), placed);
                 lap(5, &mut t);
                 let kept = gm::select_patterns(&m, rated);
                 lap(6, &mut t);

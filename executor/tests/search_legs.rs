@@ -176,8 +176,8 @@ fn the_destinations_are_the_papers_fixed_set_of_the_most_populous_places() {
         let b = observer::believe(&map, &request, &cfg, &projection).expect("belief");
         b.mission
             .simulation
-            .destinations
             .iter()
+            .flat_map(|sim| &sim.destinations)
             .map(|d| d.name.clone())
             .collect::<Vec<String>>()
     };

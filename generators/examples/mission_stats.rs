@@ -26,7 +26,14 @@ fn main() {
             cfg.pd = PdSource::Heuristic;
         }
         let m = generate(&map, &cfg).expect("mission");
-        let dests = &m.simulation.destinations;
+        let Some(sim) = &m.simulation else {
+            println!(
+                "| {seed} | {} | none in the sector | | | | |",
+                m.candidates.len()
+            );
+            continue;
+        };
+        let dests = &sim.destinations;
         // A destination's stream is reached when a candidate covers a cell
         // of its route at least 10 km from the LKP.
         let mut reached = 0;
@@ -54,7 +61,6 @@ fn main() {
             .iter()
             .flat_map(|c| c.covered.iter().copied())
             .collect();
-        let sim = &m.simulation;
         let (mut inside, mut travelling) = (0usize, 0usize);
         for j in 0..2000 {
             let tr = sim.particle(seed, j);

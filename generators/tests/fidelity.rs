@@ -59,7 +59,11 @@ fn every_checkpoint_gets_its_candidate_and_every_stream_is_searched() {
 fn fifteen_destinations_inside_the_area_with_equal_priors() {
     for v in [Vehicle::Uav, Vehicle::QuadOperate] {
         let m = mission(v, PdSource::Mcs, 200);
-        let d = &m.simulation.destinations;
+        let d = &m
+            .simulation
+            .as_ref()
+            .expect("an MCS mission simulates")
+            .destinations;
         assert_eq!(
             d.len(),
             15,

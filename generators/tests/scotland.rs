@@ -100,7 +100,7 @@ fn every_vehicle_and_pd_emits_a_problem_that_parses_and_checks() {
 #[test]
 fn windows_bracket_the_particles_arrival_times() {
     let m = mission(Vehicle::Uav, PdSource::Mcs, 500);
-    let sim = &m.simulation;
+    let sim = m.simulation.as_ref().expect("an MCS mission simulates");
     let mut seen = 0;
     for j in 0..500 {
         let tr = sim.particle(m.config.seed, j);
@@ -303,6 +303,8 @@ fn a_small_custom_map_file_makes_a_mission() {
     let m = generate(&map, &cfg).expect("mission");
     let names: Vec<&str> = m
         .simulation
+        .as_ref()
+        .expect("an MCS mission simulates")
         .destinations
         .iter()
         .map(|d| d.name.as_str())
@@ -310,4 +312,36 @@ fn a_small_custom_map_file_makes_a_mission() {
     assert_eq!(names, ["North", "East"], "West lies behind the sector");
     assert!(m.candidates.len() >= 2);
     assert_parses_and_checks(Vehicle::Uav, &problem_text(&m, "custom"));
+}
+
+/// The hand-built baseline reads no destination, so a sector that holds none
+/// of the places still gets its mission; the Monte Carlo model needs one.
+#[test]
+fn a_sector_without_places_is_an_error_only_for_the_monte_carlo_model() {
+    let text = "tplan-map 1\nname \"Grid town\"\ndefault-terrain rough\n\
+        place \"West\" 56.0 -4.3 1000\nplace \"North\" 56.25 -4.0 3000\nplace \"East\" 56.0 -3.7 2000\n\
+        road \"M1\" motorway 20 70 56.0 -4.3 56.0 -3.7\n\
+        road \"A1\" a-road 20 60 56.0 -4.0 56.25 -4.0\n\
+        road \"B1\" b-road 20 30 56.0 -4.0 55.85 -4.0\n";
+    let map = generators::map::parse_map(text).expect("map parses");
+    let mut cfg = MissionConfig::new(Vehicle::Uav);
+    cfg.lkp = generators::map::LatLon {
+        lat: 56.0,
+        lon: -4.0,
+    };
+    // Due south, 60 degrees wide: the B road, and none of the three places.
+    cfg.bearing_deg = 180.0;
+    cfg.half_angle_deg = 30.0;
+    cfg.particles = 500;
+    let err = generate(&map, &cfg)
+        .err()
+        .expect("no destination for the MCS");
+    assert!(err.to_string().contains("most populous places"), "{err}");
+    cfg.pd = PdSource::Heuristic;
+    let m = generate(&map, &cfg).expect("the baseline needs no destination");
+    assert!(m.simulation.is_none());
+    assert!(!m.candidates.is_empty());
+    let problem = problem_text(&m, "south");
+    assert!(problem.contains("; destinations: \n"), "{problem}");
+    assert_parses_and_checks(Vehicle::Uav, &problem);
 }

@@ -333,7 +333,10 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         mission.graph.grid.nx,
         mission.graph.grid.ny,
         mission.graph.node_count(),
-        mission.simulation.destinations.len()
+        mission
+            .simulation
+            .as_ref()
+            .map_or(0, |sim| sim.destinations.len())
     )?;
     for f in ["domain.pddl", "problem.pddl", "map.svg", "map.png"] {
         writeln!(out, "wrote {}", args.out.join(f).display())?;

@@ -355,8 +355,8 @@ pub fn header(m: &Mission, command: &str) -> String {
     );
     let dests: Vec<String> = m
         .simulation
-        .destinations
         .iter()
+        .flat_map(|sim| &sim.destinations)
         .map(|d| format!("{} {:.3}", d.name, d.prior))
         .collect();
     let _ = writeln!(o, "; destinations: {}", dests.join(", "));
@@ -364,7 +364,10 @@ pub fn header(m: &Mission, command: &str) -> String {
         let rule = match (c.checkpoint, c.stream) {
             (Some(k), Some(d)) => format!(
                 " @checkpoint {k} stream {}",
-                m.simulation.destinations[d].name
+                m.simulation
+                    .as_ref()
+                    .and_then(|sim| sim.destinations.get(d))
+                    .map_or("?", |dest| dest.name.as_str())
             ),
             (Some(k), None) => format!(" @checkpoint {k}"),
             _ => String::new(),

@@ -63,6 +63,18 @@ pub struct Marginals {
     pub streams: Vec<Vec<Vec<(u32, u32)>>>,
 }
 
+impl Marginals {
+    /// No particle at any of `times`.
+    pub fn empty(times: &[f64]) -> Marginals {
+        Marginals {
+            particles: 0,
+            times: times.to_vec(),
+            counts: vec![Vec::new(); times.len()],
+            streams: vec![Vec::new(); times.len()],
+        }
+    }
+}
+
 fn tally(nodes: impl Iterator<Item = u32>) -> Vec<(u32, u32)> {
     let mut nodes: Vec<u32> = nodes.filter(|&n| n != u32::MAX).collect();
     nodes.sort_unstable();

@@ -86,7 +86,10 @@ pub struct Mission {
     pub graph: RoadGraph,
     pub tree: PathTree,
     pub source: u32,
-    pub simulation: Simulation,
+    /// The Monte Carlo model of the target's journeys; `None` only for a
+    /// hand-built baseline mission whose sector holds none of the places
+    /// (the baseline reads no destination).
+    pub simulation: Option<Simulation>,
     pub marginals: Option<Marginals>,
     pub heuristic: Option<Vec<f64>>,
     pub candidates: Vec<Candidate>,
@@ -277,14 +280,18 @@ pub enum Belief {
 }
 
 /// Runs the MCS or builds the baseline's map.
-pub fn predict(cfg: &MissionConfig, area: &SearchArea, sim: &Simulation) -> Belief {
+/// Without a simulation (no destination) the Monte Carlo map counts no particle.
+pub fn predict(cfg: &MissionConfig, area: &SearchArea, sim: Option<&Simulation>) -> Belief {
     match cfg.pd {
-        PdSource::Mcs => Belief::Mcs(sim.run(
-            cfg.seed,
-            cfg.particles,
-            &checkpoint_times(cfg),
-            cfg.marginal,
-        )),
+        PdSource::Mcs => Belief::Mcs(match sim {
+            Some(sim) => sim.run(
+                cfg.seed,
+                cfg.particles,
+                &checkpoint_times(cfg),
+                cfg.marginal,
+            ),
+            None => Marginals::empty(&checkpoint_times(cfg)),
+        }),
         PdSource::Heuristic => Belief::Heuristic(heuristic::heuristic_map(
             &area.terrain,
             &area.graph,
@@ -330,7 +337,7 @@ impl CentreRule {
 pub fn pattern_centres(
     cfg: &MissionConfig,
     area: &SearchArea,
-    sim: &Simulation,
+    sim: Option<&Simulation>,
     belief: &Belief,
 ) -> Vec<(Point, CentreRule)> {
     let graph = &area.graph;
@@ -354,7 +361,8 @@ pub fn pattern_centres(
             }
             if cfg.stream_candidates {
                 for k in 1..m.times.len() {
-                    for (d, dest) in sim.destinations.iter().enumerate() {
+                    let destinations = sim.map_or(&[][..], |sim| &sim.destinations);
+                    for (d, dest) in destinations.iter().enumerate() {
                         let best = m.streams[k][d]
                             .iter()
                             .filter(|e| e.0 != dest.node && e.0 != area.source)
@@ -431,7 +439,7 @@ pub fn place_patterns(
 pub fn contour_patterns(
     cfg: &MissionConfig,
     area: &SearchArea,
-    sim: &Simulation,
+    sim: Option<&Simulation>,
     belief: &Belief,
 ) -> Vec<Placed> {
     let p = &cfg.profile.patterns;
@@ -453,7 +461,7 @@ pub fn contour_patterns(
                     .map(|&c| graph.cell_node[c])
                     .filter(|&n| n != u32::MAX)
                     .collect();
-                sim.destinations
+                sim.map_or(&[][..], |sim| &sim.destinations)
                     .iter()
                     .filter(|d| d.path.iter().any(|n| nodes.contains(n)))
                     .map(|d| d.prior)
@@ -498,7 +506,7 @@ pub struct Rated {
 pub fn rate_patterns(
     cfg: &MissionConfig,
     area: &SearchArea,
-    sim: &Simulation,
+    sim: Option<&Simulation>,
     placed: Vec<Placed>,
 ) -> Vec<Rated> {
     let graph = &area.graph;
@@ -516,7 +524,8 @@ pub fn rate_patterns(
         let timing = match cfg.pd {
             PdSource::Mcs => reward::presence(graph, &area.tree, &covered).map(|presence| {
                 let (a, b) = presence;
-                let passage = reward::passage_stats(sim, graph, pl.shape.centre, &covered)
+                let passage = sim
+                    .and_then(|sim| reward::passage_stats(sim, graph, pl.shape.centre, &covered))
                     .unwrap_or(((a + b) / 2.0, (b - a) / 4.0));
                 (presence, passage)
             }),
@@ -705,19 +714,40 @@ pub fn flight_times(waypoints: &[Waypoint], speed: f64) -> Vec<(usize, usize, f6
     fly
 }
 
+/// The destinations and the Monte Carlo model of the journeys to them. The
+/// hand-built baseline (`--pd heuristic`) reads no destination (Sect. 8.1), so
+/// for it a sector without any of the places is no error: no simulation.
+fn simulate(
+    map: &Map,
+    cfg: &MissionConfig,
+    area: &SearchArea,
+) -> Result<Option<Simulation>, MissionError> {
+    let baseline = matches!(cfg.pd, PdSource::Heuristic);
+    let simulation = choose_destinations(map, cfg, area)
+        .and_then(|d| Ok(Simulation::new(&area.graph, &area.tree, &d)?));
+    match simulation {
+        Ok(sim) => Ok(Some(sim)),
+        Err(MissionError::NoDestination(_) | MissionError::Sim(SimError::NoDestination))
+            if baseline =>
+        {
+            Ok(None)
+        }
+        Err(e) => Err(e),
+    }
+}
+
 /// Runs the pipeline: search area, destinations, prediction, pattern
 /// centres, placement, contours, windows and rewards, selection, naming and
 /// pricing, the quadcopter's numbers, flight times.
 pub fn generate(map: &Map, cfg: &MissionConfig) -> Result<Mission, MissionError> {
     check(cfg)?;
     let area = SearchArea::lay(map, cfg)?;
-    let destinations = choose_destinations(map, cfg, &area)?;
-    let simulation = Simulation::new(&area.graph, &area.tree, &destinations)?;
-    let belief = predict(cfg, &area, &simulation);
-    let centres = pattern_centres(cfg, &area, &simulation, &belief);
+    let simulation = simulate(map, cfg, &area)?;
+    let belief = predict(cfg, &area, simulation.as_ref());
+    let centres = pattern_centres(cfg, &area, simulation.as_ref(), &belief);
     let mut placed = place_patterns(cfg, &area, centres);
-    placed.extend(contour_patterns(cfg, &area, &simulation, &belief));
-    let rated = rate_patterns(cfg, &area, &simulation, placed);
+    placed.extend(contour_patterns(cfg, &area, simulation.as_ref(), &belief));
+    let rated = rate_patterns(cfg, &area, simulation.as_ref(), placed);
     if rated.is_empty() {
         return Err(MissionError::NoCandidate);
     }

@@ -198,7 +198,7 @@ fn layers<DB: DrawingBackend>(
         }
     }
     // Destinations.
-    for d in &m.simulation.destinations {
+    for d in m.simulation.iter().flat_map(|sim| &sim.destinations) {
         let p = m.graph.node_centre(d.node);
         if p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1 {
             continue;
