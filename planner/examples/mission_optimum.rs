@@ -3,7 +3,7 @@
 //!
 //!     cargo run --release -p planner --example mission_optimum -- \
 //!         [--sizes 6-17] [--seeds 1-10] [--limit SECONDS] [--csv FILE] [--no-dominance] [--threads N]
-//!         [--relaxation auto|counting|timed]
+//!         [--relaxation auto|counting|timed] [--no-aspiration]
 //!
 //! Each mission is `tplan gen uav --seed S --max-patterns N --modes 2`
 //! (more modes when two do not give N candidates). One anytime run of
@@ -12,7 +12,9 @@
 //! validator, whose value must equal the planner's. Prints one line per
 //! mission and a table per size (mean and worst fraction). `--no-dominance`
 //! switches off the dominance pruning (`SearchOptions::dominance`);
-//! `--relaxation` forces the heuristic's graph (`SearchOptions::relaxation`).
+//! `--relaxation` forces the heuristic's graph (`SearchOptions::relaxation`);
+//! `--no-aspiration` runs the earlier improvement rounds
+//! (`SearchOptions::aspiration`, `planner::search::aspire`).
 
 #[path = "../tests/support/uav_optimum.rs"]
 mod uav_optimum;
@@ -61,12 +63,18 @@ fn main() {
     let mut limit = 10.0f64;
     let mut csv: Option<String> = None;
     let mut dominance = true;
+    let mut aspiration = true;
     let mut threads = 1usize;
     let mut relaxation = Relaxation::Auto;
     let mut i = 0;
     while i < args.len() {
         if args[i] == "--no-dominance" {
             dominance = false;
+            i += 1;
+            continue;
+        }
+        if args[i] == "--no-aspiration" {
+            aspiration = false;
             i += 1;
             continue;
         }
@@ -121,6 +129,7 @@ fn main() {
                 .task;
             let mut opts = SearchOptions {
                 dominance,
+                aspiration,
                 threads,
                 relaxation,
                 ..SearchOptions::default()

@@ -9,11 +9,14 @@
 //! that do not improve are expanded further, so a better plan may extend a
 //! worse one (the UAV adds a pattern) or be another plan entirely.
 //!
-//! A round tries enforced hill-climbing while it keeps succeeding, then
-//! best-first search: greedy (weight 1000) when the metric bound is part of
-//! the relaxed goal (then `h` estimates the distance to a better plan),
-//! otherwise weighted A* whose weight steps down (5, 3, 2, 1) after each
-//! improvement it finds. The run ends at a limit, or when a round exhausts its bounded
+//! When the metric bound is part of the relaxed goal (then `h` estimates the
+//! distance to a better plan) and [`SearchOptions::aspiration`] is on (the
+//! default), the rounds are [`aspire`]'s: climbs that aim beyond the
+//! incumbent and record every improvement on their way, and every fourth
+//! round a complete greedy search under a growing budget. Otherwise a round
+//! tries enforced hill-climbing while it keeps succeeding, then best-first
+//! search: greedy (weight 1000) with the metric bound, else weighted A*
+//! whose weight steps down (5, 3, 2, 1) after each improvement it finds. The run ends at a limit, or when a round exhausts its bounded
 //! space: then no better plan exists, unless duplicate pruning (which
 //! ignores temporal constraints) may have hidden one, which the result says.
 //!
@@ -23,6 +26,7 @@
 //! Every search of the run prunes states dominated in a monotone metric
 //! variable ([`super::dominance`]) unless [`SearchOptions::dominance`] is off.
 
+use super::aspire;
 use super::astar;
 use super::criterion::{Criterion, CriterionKind};
 use super::dominance::monotone_vars;
@@ -174,6 +178,10 @@ pub(crate) fn run(
         .iter()
         .position(|&w| w <= opts.weight)
         .unwrap_or(WEIGHT_STEPS.len() - 1);
+    let mut attempts = 0u32;
+    let mut climbs = 0u32;
+    let mut climbs_stuck = false;
+    let mut complete_budget = aspire::FIRST_BUDGET;
     let stop = loop {
         if first_only {
             break Stop::First;
@@ -186,6 +194,60 @@ pub(crate) fn run(
         }
         result.rounds += 1;
         let bound = criterion.relaxed_bound(best);
+        if bound.is_some() && opts.aspiration {
+            attempts += 1;
+            let complete = attempts % aspire::COMPLETE_EVERY == 0;
+            let alpha = if complete {
+                0.0
+            } else {
+                climbs += 1;
+                aspire::climb_aspiration(climbs - 1)
+            };
+
+            let aspired = aspire::target(best, alpha);
+            trpg.set_bound(criterion.relaxed_bound(aspired));
+            let mut engine = Engine::new(succ, trpg, opts.limits.clone());
+            engine.monotone = monotone.clone();
+            engine.bound = Some(Bound::new(criterion.clone(), best));
+            let mode = if complete {
+                // After climbs that all got stuck, the complete round runs
+                // until it improves (or exhausts); otherwise under a budget
+                // that doubles each time.
+                let budget = if climbs_stuck {
+                    u64::MAX
+                } else {
+                    complete_budget
+                };
+                complete_budget = complete_budget.saturating_mul(2);
+                climbs_stuck = true;
+                aspire::Mode::Complete(budget)
+            } else {
+                aspire::Mode::Climb(u64::from(attempts - 1))
+            };
+            let before = result.plans.len();
+            let ended = aspiration_round(&mut engine, &criterion, aspired, mode, &mut |plan| {
+                incumbent = record(plan, &mut result);
+                incumbent
+            });
+            stats.absorb(&engine.stats);
+            if !complete && result.plans.len() > before {
+                climbs_stuck = false;
+            }
+            match ended {
+                Ok(_) => {}
+                Err(NoPlan::Limit(hit)) => {
+                    if opts.exit_after {
+                        std::mem::forget(engine);
+                    }
+                    break Stop::Limit(hit);
+                }
+                // A climb that gets stuck proves nothing.
+                Err(NoPlan::Exhausted) if !complete => {}
+                Err(NoPlan::Exhausted) if engine.lossy => break Stop::Exhausted,
+                Err(NoPlan::Exhausted) => break Stop::Optimal,
+            }
+            continue;
+        }
         // With the bound in the relaxed goal, h measures the distance to an
         // improvement, and greedy search on it finds one fastest (UAV: 10
         // plans in 10 s instead of 5); otherwise h only measures the
@@ -223,6 +285,31 @@ pub(crate) fn run(
     result.stats = stats;
     result.elapsed = t0.elapsed();
     result
+}
+
+/// One aspiration round from the initial state ([`aspire`]).
+fn aspiration_round(
+    engine: &mut Engine<'_, '_>,
+    criterion: &Criterion,
+    aspired: f64,
+    mode: aspire::Mode,
+    record: &mut dyn FnMut(Plan) -> Option<f64>,
+) -> Result<aspire::RoundEnd, NoPlan> {
+    let init = engine.succ.initial();
+    if let Some(plan) = engine.goal(&init) {
+        record(plan);
+        return Ok(aspire::RoundEnd::Reached);
+    }
+    let Some(est) = engine.evaluate(&init)? else {
+        return Err(NoPlan::Exhausted);
+    };
+    let start = Node { state: init, est };
+    match mode {
+        aspire::Mode::Climb(seed) => aspire::climb(engine, criterion, start, aspired, seed, record),
+        aspire::Mode::Complete(budget) => {
+            aspire::round(engine, criterion, start, aspired, budget, record)
+        }
+    }
 }
 
 /// One improvement round from the initial state; the plan and whether

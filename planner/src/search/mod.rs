@@ -17,6 +17,7 @@
 //! [`solve`] finds one plan; [`solve_anytime`] keeps improving it.
 
 pub mod anytime;
+pub mod aspire;
 pub mod astar;
 pub mod axioms;
 pub mod bitset;
@@ -64,6 +65,9 @@ pub struct SearchOptions {
     /// picks the timed one for timed literals without timed fluents
     /// ([`Relaxation::for_task`]).
     pub relaxation: Relaxation,
+    /// Improvement rounds for metrics aim well beyond the incumbent and
+    /// continue after each improvement ([`aspire`]).
+    pub aspiration: bool,
     /// Prune states dominated in a monotone metric variable
     /// ([`dominance`], [`closed`]).
     pub dominance: bool,
@@ -101,6 +105,7 @@ impl Default for SearchOptions {
             ehc: true,
             til_deadlines: false,
             relaxation: Relaxation::Auto,
+            aspiration: true,
             dominance: true,
             threads: 1,
             post: true,
