@@ -110,3 +110,55 @@ fn waiting_for_a_richer_step_is_optimal_and_found() {
         "the planner gets {ours}, not 10"
     );
 }
+
+/// Plans `p` to the end (no time limit, only a generous safety deadline);
+/// the stop reason and the best reward (each plan validated).
+fn planned_to_the_end(
+    d: &pddl::ast::Domain,
+    p: &pddl::ast::Problem,
+    aspiration: bool,
+) -> (Option<planner::search::Stop>, f64) {
+    let task = ground(d, p, &GroundOptions::default())
+        .expect("grounds")
+        .task;
+    let mut opts = SearchOptions {
+        aspiration,
+        ..SearchOptions::default()
+    };
+    opts.limits.deadline = Some(std::time::Instant::now() + std::time::Duration::from_secs(120));
+    let r = solve_anytime(&task, &opts, false, &mut |_| {}).expect("supported");
+    let mut best = 0.0f64;
+    for f in &r.plans {
+        let v = validated(d, p, &print_ipc(&f.plan));
+        let m = f.plan.metric.expect("metric");
+        assert!((v - m).abs() < 1e-6, "planner says {m}, validator {v}");
+        best = best.max(v);
+    }
+    (r.stop, best)
+}
+
+/// The aspiration rounds (`planner::search::aspire`) end on small missions
+/// with the exact optimum, as the earlier rounds do: the complete rounds
+/// still prove that nothing better exists.
+#[test]
+fn aspiration_rounds_end_at_the_optimum_of_small_missions() {
+    use planner::search::Stop;
+    let d = domain();
+    for (seed, size) in [(1, 4), (2, 5)] {
+        let p = generated(seed, size);
+        let model = uav_optimum::read(&p).expect("UAV model");
+        let opt = model.solve(5_000_000).expect("within the label cap");
+        for aspiration in [true, false] {
+            let (stop, best) = planned_to_the_end(&d, &p, aspiration);
+            assert!(
+                matches!(stop, Some(Stop::Optimal | Stop::Exhausted)),
+                "seed {seed}, aspiration {aspiration}: stopped by {stop:?}"
+            );
+            assert!(
+                (best - opt.reward).abs() < 1e-6,
+                "seed {seed}, aspiration {aspiration}: {best} against the optimum {}",
+                opt.reward
+            );
+        }
+    }
+}

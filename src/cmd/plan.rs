@@ -77,6 +77,11 @@ pub struct PlanArgs {
     /// redundant steps).
     #[arg(long)]
     pub no_post: bool,
+    /// Improve a metric with the earlier rounds (each restarts from the
+    /// initial state at its first improvement) instead of the aspiration
+    /// rounds (`planner::search::aspire`).
+    #[arg(long)]
+    pub no_aspiration: bool,
 }
 
 pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
@@ -100,6 +105,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             til_deadlines: args.til_deadlines,
             threads: args.threads,
             post: !args.no_post,
+            aspiration: !args.no_aspiration,
             ..SearchOptions::default()
         },
         // One run, then exit: large tables are left to the OS, not freed
