@@ -196,7 +196,7 @@ pub(crate) fn run(
         let bound = criterion.relaxed_bound(best);
         if bound.is_some() && opts.aspiration {
             attempts += 1;
-            let complete = attempts % aspire::COMPLETE_EVERY == 0;
+            let complete = attempts.is_multiple_of(aspire::COMPLETE_EVERY);
             let alpha = if complete {
                 0.0
             } else {
