@@ -48,8 +48,28 @@ fn add_increments(
     }
     changed
 }
-/// The most layers the graph is built to.
+/// The most layers the graph is built in which only numeric values move
+/// (nothing new becomes true, no action is newly reached); past it the
+/// graph stops with [`Built::Capped`]. Layers that reach facts, actions
+/// or events are not counted: there are finitely many of those, and in
+/// the timed graph one per distinct time, often thousands.
 const MAX_LAYERS: u32 = 1000;
+
+/// What building a relaxed planning graph gave.
+enum Built {
+    /// The goal (and the bound) holds at the graph's last layer.
+    Reached(Graph),
+    /// Nothing more can become true: the goal is unreachable from the
+    /// state, even in the relaxation.
+    Unreachable,
+    /// [`MAX_LAYERS`] layers of numeric change without the goal: not a
+    /// proof of anything (a value may need more repetitions).
+    Capped,
+}
+
+/// The estimate of a state whose graph was capped ([`Built::Capped`]):
+/// kept, but behind every state with a real estimate.
+const CAPPED_H: u32 = 100_000;
 /// The most repetitions a numeric condition counts.
 const MAX_REPEAT: f64 = 100.0;
 
@@ -532,17 +552,27 @@ impl<'t> Trpg<'t> {
             view,
         };
         let s = &now;
+        // The timed graph falls back to the counting one when capped;
+        // a capped counting graph keeps the state with a weak estimate.
         let built = match self.relaxation {
-            Relaxation::Timed => self.build_timed(s, watch, &mut spare),
+            Relaxation::Timed => match self.build_timed(s, watch, &mut spare) {
+                Ok(Built::Capped) => self.build(s, watch, &mut spare),
+                other => other,
+            },
             _ => self.build(s, watch, &mut spare),
         };
         let result = match built {
-            Ok(Some(g)) => {
+            Ok(Built::Reached(g)) => {
                 let e = self.extract(s, &g, &mut spare);
                 spare.graph = Some(g);
                 Ok(Some(e))
             }
-            Ok(None) => Ok(None),
+            Ok(Built::Unreachable) => Ok(None),
+            Ok(Built::Capped) => Ok(Some(Estimate {
+                h: CAPPED_H,
+                helpful: Vec::new(),
+                makespan: None,
+            })),
             Err(hit) => Err(hit),
         };
         spare.open = now.open;
@@ -640,12 +670,7 @@ impl<'t> Trpg<'t> {
         }
     }
 
-    fn build(
-        &self,
-        s: &Now<'_>,
-        watch: &Watch,
-        spare: &mut Spare,
-    ) -> Result<Option<Graph>, LimitHit> {
+    fn build(&self, s: &Now<'_>, watch: &Watch, spare: &mut Spare) -> Result<Built, LimitHit> {
         let stopped = || watch.hit().unwrap_or(LimitHit::Time);
         let n = self.n_all();
         let mut g = spare.graph.take().unwrap_or_default();
@@ -728,15 +753,17 @@ impl<'t> Trpg<'t> {
         let order = &mut spare.order;
         order.reset(self.actions.len());
         let mut layer = 0u32;
+        // Layers in which only numeric values moved (see `MAX_LAYERS`).
+        let mut numeric_only = 0u32;
         loop {
             if watch.poll().is_some() {
                 return Err(stopped());
             }
             if self.goal_reached(s, &g, layer) {
-                return Ok(Some(g));
+                return Ok(Built::Reached(g));
             }
-            if layer >= MAX_LAYERS {
-                return Ok(None);
+            if numeric_only >= MAX_LAYERS {
+                return Ok(Built::Capped);
             }
             let cur = g.vars.last().cloned().unwrap_or_default();
             let mut newly = std::mem::take(&mut ready);
@@ -820,15 +847,15 @@ impl<'t> Trpg<'t> {
             let fact_change = !reached_facts.is_empty();
             self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
             if !changed && !fact_change {
-                return Ok(None);
+                return Ok(Built::Unreachable);
             }
             // A layer where only unbounded numeric growth happens and nothing
             // new becomes applicable: stop once no pending condition moves.
-            if newly.is_empty()
-                && !fact_change
-                && !self.numeric_progress(s, &checklist, &cur, &next, &dur)
-            {
-                return Ok(None);
+            if newly.is_empty() && !fact_change {
+                if !self.numeric_progress(s, &checklist, &cur, &next, &dur) {
+                    return Ok(Built::Unreachable);
+                }
+                numeric_only += 1;
             }
             g.vars.push(next);
             layer += 1;

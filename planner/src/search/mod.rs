@@ -245,9 +245,13 @@ fn first_plan(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
     let est = match engine.evaluate(&init) {
         Ok(Some(est)) => est,
         Ok(None) => {
-            return Outcome::Unsolvable(
-                "the goal is unreachable even in the relaxation (ignoring deletes and time)".into(),
-            )
+            let ignoring = match engine.trpg.relaxation() {
+                Relaxation::Timed => "ignoring deletes",
+                _ => "ignoring deletes and time",
+            };
+            return Outcome::Unsolvable(format!(
+                "the goal is unreachable even in the relaxation ({ignoring})"
+            ));
         }
         Err(hit) => return Outcome::Limit(hit),
     };

@@ -27,7 +27,7 @@
 //! available late, so the count measures the same thing in both graphs.
 
 use super::{
-    add_increments, refill, Graph, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS,
+    add_increments, refill, Built, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS,
 };
 use crate::heuristic::interval::{apply_op, eval_interval, Interval};
 use crate::heuristic::view::holds;
@@ -109,14 +109,13 @@ impl Trpg<'_> {
             })
     }
 
-    /// Builds the timed graph of `s`; `None` when the goal (and the bound)
-    /// cannot be reached.
+    /// Builds the timed graph of `s` (see [`Built`]).
     pub(super) fn build_timed(
         &self,
         s: &Now<'_>,
         watch: &Watch,
         spare: &mut Spare,
-    ) -> Result<Option<Graph>, LimitHit> {
+    ) -> Result<Built, LimitHit> {
         let stopped = || watch.hit().unwrap_or(LimitHit::Time);
         let n = self.n_all();
         let mut g = spare.graph.take().unwrap_or_default();
@@ -240,6 +239,10 @@ impl Trpg<'_> {
         order.reset(self.actions.len());
         let mut reached_facts: Vec<(u32, bool)> = Vec::new();
         let mut layer = 0u32;
+        // Layers in which nothing became available and nothing fired: only
+        // numeric values moved (see `MAX_LAYERS`). The others are bounded
+        // by the agenda's entries and the actions.
+        let mut numeric_only = 0u32;
         let mut now: Ticks = 0;
         loop {
             if watch.poll().is_some() {
@@ -275,10 +278,10 @@ impl Trpg<'_> {
             }
             self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
             if self.goal_reached(s, &g, layer) {
-                return Ok(Some(g));
+                return Ok(Built::Reached(g));
             }
-            if layer >= MAX_LAYERS {
-                return Ok(None);
+            if numeric_only >= MAX_LAYERS {
+                return Ok(Built::Capped);
             }
             let cur = g.vars.last().cloned().unwrap_or_default();
             let mut newly = Vec::new();
@@ -432,7 +435,10 @@ impl Trpg<'_> {
             // Nothing more can appear: no fact or event pending, and numeric
             // effects that move no pending condition.
             if pending == 0 && !fired && !progress {
-                return Ok(None);
+                return Ok(Built::Unreachable);
+            }
+            if !fired && reached_facts.is_empty() {
+                numeric_only += 1;
             }
             // The next layer: the next fact or event, the next durative
             // gain, and, while numeric conditions move, one ε on (the
@@ -450,7 +456,7 @@ impl Trpg<'_> {
                 }
             }
             let Some(upcoming) = upcoming else {
-                return Ok(None);
+                return Ok(Built::Unreachable);
             };
             now = upcoming.max(now + EPSILON);
             g.vars.push(next);
