@@ -47,6 +47,52 @@ pub struct Successors<'t> {
     /// Continuous change and LP-chosen durations; `None` when the STN alone
     /// schedules the task (the fast path).
     pub continuous: Option<ContinuousModel>,
+    /// Per action, what a durative start needs of the state beyond its own
+    /// conditions ([`StartFilter`]).
+    start_filter: Vec<StartFilter>,
+}
+
+/// Facts a durative action's start can be ruled out by without applying
+/// it: its invariant's facts that the start's effects do not set (they
+/// must already hold before the start, or the invariant fails right after
+/// it), and the facts the start surely deletes (an open action's invariant
+/// must not need them). Derived facts are left out (axioms may change
+/// them), as are facts a conditional effect touches.
+#[derive(Clone, Debug, Default)]
+struct StartFilter {
+    pos: Vec<crate::task::FactId>,
+    neg: Vec<crate::task::FactId>,
+    kills: Vec<crate::task::FactId>,
+}
+
+impl StartFilter {
+    fn new(task: &Task, a: &GroundAction) -> StartFilter {
+        if !a.durative {
+            return StartFilter::default();
+        }
+        let eff = &a.start_eff;
+        let touched = |f: &crate::task::FactId| {
+            task.facts.get(f.index()).is_none_or(|x| x.derived)
+                || eff
+                    .conditional
+                    .iter()
+                    .any(|c| c.add.contains(f) || c.del.contains(f))
+        };
+        StartFilter {
+            pos: (a.inv.pos.iter())
+                .filter(|f| !touched(f) && !eff.add.contains(f))
+                .copied()
+                .collect(),
+            neg: (a.inv.neg.iter())
+                .filter(|f| !touched(f) && !eff.del.contains(f) && !eff.add.contains(f))
+                .copied()
+                .collect(),
+            kills: (eff.del.iter())
+                .filter(|f| !touched(f) && !eff.add.contains(f))
+                .copied()
+                .collect(),
+        }
+    }
 }
 
 impl<'t> Successors<'t> {
@@ -54,7 +100,17 @@ impl<'t> Successors<'t> {
     /// ([`super::solve_anytime`] refuses it first) is planned without it.
     pub fn new(table: SnapTable<'t>) -> Successors<'t> {
         let continuous = ContinuousModel::new(table.task).ok().flatten();
-        Successors { table, continuous }
+        let task = table.task;
+        let start_filter = task
+            .actions
+            .iter()
+            .map(|a| StartFilter::new(task, a))
+            .collect();
+        Successors {
+            table,
+            continuous,
+            start_filter,
+        }
     }
 
     /// `cond` in `view`; with continuous change, numeric conditions on
@@ -127,6 +183,17 @@ impl<'t> Successors<'t> {
             values: &s.values,
             duration: 0.0,
         };
+        // Facts the open actions' invariants need: a start deleting one
+        // breaks an invariant.
+        let protected: Vec<crate::task::FactId> = {
+            let mut v: Vec<_> = (s.open.iter())
+                .filter_map(|o| task.actions.get(o.action.index()))
+                .flat_map(|a| a.inv.pos.iter().copied())
+                .collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
         for (i, a) in task.actions.iter().enumerate() {
             if watch.tick() {
                 return Err(watch.hit().unwrap_or(LimitHit::Time));
@@ -137,8 +204,14 @@ impl<'t> Successors<'t> {
                     continue;
                 }
                 // Conditions reading ?duration are checked when applied.
+                let filter = self.start_filter.get(i);
                 if a.start_cond.pos.iter().all(|&p| s.facts.contains(p))
                     && a.start_cond.neg.iter().all(|&p| !s.facts.contains(p))
+                    && filter.is_none_or(|f| {
+                        f.pos.iter().all(|&p| s.facts.contains(p))
+                            && f.neg.iter().all(|&p| !s.facts.contains(p))
+                            && f.kills.iter().all(|p| protected.binary_search(p).is_err())
+                    })
                 {
                     out.push(Snap::Start(id));
                 }
