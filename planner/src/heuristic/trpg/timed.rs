@@ -48,7 +48,47 @@ enum Due {
     Action(u32),
 }
 
-type Agenda = BinaryHeap<Reverse<(Ticks, Due)>>;
+/// What becomes available when: a heap by time, with the entries due at
+/// time 0 (most of the state's facts and negations, thousands on a large
+/// task) in a plain list beside it, which costs no heap operations.
+#[derive(Default)]
+struct Agenda {
+    heap: BinaryHeap<Reverse<(Ticks, Due)>>,
+    at_zero: Vec<Due>,
+}
+
+impl Agenda {
+    fn push(&mut self, t: Ticks, item: Due) {
+        if t <= 0 {
+            self.at_zero.push(item);
+        } else {
+            self.heap.push(Reverse((t, item)));
+        }
+    }
+
+    /// An entry due by `now`, if any is left.
+    fn pop_due(&mut self, now: Ticks) -> Option<Due> {
+        if let Some(item) = self.at_zero.pop() {
+            return Some(item);
+        }
+        match self.heap.peek() {
+            Some(&Reverse((t, item))) if t <= now => {
+                self.heap.pop();
+                Some(item)
+            }
+            _ => None,
+        }
+    }
+
+    /// The time of the next entry.
+    fn next_time(&self) -> Option<Ticks> {
+        if self.at_zero.is_empty() {
+            self.heap.peek().map(|Reverse((t, _))| *t)
+        } else {
+            Some(0)
+        }
+    }
+}
 
 /// Puts fact `item` on the agenda at `t` unless it is already due by then.
 fn schedule(heap: &mut Agenda, pending: &mut usize, due: &mut [Ticks], t: Ticks, item: Due) {
@@ -56,7 +96,7 @@ fn schedule(heap: &mut Agenda, pending: &mut usize, due: &mut [Ticks], t: Ticks,
     if let Some(d) = due.get_mut(f as usize) {
         if t < *d {
             *d = t;
-            heap.push(Reverse((t, item)));
+            heap.push(t, item);
             *pending += 1;
         }
     }
@@ -143,7 +183,7 @@ impl Trpg<'_> {
                 }
             }
         });
-        let mut heap: Agenda = BinaryHeap::new();
+        let mut heap = Agenda::default();
         let mut due_pos = vec![Ticks::MAX; n];
         let mut due_neg = vec![Ticks::MAX; n];
         let mut pending = 0usize;
@@ -219,7 +259,7 @@ impl Trpg<'_> {
                 if self.needs_check[i] {
                     checklist.push(i);
                 } else if self.not_before(a) > 0 {
-                    heap.push(Reverse((self.not_before(a), Due::Action(i as u32))));
+                    heap.push(self.not_before(a), Due::Action(i as u32));
                     pending += 1;
                 } else {
                     ready.push(i);
@@ -250,11 +290,7 @@ impl Trpg<'_> {
             }
             // What becomes available by now.
             reached_facts.clear();
-            while let Some(&Reverse((t, item))) = heap.peek() {
-                if t > now {
-                    break;
-                }
-                heap.pop();
+            while let Some(item) = heap.pop_due(now) {
                 match item {
                     Due::Fact(f, positive, by) => {
                         pending -= 1;
@@ -288,7 +324,7 @@ impl Trpg<'_> {
             for i in std::mem::take(&mut ready) {
                 let at = self.not_before(&self.actions[i]);
                 if at > now {
-                    heap.push(Reverse((at, Due::Action(i as u32))));
+                    heap.push(at, Due::Action(i as u32));
                     pending += 1;
                 } else {
                     newly.push(i);
@@ -443,7 +479,7 @@ impl Trpg<'_> {
             // The next layer: the next fact or event, the next durative
             // gain, and, while numeric conditions move, one ε on (the
             // repetitions of instantaneous effects).
-            let mut upcoming = heap.peek().map(|Reverse((t, _))| *t);
+            let mut upcoming = heap.next_time();
             if let Some(t) = durative_tick {
                 earliest(&mut upcoming, t);
             }
