@@ -21,7 +21,9 @@ use crate::limits::{LimitHit, Watch};
 use crate::numeric::{compare_zero, eval_expr};
 use crate::schedule::{to_units, Ticks, EPSILON};
 use crate::step::Snap;
-use crate::task::{ActionId, CompOp, Condition, Effects, Formula, NumCond, NumEffect, Task};
+use crate::task::{
+    ActionId, CompOp, Condition, Effects, Formula, LinExpr, NumCond, NumEffect, Task,
+};
 
 const INF: u32 = u32::MAX;
 
@@ -187,6 +189,12 @@ pub struct Trpg<'t> {
     dels: FlatLists,
     /// The relaxed action has numeric effects.
     has_num_effects: Vec<bool>,
+    /// The relaxed action has a fact precondition with a deadline
+    /// ([`deadline::Deadlines::has`]): only those can expire.
+    has_deadline: Vec<bool>,
+    /// Per task action: its duration bounds when they read no variable
+    /// (most durations), so that evaluations need not recompute them.
+    fixed_duration: Vec<Option<Interval>>,
     /// The graph built per state (never `Auto`).
     relaxation: Relaxation,
     /// The buffers of the last evaluation, reused by the next: a large
@@ -329,6 +337,8 @@ impl<'t> Trpg<'t> {
             adds: FlatLists::default(),
             dels: FlatLists::default(),
             has_num_effects: Vec::new(),
+            has_deadline: Vec::new(),
+            fixed_duration: Vec::new(),
             relaxation: Relaxation::Auto.for_task(task),
             spare: Default::default(),
         };
@@ -442,6 +452,21 @@ impl<'t> Trpg<'t> {
         t.adds = FlatLists::new(t.actions.iter().map(|a| a.add.as_slice()));
         t.dels = FlatLists::new(t.actions.iter().map(|a| a.del.as_slice()));
         t.has_num_effects = t.actions.iter().map(|a| !a.effects.is_empty()).collect();
+        t.has_deadline = (t.actions.iter())
+            .map(|a| {
+                a.pos
+                    .iter()
+                    .any(|&f| (f as usize) < n_facts && t.deadlines.has(f))
+            })
+            .collect();
+        t.fixed_duration = (task.actions.iter())
+            .map(|a| {
+                let d = &a.duration;
+                let constant = |e: &LinExpr| e.terms.is_empty() && e.nonlinear.is_none();
+                (d.min.iter().all(constant) && d.max.iter().all(constant))
+                    .then(|| duration_bounds(a, &[]))
+            })
+            .collect();
         match watch.poll() {
             Some(hit) => Err(hit),
             None => Ok(t),
@@ -616,34 +641,13 @@ impl<'t> Trpg<'t> {
         if let Some(o) = s.open.iter().find(|o| o.action == id) {
             return Interval::point(o.duration);
         }
-        let Some(act) = self.task.actions.get(id.index()) else {
-            return Interval::point(0.0);
-        };
-        let mut lo = 0.0f64;
-        let mut hi = f64::INFINITY;
-        for e in &act.duration.min {
-            match eval_expr(e, s.values, 0.0) {
-                Some(v) => lo = lo.max(v),
-                None => {
-                    return Interval {
-                        lo: 0.0,
-                        hi: f64::INFINITY,
-                    }
-                }
-            }
+        if let Some(Some(d)) = self.fixed_duration.get(id.index()) {
+            return *d;
         }
-        for e in &act.duration.max {
-            match eval_expr(e, s.values, 0.0) {
-                Some(v) => hi = hi.min(v),
-                None => {
-                    return Interval {
-                        lo: 0.0,
-                        hi: f64::INFINITY,
-                    }
-                }
-            }
+        match self.task.actions.get(id.index()) {
+            Some(act) => duration_bounds(act, s.values),
+            None => Interval::point(0.0),
         }
-        Interval { lo, hi: hi.max(lo) }
     }
 
     /// Marks the relaxed actions that cannot happen in `s`: the starts of
@@ -1370,6 +1374,30 @@ impl IndexOrder {
             }
         }
     }
+}
+
+/// The bounds on `act`'s duration with the variables at `values` (`[0, ∞)`
+/// when a bound cannot be evaluated).
+fn duration_bounds(act: &crate::task::GroundAction, values: &[Option<f64>]) -> Interval {
+    let unknown = Interval {
+        lo: 0.0,
+        hi: f64::INFINITY,
+    };
+    let mut lo = 0.0f64;
+    let mut hi = f64::INFINITY;
+    for e in &act.duration.min {
+        match eval_expr(e, values, 0.0) {
+            Some(v) => lo = lo.max(v),
+            None => return unknown,
+        }
+    }
+    for e in &act.duration.max {
+        match eval_expr(e, values, 0.0) {
+            Some(v) => hi = hi.min(v),
+            None => return unknown,
+        }
+    }
+    Interval { lo, hi: hi.max(lo) }
 }
 
 fn num_holds(c: &NumCond, vars: &[Option<Interval>], d: Interval) -> bool {

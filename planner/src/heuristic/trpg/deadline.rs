@@ -99,6 +99,11 @@ impl Deadlines {
         }
     }
 
+    /// Fact `f` has a deadline in some state (see [`Deadlines::of`]).
+    pub(super) fn has(&self, f: u32) -> bool {
+        self.events.get(f as usize).is_some_and(|l| !l.is_empty())
+    }
+
     /// The deadline of fact `f` in a state whose next event is `next`.
     pub(super) fn of(&self, f: u32, next: u32) -> Option<Ticks> {
         let list = self.events.get(f as usize)?;

@@ -141,9 +141,10 @@ impl Trpg<'_> {
     }
 
     /// True when a fact precondition of `a` is gone for good at `time`.
-    fn expired(&self, s: &Now<'_>, a: &RelaxedAction, time: Ticks) -> bool {
+    fn expired(&self, s: &Now<'_>, i: usize, time: Ticks) -> bool {
         let d = &self.deadlines;
-        d.any
+        let a = &self.actions[i];
+        self.has_deadline.get(i) == Some(&true)
             && a.pos.iter().any(|&f| {
                 (f as usize) < self.n_facts && d.of(f, s.next_event).is_some_and(|dl| time >= dl)
             })
@@ -349,7 +350,7 @@ impl Trpg<'_> {
                 if g.action_layer[i] != INF {
                     continue;
                 }
-                if self.expired(s, a, now) {
+                if self.expired(s, i, now) {
                     count[i] = u32::MAX;
                     continue;
                 }
@@ -414,7 +415,7 @@ impl Trpg<'_> {
                     keep.push((i, at));
                     continue;
                 }
-                if self.expired(s, a, now) {
+                if self.expired(s, i, now) {
                     continue;
                 }
                 // An application that adds nothing (a gain read while it is
