@@ -58,6 +58,9 @@ fn add_increments(
 const MAX_LAYERS: u32 = 1000;
 
 /// What building a relaxed planning graph gave.
+// One per evaluation, moved once: boxing the graph would only add an
+// allocation.
+#[allow(clippy::large_enum_variant)]
 enum Built {
     /// The goal (and the bound) holds at the graph's last layer.
     Reached(Graph),
