@@ -284,6 +284,10 @@ impl Trpg<'_> {
         // numeric values moved (see `MAX_LAYERS`). The others are bounded
         // by the agenda's entries and the actions.
         let mut numeric_only = 0u32;
+        // The checklist's first `checked` entries were checked against the
+        // values of the last layer; `vars_moved`: those values changed since.
+        let mut checked = 0usize;
+        let mut vars_moved = true;
         let mut now: Ticks = 0;
         loop {
             if watch.poll().is_some() {
@@ -331,15 +335,27 @@ impl Trpg<'_> {
                     newly.push(i);
                 }
             }
+            // An entry checked at an earlier layer gives the same answer
+            // while the values stay put (its facts held already), unless a
+            // complex condition reads facts or it is an event waiting for
+            // its time: the graph has thousands of layers, most without
+            // numeric change.
+            let mut k = 0usize;
             checklist.retain(|&i| {
                 let a = &self.actions[i];
-                if self.not_before(a) <= now && self.pre_holds(a, &g, &cur, dur(a)) {
+                let settled = k < checked
+                    && !vars_moved
+                    && a.complex.is_empty()
+                    && !matches!(a.origin, Origin::Event(_));
+                k += 1;
+                if !settled && self.not_before(a) <= now && self.pre_holds(a, &g, &cur, dur(a)) {
                     newly.push(i);
                     false
                 } else {
                     true
                 }
             });
+            checked = checklist.len();
             order.sort(&mut newly);
             let mut fired = false;
             for &i in &newly {
@@ -496,6 +512,7 @@ impl Trpg<'_> {
                 return Ok(Built::Unreachable);
             };
             now = upcoming.max(now + EPSILON);
+            vars_moved = next != cur;
             g.vars.push(next);
             g.times.push(now);
             layer += 1;
