@@ -39,7 +39,9 @@ fn initial_estimate(task: &Task, relaxation: Relaxation, deadlines: bool) -> Opt
 
 /// Plans (first plan, up to 60 s) and validates.
 fn solve_valid(d: &pddl::ast::Domain, p: &pddl::ast::Problem, relaxation: Relaxation) -> String {
-    let task = ground(d, p, &GroundOptions::default()).expect("grounds").task;
+    let task = ground(d, p, &GroundOptions::default())
+        .expect("grounds")
+        .task;
     let mut opts = SearchOptions {
         relaxation,
         ..SearchOptions::default()
@@ -101,7 +103,9 @@ fn many_times(tasks: usize) -> (String, String) {
 fn many_distinct_times_before_the_goal_are_no_dead_end() {
     let (domain, problem) = many_times(1200);
     let (d, p) = parse(&domain, &problem);
-    let task = ground(&d, &p, &GroundOptions::default()).expect("grounds").task;
+    let task = ground(&d, &p, &GroundOptions::default())
+        .expect("grounds")
+        .task;
     for relaxation in [Relaxation::Counting, Relaxation::Timed] {
         for deadlines in [false, true] {
             let h = initial_estimate(&task, relaxation, deadlines);
@@ -129,7 +133,9 @@ fn a_long_numeric_climb_is_no_dead_end() {
     let problem = "(define (problem p) (:domain climb)
       (:init (= (height) 0)) (:goal (>= (height) 1500)))";
     let (d, p) = parse(domain, problem);
-    let task = ground(&d, &p, &GroundOptions::default()).expect("grounds").task;
+    let task = ground(&d, &p, &GroundOptions::default())
+        .expect("grounds")
+        .task;
     for relaxation in [Relaxation::Counting, Relaxation::Timed] {
         assert!(
             initial_estimate(&task, relaxation, false).is_some(),
@@ -162,8 +168,7 @@ fn satellite_time_windows_initial_states_are_no_dead_ends() {
         let dir = root.join(set);
         for k in [1, 5, 10] {
             let problem = dir.join(format!("p{k:02}.pddl"));
-            let l = pddl::load::load(&dir.join("domain.pddl"), Some(&problem), &[])
-                .expect("loads");
+            let l = pddl::load::load(&dir.join("domain.pddl"), Some(&problem), &[]).expect("loads");
             let p = l.problem.expect("problem");
             let task = ground(&l.domain, &p, &GroundOptions::default())
                 .expect("grounds")
