@@ -21,7 +21,9 @@ use crate::limits::{LimitHit, Watch};
 use crate::numeric::{compare_zero, eval_expr};
 use crate::schedule::{to_units, Ticks, EPSILON};
 use crate::step::Snap;
-use crate::task::{ActionId, CompOp, Condition, Effects, Formula, NumCond, NumEffect, Task};
+use crate::task::{
+    ActionId, CompOp, Condition, Effects, Formula, LinExpr, NumCond, NumEffect, Task,
+};
 
 const INF: u32 = u32::MAX;
 
@@ -48,8 +50,31 @@ fn add_increments(
     }
     changed
 }
-/// The most layers the graph is built to.
+/// The most layers the graph is built in which only numeric values move
+/// (nothing new becomes true, no action is newly reached); past it the
+/// graph stops with [`Built::Capped`]. Layers that reach facts, actions
+/// or events are not counted: there are finitely many of those, and in
+/// the timed graph one per distinct time, often thousands.
 const MAX_LAYERS: u32 = 1000;
+
+/// What building a relaxed planning graph gave.
+// One per evaluation, moved once: boxing the graph would only add an
+// allocation.
+#[allow(clippy::large_enum_variant)]
+enum Built {
+    /// The goal (and the bound) holds at the graph's last layer.
+    Reached(Graph),
+    /// Nothing more can become true: the goal is unreachable from the
+    /// state, even in the relaxation.
+    Unreachable,
+    /// [`MAX_LAYERS`] layers of numeric change without the goal: not a
+    /// proof of anything (a value may need more repetitions).
+    Capped,
+}
+
+/// The estimate of a state whose graph was capped ([`Built::Capped`]):
+/// kept, but behind every state with a real estimate.
+const CAPPED_H: u32 = 100_000;
 /// The most repetitions a numeric condition counts.
 const MAX_REPEAT: f64 = 100.0;
 
@@ -167,6 +192,12 @@ pub struct Trpg<'t> {
     dels: FlatLists,
     /// The relaxed action has numeric effects.
     has_num_effects: Vec<bool>,
+    /// The relaxed action has a fact precondition with a deadline
+    /// ([`deadline::Deadlines::has`]): only those can expire.
+    has_deadline: Vec<bool>,
+    /// Per task action: its duration bounds when they read no variable
+    /// (most durations), so that evaluations need not recompute them.
+    fixed_duration: Vec<Option<Interval>>,
     /// The graph built per state (never `Auto`).
     relaxation: Relaxation,
     /// The buffers of the last evaluation, reused by the next: a large
@@ -309,6 +340,8 @@ impl<'t> Trpg<'t> {
             adds: FlatLists::default(),
             dels: FlatLists::default(),
             has_num_effects: Vec::new(),
+            has_deadline: Vec::new(),
+            fixed_duration: Vec::new(),
             relaxation: Relaxation::Auto.for_task(task),
             spare: Default::default(),
         };
@@ -424,6 +457,21 @@ impl<'t> Trpg<'t> {
         t.adds = FlatLists::new(t.actions.iter().map(|a| a.add.as_slice()));
         t.dels = FlatLists::new(t.actions.iter().map(|a| a.del.as_slice()));
         t.has_num_effects = t.actions.iter().map(|a| !a.effects.is_empty()).collect();
+        t.has_deadline = (t.actions.iter())
+            .map(|a| {
+                a.pos
+                    .iter()
+                    .any(|&f| (f as usize) < n_facts && t.deadlines.has(f))
+            })
+            .collect();
+        t.fixed_duration = (task.actions.iter())
+            .map(|a| {
+                let d = &a.duration;
+                let constant = |e: &LinExpr| e.terms.is_empty() && e.nonlinear.is_none();
+                (d.min.iter().all(constant) && d.max.iter().all(constant))
+                    .then(|| duration_bounds(a, &[]))
+            })
+            .collect();
         match watch.poll() {
             Some(hit) => Err(hit),
             None => Ok(t),
@@ -534,17 +582,27 @@ impl<'t> Trpg<'t> {
             view,
         };
         let s = &now;
+        // The timed graph falls back to the counting one when capped;
+        // a capped counting graph keeps the state with a weak estimate.
         let built = match self.relaxation {
-            Relaxation::Timed => self.build_timed(s, watch, &mut spare),
+            Relaxation::Timed => match self.build_timed(s, watch, &mut spare) {
+                Ok(Built::Capped) => self.build(s, watch, &mut spare),
+                other => other,
+            },
             _ => self.build(s, watch, &mut spare),
         };
         let result = match built {
-            Ok(Some(g)) => {
+            Ok(Built::Reached(g)) => {
                 let e = self.extract(s, &g, &mut spare);
                 spare.graph = Some(g);
                 Ok(Some(e))
             }
-            Ok(None) => Ok(None),
+            Ok(Built::Unreachable) => Ok(None),
+            Ok(Built::Capped) => Ok(Some(Estimate {
+                h: CAPPED_H,
+                helpful: Vec::new(),
+                makespan: None,
+            })),
             Err(hit) => Err(hit),
         };
         spare.open = now.open;
@@ -588,34 +646,13 @@ impl<'t> Trpg<'t> {
         if let Some(o) = s.open.iter().find(|o| o.action == id) {
             return Interval::point(o.duration);
         }
-        let Some(act) = self.task.actions.get(id.index()) else {
-            return Interval::point(0.0);
-        };
-        let mut lo = 0.0f64;
-        let mut hi = f64::INFINITY;
-        for e in &act.duration.min {
-            match eval_expr(e, s.values, 0.0) {
-                Some(v) => lo = lo.max(v),
-                None => {
-                    return Interval {
-                        lo: 0.0,
-                        hi: f64::INFINITY,
-                    }
-                }
-            }
+        if let Some(Some(d)) = self.fixed_duration.get(id.index()) {
+            return *d;
         }
-        for e in &act.duration.max {
-            match eval_expr(e, s.values, 0.0) {
-                Some(v) => hi = hi.min(v),
-                None => {
-                    return Interval {
-                        lo: 0.0,
-                        hi: f64::INFINITY,
-                    }
-                }
-            }
+        match self.task.actions.get(id.index()) {
+            Some(act) => duration_bounds(act, s.values),
+            None => Interval::point(0.0),
         }
-        Interval { lo, hi: hi.max(lo) }
     }
 
     /// Marks the relaxed actions that cannot happen in `s`: the starts of
@@ -642,12 +679,7 @@ impl<'t> Trpg<'t> {
         }
     }
 
-    fn build(
-        &self,
-        s: &Now<'_>,
-        watch: &Watch,
-        spare: &mut Spare,
-    ) -> Result<Option<Graph>, LimitHit> {
+    fn build(&self, s: &Now<'_>, watch: &Watch, spare: &mut Spare) -> Result<Built, LimitHit> {
         let stopped = || watch.hit().unwrap_or(LimitHit::Time);
         let n = self.n_all();
         let mut g = spare.graph.take().unwrap_or_default();
@@ -730,15 +762,17 @@ impl<'t> Trpg<'t> {
         let order = &mut spare.order;
         order.reset(self.actions.len());
         let mut layer = 0u32;
+        // Layers in which only numeric values moved (see `MAX_LAYERS`).
+        let mut numeric_only = 0u32;
         loop {
             if watch.poll().is_some() {
                 return Err(stopped());
             }
             if self.goal_reached(s, &g, layer) {
-                return Ok(Some(g));
+                return Ok(Built::Reached(g));
             }
-            if layer >= MAX_LAYERS {
-                return Ok(None);
+            if numeric_only >= MAX_LAYERS {
+                return Ok(Built::Capped);
             }
             let cur = g.vars.last().cloned().unwrap_or_default();
             let mut newly = std::mem::take(&mut ready);
@@ -822,15 +856,15 @@ impl<'t> Trpg<'t> {
             let fact_change = !reached_facts.is_empty();
             self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
             if !changed && !fact_change {
-                return Ok(None);
+                return Ok(Built::Unreachable);
             }
             // A layer where only unbounded numeric growth happens and nothing
             // new becomes applicable: stop once no pending condition moves.
-            if newly.is_empty()
-                && !fact_change
-                && !self.numeric_progress(s, &checklist, &cur, &next, &dur)
-            {
-                return Ok(None);
+            if newly.is_empty() && !fact_change {
+                if !self.numeric_progress(s, &checklist, &cur, &next, &dur) {
+                    return Ok(Built::Unreachable);
+                }
+                numeric_only += 1;
             }
             g.vars.push(next);
             layer += 1;
@@ -1355,6 +1389,30 @@ impl IndexOrder {
             }
         }
     }
+}
+
+/// The bounds on `act`'s duration with the variables at `values` (`[0, ∞)`
+/// when a bound cannot be evaluated).
+fn duration_bounds(act: &crate::task::GroundAction, values: &[Option<f64>]) -> Interval {
+    let unknown = Interval {
+        lo: 0.0,
+        hi: f64::INFINITY,
+    };
+    let mut lo = 0.0f64;
+    let mut hi = f64::INFINITY;
+    for e in &act.duration.min {
+        match eval_expr(e, values, 0.0) {
+            Some(v) => lo = lo.max(v),
+            None => return unknown,
+        }
+    }
+    for e in &act.duration.max {
+        match eval_expr(e, values, 0.0) {
+            Some(v) => hi = hi.min(v),
+            None => return unknown,
+        }
+    }
+    Interval { lo, hi: hi.max(lo) }
 }
 
 fn num_holds(c: &NumCond, vars: &[Option<Interval>], d: Interval) -> bool {

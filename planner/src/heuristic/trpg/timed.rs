@@ -27,7 +27,7 @@
 //! available late, so the count measures the same thing in both graphs.
 
 use super::{
-    add_increments, refill, Graph, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS,
+    add_increments, refill, Built, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS,
 };
 use crate::heuristic::interval::{apply_op, eval_interval, Interval};
 use crate::heuristic::view::holds;
@@ -48,7 +48,47 @@ enum Due {
     Action(u32),
 }
 
-type Agenda = BinaryHeap<Reverse<(Ticks, Due)>>;
+/// What becomes available when: a heap by time, with the entries due at
+/// time 0 (most of the state's facts and negations, thousands on a large
+/// task) in a plain list beside it, which costs no heap operations.
+#[derive(Default)]
+struct Agenda {
+    heap: BinaryHeap<Reverse<(Ticks, Due)>>,
+    at_zero: Vec<Due>,
+}
+
+impl Agenda {
+    fn push(&mut self, t: Ticks, item: Due) {
+        if t <= 0 {
+            self.at_zero.push(item);
+        } else {
+            self.heap.push(Reverse((t, item)));
+        }
+    }
+
+    /// An entry due by `now`, if any is left.
+    fn pop_due(&mut self, now: Ticks) -> Option<Due> {
+        if let Some(item) = self.at_zero.pop() {
+            return Some(item);
+        }
+        match self.heap.peek() {
+            Some(&Reverse((t, item))) if t <= now => {
+                self.heap.pop();
+                Some(item)
+            }
+            _ => None,
+        }
+    }
+
+    /// The time of the next entry.
+    fn next_time(&self) -> Option<Ticks> {
+        if self.at_zero.is_empty() {
+            self.heap.peek().map(|Reverse((t, _))| *t)
+        } else {
+            Some(0)
+        }
+    }
+}
 
 /// Puts fact `item` on the agenda at `t` unless it is already due by then.
 fn schedule(heap: &mut Agenda, pending: &mut usize, due: &mut [Ticks], t: Ticks, item: Due) {
@@ -56,7 +96,7 @@ fn schedule(heap: &mut Agenda, pending: &mut usize, due: &mut [Ticks], t: Ticks,
     if let Some(d) = due.get_mut(f as usize) {
         if t < *d {
             *d = t;
-            heap.push(Reverse((t, item)));
+            heap.push(t, item);
             *pending += 1;
         }
     }
@@ -101,22 +141,22 @@ impl Trpg<'_> {
     }
 
     /// True when a fact precondition of `a` is gone for good at `time`.
-    fn expired(&self, s: &Now<'_>, a: &RelaxedAction, time: Ticks) -> bool {
+    fn expired(&self, s: &Now<'_>, i: usize, time: Ticks) -> bool {
         let d = &self.deadlines;
-        d.any
+        let a = &self.actions[i];
+        self.has_deadline.get(i) == Some(&true)
             && a.pos.iter().any(|&f| {
                 (f as usize) < self.n_facts && d.of(f, s.next_event).is_some_and(|dl| time >= dl)
             })
     }
 
-    /// Builds the timed graph of `s`; `None` when the goal (and the bound)
-    /// cannot be reached.
+    /// Builds the timed graph of `s` (see [`Built`]).
     pub(super) fn build_timed(
         &self,
         s: &Now<'_>,
         watch: &Watch,
         spare: &mut Spare,
-    ) -> Result<Option<Graph>, LimitHit> {
+    ) -> Result<Built, LimitHit> {
         let stopped = || watch.hit().unwrap_or(LimitHit::Time);
         let n = self.n_all();
         let mut g = spare.graph.take().unwrap_or_default();
@@ -144,7 +184,7 @@ impl Trpg<'_> {
                 }
             }
         });
-        let mut heap: Agenda = BinaryHeap::new();
+        let mut heap = Agenda::default();
         let mut due_pos = vec![Ticks::MAX; n];
         let mut due_neg = vec![Ticks::MAX; n];
         let mut pending = 0usize;
@@ -220,7 +260,7 @@ impl Trpg<'_> {
                 if self.needs_check[i] {
                     checklist.push(i);
                 } else if self.not_before(a) > 0 {
-                    heap.push(Reverse((self.not_before(a), Due::Action(i as u32))));
+                    heap.push(self.not_before(a), Due::Action(i as u32));
                     pending += 1;
                 } else {
                     ready.push(i);
@@ -240,6 +280,14 @@ impl Trpg<'_> {
         order.reset(self.actions.len());
         let mut reached_facts: Vec<(u32, bool)> = Vec::new();
         let mut layer = 0u32;
+        // Layers in which nothing became available and nothing fired: only
+        // numeric values moved (see `MAX_LAYERS`). The others are bounded
+        // by the agenda's entries and the actions.
+        let mut numeric_only = 0u32;
+        // The checklist's first `checked` entries were checked against the
+        // values of the last layer; `vars_moved`: those values changed since.
+        let mut checked = 0usize;
+        let mut vars_moved = true;
         let mut now: Ticks = 0;
         loop {
             if watch.poll().is_some() {
@@ -247,11 +295,7 @@ impl Trpg<'_> {
             }
             // What becomes available by now.
             reached_facts.clear();
-            while let Some(&Reverse((t, item))) = heap.peek() {
-                if t > now {
-                    break;
-                }
-                heap.pop();
+            while let Some(item) = heap.pop_due(now) {
                 match item {
                     Due::Fact(f, positive, by) => {
                         pending -= 1;
@@ -275,31 +319,43 @@ impl Trpg<'_> {
             }
             self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
             if self.goal_reached(s, &g, layer) {
-                return Ok(Some(g));
+                return Ok(Built::Reached(g));
             }
-            if layer >= MAX_LAYERS {
-                return Ok(None);
+            if numeric_only >= MAX_LAYERS {
+                return Ok(Built::Capped);
             }
             let cur = g.vars.last().cloned().unwrap_or_default();
             let mut newly = Vec::new();
             for i in std::mem::take(&mut ready) {
                 let at = self.not_before(&self.actions[i]);
                 if at > now {
-                    heap.push(Reverse((at, Due::Action(i as u32))));
+                    heap.push(at, Due::Action(i as u32));
                     pending += 1;
                 } else {
                     newly.push(i);
                 }
             }
+            // An entry checked at an earlier layer gives the same answer
+            // while the values stay put (its facts held already), unless a
+            // complex condition reads facts or it is an event waiting for
+            // its time: the graph has thousands of layers, most without
+            // numeric change.
+            let mut k = 0usize;
             checklist.retain(|&i| {
                 let a = &self.actions[i];
-                if self.not_before(a) <= now && self.pre_holds(a, &g, &cur, dur(a)) {
+                let settled = k < checked
+                    && !vars_moved
+                    && a.complex.is_empty()
+                    && !matches!(a.origin, Origin::Event(_));
+                k += 1;
+                if !settled && self.not_before(a) <= now && self.pre_holds(a, &g, &cur, dur(a)) {
                     newly.push(i);
                     false
                 } else {
                     true
                 }
             });
+            checked = checklist.len();
             order.sort(&mut newly);
             let mut fired = false;
             for &i in &newly {
@@ -310,7 +366,7 @@ impl Trpg<'_> {
                 if g.action_layer[i] != INF {
                     continue;
                 }
-                if self.expired(s, a, now) {
+                if self.expired(s, i, now) {
                     count[i] = u32::MAX;
                     continue;
                 }
@@ -375,7 +431,7 @@ impl Trpg<'_> {
                     keep.push((i, at));
                     continue;
                 }
-                if self.expired(s, a, now) {
+                if self.expired(s, i, now) {
                     continue;
                 }
                 // An application that adds nothing (a gain read while it is
@@ -432,12 +488,15 @@ impl Trpg<'_> {
             // Nothing more can appear: no fact or event pending, and numeric
             // effects that move no pending condition.
             if pending == 0 && !fired && !progress {
-                return Ok(None);
+                return Ok(Built::Unreachable);
+            }
+            if !fired && reached_facts.is_empty() {
+                numeric_only += 1;
             }
             // The next layer: the next fact or event, the next durative
             // gain, and, while numeric conditions move, one ε on (the
             // repetitions of instantaneous effects).
-            let mut upcoming = heap.peek().map(|Reverse((t, _))| *t);
+            let mut upcoming = heap.next_time();
             if let Some(t) = durative_tick {
                 earliest(&mut upcoming, t);
             }
@@ -450,9 +509,10 @@ impl Trpg<'_> {
                 }
             }
             let Some(upcoming) = upcoming else {
-                return Ok(None);
+                return Ok(Built::Unreachable);
             };
             now = upcoming.max(now + EPSILON);
+            vars_moved = next != cur;
             g.vars.push(next);
             g.times.push(now);
             layer += 1;
