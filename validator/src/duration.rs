@@ -29,17 +29,23 @@ pub fn check(
 ) -> R<()> {
     let Some(d) = env.duration else { return Ok(()) };
     let n = i + 1;
-    let action = ex
-        .steps
-        .get(i)
-        .map(|s| s.info.action.clone())
-        .unwrap_or_default();
+    // The step's text, only for a failure message.
+    let action = |ex: &Exec<'_, '_>| {
+        ex.steps
+            .get(i)
+            .map(|s| s.info.action.clone())
+            .unwrap_or_default()
+    };
     if at_start && d < 0.0 {
         return Err(Stop::Fail(Box::new(Failure {
             kind: FailureKind::Duration,
             time: Some(t),
             steps: vec![n],
-            message: format!("step {n} {action} has a negative duration [{}]", num(d)),
+            message: format!(
+                "step {n} {} has a negative duration [{}]",
+                action(ex),
+                num(d)
+            ),
             details: vec![],
             advice: vec!["give the step a non-negative duration".into()],
         })));
@@ -66,7 +72,8 @@ pub fn check(
                 time: Some(t),
                 steps: vec![n],
                 message: format!(
-                    "step {n} {action}: duration [{}] violates ({} ?duration {text})",
+                    "step {n} {}: duration [{}] violates ({} ?duration {text})",
+                    action(ex),
                     num(d),
                     op.symbol()
                 ),

@@ -9,6 +9,7 @@
 //! 4. events of one happening must not interfere (no moving targets);
 //! 5. deletes, adds, then numeric updates are applied.
 
+use std::rc::Rc;
 use crate::effects::{self, EffBuf};
 use crate::error::ValidateError;
 use crate::eval::{DerivedCache, Env, Eval, EvalError, Extra, Reads};
@@ -70,7 +71,9 @@ pub struct Exec<'a, 'o> {
     pub opts: &'o Options,
     pub steps: Vec<Step<'a>>,
     pub timed: Vec<(f64, Timed<'a>)>,
-    pub splits: FxHashMap<Symbol, DurSplit<'a>>,
+    /// Shared so a check can hold its action's parts while it evaluates
+    /// (no copy of the parts per event).
+    pub splits: FxHashMap<Symbol, Rc<DurSplit<'a>>>,
     pub state: State,
     pub cache: DerivedCache,
     pub extra: Extra,
@@ -132,7 +135,7 @@ impl<'a, 'o> Exec<'a, 'o> {
     ) -> R<Exec<'a, 'o>> {
         let mut splits = FxHashMap::default();
         for a in &w.domain.durative_actions {
-            splits.insert(a.name.sym, DurSplit::new(a)?);
+            splits.insert(a.name.sym, Rc::new(DurSplit::new(a)?));
         }
         let events = happening::events(&steps, &timed);
         let haps = happening::group(events, opts.tolerance);
@@ -245,9 +248,9 @@ impl<'a, 'o> Exec<'a, 'o> {
         }
     }
 
-    fn split(&self, i: usize) -> Option<&DurSplit<'a>> {
+    fn split(&self, i: usize) -> Option<Rc<DurSplit<'a>>> {
         match self.steps.get(i)?.schema {
-            Schema::Durative(a) => self.splits.get(&a.name.sym),
+            Schema::Durative(a) => self.splits.get(&a.name.sym).cloned(),
             Schema::Instant(_) => None,
         }
     }
@@ -333,11 +336,10 @@ impl<'a, 'o> Exec<'a, 'o> {
         let Some(split) = self.split(i) else {
             return Ok(Vec::new());
         };
-        let conds: Vec<Vec<&'a Gd>> = split.eff_end.iter().map(|p| p.cond_start.clone()).collect();
-        let mut out = Vec::with_capacity(conds.len());
-        for cs in conds {
+        let mut out = Vec::with_capacity(split.eff_end.len());
+        for part in &split.eff_end {
             let mut ok = true;
-            for g in cs {
+            for &g in &part.cond_start {
                 let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
                 if !ev
                     .gd(g, env)
@@ -362,9 +364,8 @@ impl<'a, 'o> Exec<'a, 'o> {
             if split.cont.is_empty() {
                 continue;
             }
-            let cont = split.cont.clone();
             let env = self.open.get(&i).map(|o| o.env.clone()).unwrap_or_default();
-            for c in cont {
+            for c in &split.cont {
                 let sign = match c.op {
                     AssignOp::Increase => 1.0,
                     AssignOp::Decrease => -1.0,
@@ -534,10 +535,9 @@ impl<'a, 'o> Exec<'a, 'o> {
         let keys: Vec<usize> = self.open.keys().copied().collect();
         for i in keys {
             let Some(split) = self.split(i) else { continue };
-            let parts = split.over_all.clone();
             let env = self.open.get(&i).map(|o| o.env.clone()).unwrap_or_default();
             let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
-            for p in parts {
+            for p in &split.over_all {
                 let mut e = env.clone();
                 ev.for_each_binding(&p.vars, &mut e, &mut |ev, e| {
                     flow::comparison_polys(ev, p.gd, e, traj, &mut polys)?;
@@ -556,10 +556,9 @@ impl<'a, 'o> Exec<'a, 'o> {
             if split.over_all.is_empty() {
                 continue;
             }
-            let parts = split.over_all.clone();
             let env = self.open.get(&i).map(|o| o.env.clone()).unwrap_or_default();
             self.extra.relax_strict = relax;
-            let r = self.check_parts(&parts, &env, t, i, FailureKind::Invariant);
+            let r = self.check_parts(&split.over_all, &env, t, i, FailureKind::Invariant);
             self.extra.relax_strict = false;
             r?;
         }
@@ -643,9 +642,9 @@ impl<'a, 'o> Exec<'a, 'o> {
                     return Ok(());
                 };
                 let (parts, durs) = if e.kind == EventKind::Start {
-                    (split.start.clone(), split.dur_start.clone())
+                    (&split.start, &split.dur_start)
                 } else {
-                    (split.end.clone(), split.dur_end.clone())
+                    (&split.end, &split.dur_end)
                 };
                 let end_effect_conds: Vec<(Vec<Typed>, &'a Gd)> = split
                     .eff_end
@@ -667,7 +666,7 @@ impl<'a, 'o> Exec<'a, 'o> {
                 }
                 crate::duration::check(
                     self,
-                    &durs,
+                    durs,
                     &env,
                     t,
                     i,
@@ -696,7 +695,7 @@ impl<'a, 'o> Exec<'a, 'o> {
                 // Every part is evaluated before a false one is reported, so an
                 // undefined value in a later part is an error (as in VAL).
                 let mut first_false: Option<(&'a Gd, Env)> = None;
-                for p in &parts {
+                for p in parts {
                     let mut ev = Eval::new(&mut self.w, &self.state, &mut self.cache, &self.extra);
                     if let Some(r) = reads.as_deref_mut() {
                         ev = ev.with_mutex_reads(r);
@@ -797,9 +796,9 @@ impl<'a, 'o> Exec<'a, 'o> {
                     return Ok(());
                 };
                 let parts = if start {
-                    split.eff_start.clone()
+                    &split.eff_start
                 } else {
-                    split.eff_end.clone()
+                    &split.eff_end
                 };
                 let mut env = if start {
                     self.step_env(i)

@@ -11,7 +11,9 @@ use pddl::ast::{
     Action, DerivedPredicate, Domain, DurativeAction, FunctionType, Problem, TypeRef, Typed,
 };
 use pddl::Symbol;
+use hashbrown::HashTable;
 use rustc_hash::{FxHashMap, FxHashSet};
+use std::hash::{Hash, Hasher};
 
 /// Dense id of an object or constant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -41,35 +43,51 @@ impl<'a> Schema<'a> {
     }
 }
 
-/// Interner from `(head symbol, args)` to dense ids; the key is stored as
-/// one slice `[head, arg0, arg1, ...]` so lookups need no allocation.
+/// Interner from `(head symbol, args)` to dense ids. Every key is stored
+/// once, as a slice `[head, arg0, arg1, ...]` of one shared arena; the hash
+/// table holds only ids (compared through the arena), so interning a new
+/// atom allocates nothing of its own and lookups need no allocation.
 #[derive(Default, Debug, Clone)]
 pub struct Interner {
-    map: FxHashMap<Box<[u32]>, u32>,
+    table: HashTable<u32>,
     /// All keys back to back; `spans[id]` is `(start, len)` in it.
     arena: Vec<u32>,
     spans: Vec<(u32, u32)>,
 }
 
+fn key_hash(key: &[u32]) -> u64 {
+    let mut h = rustc_hash::FxHasher::default();
+    key.hash(&mut h);
+    h.finish()
+}
+
+fn key_in<'k>(arena: &'k [u32], spans: &[(u32, u32)], id: u32) -> &'k [u32] {
+    spans
+        .get(id as usize)
+        .and_then(|&(s, l)| arena.get(s as usize..(s + l) as usize))
+        .unwrap_or(&[])
+}
+
 impl Interner {
     /// The id of `key`, creating it when new.
     pub fn intern(&mut self, key: &[u32]) -> u32 {
-        if let Some(&id) = self.map.get(key) {
+        let hash = key_hash(key);
+        let (arena, spans) = (&self.arena, &self.spans);
+        if let Some(&id) = self.table.find(hash, |&id| key_in(arena, spans, id) == key) {
             return id;
         }
         let id = self.spans.len() as u32;
         self.spans.push((self.arena.len() as u32, key.len() as u32));
         self.arena.extend_from_slice(key);
-        self.map.insert(key.into(), id);
+        let (arena, spans) = (&self.arena, &self.spans);
+        self.table
+            .insert_unique(hash, id, |&other| key_hash(key_in(arena, spans, other)));
         id
     }
 
     /// The key of an id: `[head, args...]`.
     pub fn key(&self, id: u32) -> &[u32] {
-        self.spans
-            .get(id as usize)
-            .and_then(|&(s, l)| self.arena.get(s as usize..(s + l) as usize))
-            .unwrap_or(&[])
+        key_in(&self.arena, &self.spans, id)
     }
 }
 
