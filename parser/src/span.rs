@@ -64,8 +64,7 @@ pub struct SourceFile {
 impl SourceFile {
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> SourceFile {
         let text = text.into();
-        let mut line_starts = vec![0];
-        line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        let line_starts = line_starts(text.as_bytes());
         SourceFile {
             name: name.into(),
             text,
@@ -92,6 +91,39 @@ impl SourceFile {
     pub fn line_starts(&self) -> &[usize] {
         &self.line_starts
     }
+}
+
+/// Offsets of the line starts: 0 and every byte after a `\n`. Eight bytes
+/// are tested at a time (a word with no newline byte is skipped whole),
+/// which on a large problem file costs a fraction of a per-match search.
+fn line_starts(bytes: &[u8]) -> Vec<usize> {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const HIGHS: u64 = 0x8080_8080_8080_8080;
+    const NEWLINES: u64 = ONES * b'\n' as u64;
+    let mut out = Vec::with_capacity(bytes.len() / 32 + 1);
+    out.push(0);
+    let mut chunks = bytes.chunks_exact(8);
+    let mut base = 0;
+    for chunk in &mut chunks {
+        let mut word = [0u8; 8];
+        word.copy_from_slice(chunk);
+        let x = u64::from_le_bytes(word) ^ NEWLINES;
+        // Nonzero exactly when some byte of `x` is zero (a `\n` in the chunk).
+        if x.wrapping_sub(ONES) & !x & HIGHS != 0 {
+            for (k, &b) in chunk.iter().enumerate() {
+                if b == b'\n' {
+                    out.push(base + k + 1);
+                }
+            }
+        }
+        base += 8;
+    }
+    for (k, &b) in chunks.remainder().iter().enumerate() {
+        if b == b'\n' {
+            out.push(base + k + 1);
+        }
+    }
+    out
 }
 
 /// All source files of one run. File ids index into it.
@@ -129,6 +161,17 @@ impl SourceMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn line_starts_match_a_plain_scan() {
+        let text = "a\nbc\n\n0123456789abcdef\nxyz\n\n\n\n\n\n\n\n\n12345678\n1234567\n123456789\nend";
+        for cut in 0..text.len() {
+            let t = &text.as_bytes()[..cut];
+            let mut want = vec![0];
+            want.extend(t.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i + 1));
+            assert_eq!(line_starts(t), want, "prefix of {cut} bytes");
+        }
+    }
 
     #[test]
     fn line_col_counts_from_one() {

@@ -276,24 +276,30 @@ fn record(
     timed: bool,
 ) {
     let Some(key) = ground_key(f) else { return };
-    match defined.get(&key) {
-        Some(&(prev, false)) if !timed => {
+    let (index, previous) = defined.insert_full(key, (span, timed));
+    match previous {
+        Some((prev, false)) if !timed => {
+            let key = defined.get_index(index).map(|(k, _)| k);
+            let shown = key.map(show_ground).unwrap_or_default();
             w.diags.push(
                 Diagnostic::warning(
                     codes::DUPLICATE_INIT_VALUE,
-                    format!("`{}` is given a value twice in `:init`", show_ground(&key)),
+                    format!("`{shown}` is given a value twice in `:init`"),
                 )
                 .at(span, "given again here")
                 .also(prev, "first given here")
                 .note("the last value counts")
                 .help("keep one of the two"),
             );
-            defined.insert(key, (span, false));
         }
-        Some(_) if timed => {}
-        _ => {
-            defined.insert(key, (span, timed));
+        // A timed value never replaces a value already given (the first
+        // entry and its flag stay).
+        Some(old) if timed => {
+            if let Some((_, v)) = defined.get_index_mut(index) {
+                *v = old;
+            }
         }
+        _ => {}
     }
 }
 

@@ -23,7 +23,10 @@ use crate::symbol::Symbol;
 
 /// The canonical root type `object`.
 pub fn object_sym() -> Symbol {
-    Symbol::intern("object")
+    // Interned once: ids are process-wide, and the subtype test asks for
+    // it on every argument checked.
+    static OBJECT: std::sync::OnceLock<Symbol> = std::sync::OnceLock::new();
+    *OBJECT.get_or_init(|| Symbol::intern("object"))
 }
 
 /// One declared type.

@@ -173,11 +173,11 @@ impl<'a> Walker<'a> {
 
     /// Checks the arguments of a predicate / function application.
     fn args(&mut self, kind: &str, name: Name, params: &[Param], args: &[Term], span: Span) {
-        let decl_span = match kind {
-            "predicate" => self.env.preds.get(&name.sym).map(|s| s.name.span),
-            _ => self.env.funcs.get(&name.sym).map(|s| s.name.span),
-        };
         if params.len() != args.len() {
+            let decl_span = match kind {
+                "predicate" => self.env.preds.get(&name.sym).map(|s| s.name.span),
+                _ => self.env.funcs.get(&name.sym).map(|s| s.name.span),
+            };
             let mut d = Diagnostic::error(
                 codes::WRONG_ARITY,
                 format!(
@@ -203,6 +203,12 @@ impl<'a> Walker<'a> {
         }
         for (i, (arg, param)) in args.iter().zip(params).enumerate() {
             let Some(tt) = self.term(arg) else { continue };
+            // The common case (an object of exactly the parameter's type):
+            // it fits when the type is declared, and an undeclared type was
+            // reported where it was written; no message either way.
+            if !param.types.is_empty() && tt.types[..] == param.types[..] {
+                continue;
+            }
             let known = |t: &Symbol| self.env.types.get_type(*t).is_some();
             if !tt.types.iter().all(known) || !param.types.iter().all(known) {
                 // An undeclared type was reported where it was written.

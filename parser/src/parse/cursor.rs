@@ -277,21 +277,35 @@ impl<'a> Parser<'a> {
         }
     }
 
-    /// Consumes the current word as a name; the caller has checked it is one.
+    /// Consumes a name (an object, type, predicate, function or action name).
     #[inline]
-    pub fn take_name(&mut self) -> Name {
-        let t = self.advance();
-        self.make_name(t)
+    pub fn name(&mut self, what: &str) -> PResult<Name> {
+        match self.try_name() {
+            Some(n) => Ok(n),
+            None => self.expected(what),
+        }
     }
 
-    /// Consumes a name (an object, type, predicate, function or action name).
-    pub fn name(&mut self, what: &str) -> PResult<Name> {
-        if self.tok.kind == TokKind::Word && is_name(self.text_of(self.tok)) {
-            let t = self.advance();
-            Ok(self.make_name(t))
-        } else {
-            self.expected(what)
+    /// Consumes the current token when it is a name. The per-parse cache
+    /// holds only words read as names (every caller of [`Parser::make_name`]
+    /// has checked), so a word seen before needs one lookup and no scan.
+    #[inline]
+    pub fn try_name(&mut self) -> Option<Name> {
+        if self.tok.kind != TokKind::Word {
+            return None;
         }
+        let text = self.text_of(self.tok);
+        let (sym, orig) = match self.names.get(text) {
+            Some(&pair) => pair,
+            None if is_name(text) => self.intern_new(text),
+            None => return None,
+        };
+        let t = self.advance();
+        Some(Name {
+            sym,
+            orig,
+            span: self.span(t),
+        })
     }
 
     /// True at a variable: `?x`, or `? x` as a few published domains
@@ -377,6 +391,12 @@ impl<'a> Parser<'a> {
         if let Some(&pair) = self.names.get(text) {
             return pair;
         }
+        self.intern_new(text)
+    }
+
+    /// Interns a word not in the per-parse cache and caches it.
+    #[cold]
+    fn intern_new(&mut self, text: &'a str) -> (Symbol, Symbol) {
         let orig = Symbol::intern(text);
         let sym = if text.bytes().any(|b| b.is_ascii_uppercase()) {
             Symbol::intern_lower(text)

@@ -71,10 +71,11 @@ pub(crate) fn term(p: &mut Parser<'_>) -> PResult<Term> {
     let t = p.peek();
     match t.kind {
         TokKind::Word => {
+            if let Some(name) = p.try_name() {
+                return Ok(Term::Const(name));
+            }
             let text = p.text_of(t);
-            if is_name(text) {
-                Ok(Term::Const(p.take_name()))
-            } else if p.at_var() {
+            if p.at_var() {
                 Ok(Term::Var(p.var("variable")?))
             } else if parse_number(text).is_some() {
                 let d = Diagnostic::error(

@@ -222,11 +222,53 @@ pub(crate) fn parse_number(text: &str) -> Option<f64> {
     if i != b.len() {
         return None;
     }
+    if let Some(v) = simple_decimal(b) {
+        return Some(v);
+    }
     // Rust's float parser accepts everything the grammar above admits
     // (`5.`, `.5`, `+1`), except a bare trailing-dot-with-exponent, which
     // it also accepts. Reject overflow to infinity.
     let v: f64 = text.parse().ok()?;
     v.is_finite().then_some(v)
+}
+
+/// The value of a plain decimal (`12`, `-3.25`, `.5`; no exponent) with at
+/// most 15 significant digits, or `None` for anything else. Such a mantissa
+/// and its power of ten are exact doubles, so one division is correctly
+/// rounded and gives the same bits as `str::parse` (the classic fast path
+/// of decimal conversion), without a second scan of the text.
+#[inline]
+fn simple_decimal(b: &[u8]) -> Option<f64> {
+    const POW10: [f64; 16] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+    ];
+    let (neg, digits) = match b.first() {
+        Some(b'-') => (true, &b[1..]),
+        Some(b'+') => (false, &b[1..]),
+        _ => (false, b),
+    };
+    if digits.len() > 16 {
+        return None;
+    }
+    let mut mantissa: u64 = 0;
+    let mut frac_digits = 0usize;
+    let mut seen_dot = false;
+    for &c in digits {
+        match c {
+            b'0'..=b'9' => {
+                mantissa = mantissa * 10 + u64::from(c - b'0');
+                frac_digits += usize::from(seen_dot);
+            }
+            b'.' if !seen_dot => seen_dot = true,
+            _ => return None,
+        }
+    }
+    // At most 15 digits (16 bytes with the dot): the mantissa is below 2^53.
+    if digits.len() - usize::from(seen_dot) > 15 {
+        return None;
+    }
+    let v = mantissa as f64 / POW10[frac_digits];
+    Some(if neg { -v } else { v })
 }
 
 /// True when the word looks like the start of a number (so a malformed one
@@ -294,6 +336,16 @@ mod tests {
         assert_eq!(parse_number("-3e2"), Some(-300.0));
         assert_eq!(parse_number("1.5E+3"), Some(1500.0));
         assert_eq!(parse_number("0.723"), Some(0.723));
+        assert_eq!(parse_number("-0").map(f64::to_bits), Some((-0.0f64).to_bits()));
+        // The fast path gives the bits `str::parse` gives.
+        for text in [
+            "0.1", "0.2", "0.3", "1.1", "2.675", "-7.1", "123456789012345", "12345678901234.5",
+            ".000000000000001", "999999999999999", "5.", ".5", "+3.25", "1234567890123456",
+            "0.1234567890123456", "97.36", "0.723", "100000",
+        ] {
+            let want: f64 = text.parse().unwrap();
+            assert_eq!(parse_number(text).map(f64::to_bits), Some(want.to_bits()), "{text}");
+        }
         for bad in [
             "", "-", ".", "inf", "nan", "1e", "1e+", "--1", "1.2.3", "1x", "1e999",
         ] {
