@@ -8,7 +8,8 @@
 
 use crate::error::ValidateError;
 use pddl::ast::{
-    Action, DerivedPredicate, Domain, DurativeAction, FunctionType, Problem, TypeRef, Typed,
+    Action, DerivedPredicate, Domain, DurativeAction, FunctionType, InitKind, Problem, TypeRef,
+    Typed,
 };
 use pddl::Symbol;
 use hashbrown::HashTable;
@@ -69,6 +70,15 @@ fn key_in<'k>(arena: &'k [u32], spans: &[(u32, u32)], id: u32) -> &'k [u32] {
 }
 
 impl Interner {
+    /// An interner with room for `n` keys of `arity` arguments each.
+    pub fn with_capacity(n: usize, arity: usize) -> Interner {
+        Interner {
+            table: HashTable::with_capacity(n),
+            arena: Vec::with_capacity(n * (arity + 1)),
+            spans: Vec::with_capacity(n),
+        }
+    }
+
     /// The id of `key`, creating it when new.
     pub fn intern(&mut self, key: &[u32]) -> u32 {
         let hash = key_hash(key);
@@ -163,6 +173,13 @@ impl<'a> World<'a> {
             }
             seen
         };
+        let (mut init_atoms, mut init_fluents) = (0, 0);
+        for e in &problem.init {
+            match &e.kind {
+                InitKind::NumAssign(..) | InitKind::ObjAssign(..) => init_fluents += 1,
+                _ => init_atoms += 1,
+            }
+        }
         let mut w = World {
             domain,
             problem,
@@ -174,8 +191,10 @@ impl<'a> World<'a> {
             derived: FxHashMap::default(),
             heads: Vec::new(),
             head_ids: FxHashMap::default(),
-            atoms: Interner::default(),
-            fluents: Interner::default(),
+            // The initial state names most atoms and fluents a plan reads:
+            // sizing the tables for it saves their growth steps.
+            atoms: Interner::with_capacity(init_atoms, 2),
+            fluents: Interner::with_capacity(init_fluents, 2),
             object: object_sym(),
             declares_durative: domain.requirements.iter().any(|r| {
                 matches!(

@@ -16,7 +16,40 @@ use crate::span::Span;
 use crate::symbol::Symbol;
 
 /// A ground fluent: function and argument names.
-type GroundKey = (Symbol, Vec<Symbol>);
+/// A ground fluent of the problem (every argument an object), compared by
+/// its function and argument symbols; it borrows the fluent, so recording
+/// tens of thousands of initial values builds no key of its own.
+#[derive(Clone, Copy)]
+struct GroundKey<'p>(&'p FluentTerm);
+
+impl GroundKey<'_> {
+    fn args(&self) -> impl Iterator<Item = Symbol> + '_ {
+        self.0.args.iter().filter_map(|a| match a {
+            Term::Const(n) => Some(n.sym),
+            _ => None,
+        })
+    }
+}
+
+impl PartialEq for GroundKey<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.func.sym == other.0.func.sym
+            && self.0.args.len() == other.0.args.len()
+            && self.args().eq(other.args())
+    }
+}
+
+impl Eq for GroundKey<'_> {}
+
+impl std::hash::Hash for GroundKey<'_> {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.0.func.sym.hash(state);
+        self.0.args.len().hash(state);
+        for a in self.args() {
+            a.hash(state);
+        }
+    }
+}
 
 /// Checks `problem` against `domain` (the domain's own diagnostics are not repeated).
 pub fn analyze(domain: &Domain, problem: &Problem) -> Analysis {
@@ -45,7 +78,15 @@ pub fn analyze(domain: &Domain, problem: &Problem) -> Analysis {
     if let Some(o) = problem.objects.iter().find(|o| o.ty.is_some()) {
         used.mark(Requirement::Typing, o.name.span);
     }
-    let mut defined: IndexMap<GroundKey, (Span, bool)> = IndexMap::default();
+    // Sized for the initial values up front (a large problem sets tens of
+    // thousands: growing the table step by step rehashes and copies it).
+    let values = problem
+        .init
+        .iter()
+        .filter(|e| matches!(e.kind, InitKind::NumAssign(..) | InitKind::ObjAssign(..)))
+        .count();
+    let mut defined: IndexMap<GroundKey<'_>, (Span, bool)> =
+        IndexMap::with_capacity_and_hasher(values, Default::default());
     {
         let mut w = Walker::new(&env, &mut diags, &mut used);
         w.ctx.ground = true;
@@ -120,11 +161,11 @@ pub fn analyze(domain: &Domain, problem: &Problem) -> Analysis {
     }
 }
 
-fn init_elem(
+fn init_elem<'p>(
     w: &mut Walker<'_>,
-    elem: &InitElem,
+    elem: &'p InitElem,
     timed: bool,
-    defined: &mut IndexMap<GroundKey, (Span, bool)>,
+    defined: &mut IndexMap<GroundKey<'p>, (Span, bool)>,
 ) {
     match &elem.kind {
         InitKind::Atom(a) | InitKind::NotAtom(a) => {
@@ -268,11 +309,11 @@ fn note_added(w: &mut Walker<'_>, before: usize, code: &str, note: &str) {
 
 /// Notes that the fluent `f` gets a value. An untimed value given twice is
 /// warned about; timed values (several per fluent are normal) are not.
-fn record(
+fn record<'p>(
     w: &mut Walker<'_>,
-    f: &FluentTerm,
+    f: &'p FluentTerm,
     span: Span,
-    defined: &mut IndexMap<GroundKey, (Span, bool)>,
+    defined: &mut IndexMap<GroundKey<'p>, (Span, bool)>,
     timed: bool,
 ) {
     let Some(key) = ground_key(f) else { return };
@@ -303,20 +344,16 @@ fn record(
     }
 }
 
-fn ground_key(f: &FluentTerm) -> Option<GroundKey> {
-    let mut args = Vec::with_capacity(f.args.len());
-    for a in &f.args {
-        match a {
-            Term::Const(n) => args.push(n.sym),
-            _ => return None,
-        }
-    }
-    Some((f.func.sym, args))
+fn ground_key(f: &FluentTerm) -> Option<GroundKey<'_>> {
+    f.args
+        .iter()
+        .all(|a| matches!(a, Term::Const(_)))
+        .then_some(GroundKey(f))
 }
 
-fn show_ground(key: &GroundKey) -> String {
-    let mut s = format!("({}", key.0);
-    for a in &key.1 {
+fn show_ground(key: &GroundKey<'_>) -> String {
+    let mut s = format!("({}", key.0.func.sym);
+    for a in key.args() {
         s.push(' ');
         s.push_str(a.as_str());
     }
