@@ -64,6 +64,8 @@ pub struct Watch {
     limits: Limits,
     ticks: Cell<u32>,
     hit: Cell<Option<LimitHit>>,
+    /// Leave what a stopped loop built to the OS (see [`Watch::discard`]).
+    leak_on_stop: bool,
 }
 
 impl Watch {
@@ -79,6 +81,27 @@ impl Watch {
             },
             ticks: Cell::new(0),
             hit: Cell::new(None),
+            leak_on_stop: false,
+        }
+    }
+
+    /// With `on`, [`Watch::discard`] leaves values to the OS instead of
+    /// freeing them: for a process that exits right after a limit stops it
+    /// (freeing a half-built table of copied formulas takes longer than
+    /// building the rest of it took between two polls).
+    pub fn leaking(mut self, on: bool) -> Watch {
+        self.leak_on_stop = on;
+        self
+    }
+
+    /// Gets rid of a large value the caller is done with (what a loop
+    /// stopped by a limit had built, a table built only to check it):
+    /// freed, or forgotten when the watch is [`Watch::leaking`].
+    pub fn discard<T>(&self, value: T) {
+        if self.leak_on_stop {
+            std::mem::forget(value);
+        } else {
+            drop(value);
         }
     }
 

@@ -450,36 +450,15 @@ impl Task {
     /// True when some expression of an action, the goal or the metric has a
     /// non-linear remainder (see [`LinExpr::nonlinear`]).
     pub fn has_nonlinear(&self) -> bool {
-        fn cond(c: &Condition) -> bool {
-            c.num.iter().any(|n| !n.expr.is_linear()) || c.complex.iter().any(formula)
-        }
-        fn formula(f: &Formula) -> bool {
-            match f {
-                Formula::Num(n) => !n.expr.is_linear(),
-                Formula::And(v) | Formula::Or(v) => v.iter().any(formula),
-                _ => false,
-            }
-        }
-        fn effs(e: &Effects) -> bool {
-            e.num.iter().any(|n| !n.expr.is_linear())
-                || e.conditional
-                    .iter()
-                    .any(|c| cond(&c.cond) || c.num.iter().any(|n| !n.expr.is_linear()))
-        }
-        self.actions.iter().any(|a| {
-            cond(&a.start_cond)
-                || cond(&a.inv)
-                || cond(&a.end_cond)
-                || effs(&a.start_eff)
-                || effs(&a.end_eff)
-                || a.duration
-                    .min
-                    .iter()
-                    .chain(&a.duration.max)
-                    .any(|e| !e.is_linear())
-                || a.continuous.iter().any(|c| !c.rate.is_linear())
-        }) || cond(&self.goal)
-            || self.timeline.iter().any(|t| effs(&t.effects))
+        self.actions.iter().any(action_has_nonlinear) || self.rest_has_nonlinear()
+    }
+
+    /// [`Task::has_nonlinear`] without the actions: the goal, the timeline
+    /// and the metric (a caller that watches a time limit walks the actions
+    /// one by one with [`action_has_nonlinear`]).
+    pub fn rest_has_nonlinear(&self) -> bool {
+        nonlinear_cond(&self.goal)
+            || self.timeline.iter().any(|t| nonlinear_effs(&t.effects))
             || self.metric.as_ref().is_some_and(|m| !m.expr.is_linear())
     }
 
@@ -496,4 +475,39 @@ impl Task {
     pub fn init_values(&self) -> Vec<Option<f64>> {
         self.vars.iter().map(|v| v.init).collect()
     }
+}
+
+fn nonlinear_cond(c: &Condition) -> bool {
+    c.num.iter().any(|n| !n.expr.is_linear()) || c.complex.iter().any(nonlinear_formula)
+}
+
+fn nonlinear_formula(f: &Formula) -> bool {
+    match f {
+        Formula::Num(n) => !n.expr.is_linear(),
+        Formula::And(v) | Formula::Or(v) => v.iter().any(nonlinear_formula),
+        _ => false,
+    }
+}
+
+fn nonlinear_effs(e: &Effects) -> bool {
+    e.num.iter().any(|n| !n.expr.is_linear())
+        || e.conditional
+            .iter()
+            .any(|c| nonlinear_cond(&c.cond) || c.num.iter().any(|n| !n.expr.is_linear()))
+}
+
+/// True when some expression of the action (conditions, effects, duration
+/// bounds, rates) has a non-linear remainder.
+pub fn action_has_nonlinear(a: &GroundAction) -> bool {
+    nonlinear_cond(&a.start_cond)
+        || nonlinear_cond(&a.inv)
+        || nonlinear_cond(&a.end_cond)
+        || nonlinear_effs(&a.start_eff)
+        || nonlinear_effs(&a.end_eff)
+        || a.duration
+            .min
+            .iter()
+            .chain(&a.duration.max)
+            .any(|e| !e.is_linear())
+        || a.continuous.iter().any(|c| !c.rate.is_linear())
 }

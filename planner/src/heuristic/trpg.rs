@@ -16,6 +16,7 @@ mod deadline;
 mod timed;
 
 use super::interval::{apply_op, eval_interval, Interval};
+use std::borrow::Cow;
 use super::view::{holds, OpenStep, StateView};
 use crate::limits::{LimitHit, Watch};
 use crate::numeric::{compare_zero, eval_expr};
@@ -63,7 +64,7 @@ enum Origin {
 }
 
 #[derive(Clone, Debug)]
-struct RelaxedAction {
+struct RelaxedAction<'t> {
     origin: Origin,
     /// Index of the relaxed action this conditional effect belongs to.
     parent: Option<usize>,
@@ -73,7 +74,10 @@ struct RelaxedAction {
     pos: Vec<u32>,
     neg: Vec<u32>,
     num: Vec<NumCond>,
-    complex: Vec<Formula>,
+    /// Borrowed from the task where the condition is one of its own (a
+    /// compiled PDDL3 task carries kilobytes of monitor formulas per action:
+    /// copying them cost a second and a gigabyte on storage p16).
+    complex: Cow<'t, [Formula]>,
     add: Vec<u32>,
     del: Vec<u32>,
     effects: Vec<NumEffect>,
@@ -136,7 +140,7 @@ impl Relaxation {
 pub struct Trpg<'t> {
     task: &'t Task,
     n_facts: usize,
-    actions: Vec<RelaxedAction>,
+    actions: Vec<RelaxedAction<'t>>,
     /// Relaxed index of each action's end (durative) or instantaneous/start snap.
     start_index: Vec<usize>,
     end_index: Vec<Option<usize>>,
@@ -321,6 +325,7 @@ impl<'t> Trpg<'t> {
                 && a.end_cond.complex.is_empty()
                 && a.inv.complex.is_empty());
             if watch.tick() || (heavy && watch.poll().is_some()) {
+                watch.discard(t);
                 return Err(stopped());
             }
             let id = ActionId(i as u32);
@@ -343,6 +348,7 @@ impl<'t> Trpg<'t> {
                 Origin::Snap(snap),
                 dur,
                 &a.start_cond,
+                Cow::Borrowed(&a.start_cond.complex),
                 &[],
                 &a.start_eff,
                 &extra_add,
@@ -350,14 +356,16 @@ impl<'t> Trpg<'t> {
             );
             t.start_index.push(si);
             if let Some(p) = pseudo {
-                let mut cond = a.end_cond.clone();
-                merge(&mut cond, &a.inv);
+                let mut cond = simple_part(&a.end_cond);
+                merge_simple(&mut cond, &a.inv);
+                let complex = joined(&a.end_cond.complex, &a.inv.complex);
                 // Continuous effects as bounded increments ([`super::continuous`]).
                 let end_eff = super::continuous::end_effects_with_rates(a);
                 let ei = t.push(
                     Origin::Snap(Snap::End(id)),
                     dur,
                     &cond,
+                    complex,
                     &[p],
                     &end_eff,
                     &[],
@@ -376,7 +384,16 @@ impl<'t> Trpg<'t> {
                 add: vec![ax.head],
                 ..Effects::default()
             };
-            t.push(Origin::Axiom, None, &ax.body, &[], &eff, &[], 0);
+            t.push(
+                Origin::Axiom,
+                None,
+                &ax.body,
+                Cow::Borrowed(&ax.body.complex),
+                &[],
+                &eff,
+                &[],
+                0,
+            );
         }
         for (k, ev) in task.timeline.iter().enumerate() {
             let first = t.actions.len();
@@ -384,6 +401,7 @@ impl<'t> Trpg<'t> {
                 Origin::Event(k as u32),
                 None,
                 &Condition::default(),
+                Cow::Borrowed(&[]),
                 &[],
                 &ev.effects,
                 &[],
@@ -392,10 +410,14 @@ impl<'t> Trpg<'t> {
             t.event_index.push((first..t.actions.len()).collect());
         }
         let n_all = t.n_all();
-        for a in t.actions.iter_mut() {
+        for k in 0..t.actions.len() {
             if watch.tick() {
+                watch.discard(t);
                 return Err(stopped());
             }
+            let Some(a) = t.actions.get_mut(k) else {
+                break;
+            };
             a.pos.sort_unstable();
             a.pos.dedup();
             a.neg.sort_unstable();
@@ -423,7 +445,10 @@ impl<'t> Trpg<'t> {
         t.dels = FlatLists::new(t.actions.iter().map(|a| a.del.as_slice()));
         t.has_num_effects = t.actions.iter().map(|a| !a.effects.is_empty()).collect();
         match watch.poll() {
-            Some(hit) => Err(hit),
+            Some(hit) => {
+                watch.discard(t);
+                Err(hit)
+            }
             None => Ok(t),
         }
     }
@@ -435,6 +460,7 @@ impl<'t> Trpg<'t> {
         origin: Origin,
         action: Option<ActionId>,
         cond: &Condition,
+        complex: Cow<'t, [Formula]>,
         extra_pos: &[u32],
         eff: &Effects,
         extra_add: &[u32],
@@ -449,10 +475,10 @@ impl<'t> Trpg<'t> {
             origin: origin.clone(),
             parent: None,
             action,
-            pos: pos.clone(),
+            pos,
             neg: cond.neg.iter().map(|f| f.0).collect(),
             num: cond.num.clone(),
-            complex: cond.complex.clone(),
+            complex: complex.clone(),
             add,
             del: eff.del.iter().map(|f| f.0).collect(),
             effects: eff.num.clone(),
@@ -460,8 +486,13 @@ impl<'t> Trpg<'t> {
             end: None,
         });
         for ce in &eff.conditional {
-            let mut c = cond.clone();
-            merge(&mut c, &ce.cond);
+            let mut c = simple_part(cond);
+            merge_simple(&mut c, &ce.cond);
+            let complex = if ce.cond.complex.is_empty() {
+                complex.clone()
+            } else {
+                Cow::Owned([&complex[..], &ce.cond.complex[..]].concat())
+            };
             let mut p = c.pos.iter().map(|f| f.0).collect::<Vec<_>>();
             p.extend_from_slice(extra_pos);
             self.actions.push(RelaxedAction {
@@ -471,7 +502,7 @@ impl<'t> Trpg<'t> {
                 pos: p,
                 neg: c.neg.iter().map(|f| f.0).collect(),
                 num: c.num,
-                complex: c.complex,
+                complex,
                 add: ce.add.iter().map(|f| f.0).collect(),
                 del: ce.del.iter().map(|f| f.0).collect(),
                 effects: ce.num.clone(),
@@ -1173,7 +1204,7 @@ impl Extraction<'_, '_> {
                 self.push(Goal::Num(i, k), layer);
             }
         }
-        for f in &a.complex {
+        for f in a.complex.iter() {
             self.formula(f);
         }
         if let Some(p) = a.parent {
@@ -1404,9 +1435,32 @@ fn formula_nums(f: &Formula) -> Vec<&NumCond> {
     }
 }
 
-fn merge(into: &mut Condition, other: &Condition) {
+/// The facts and numeric comparisons of a condition, without its complex
+/// formulas (those are passed on separately, borrowed where possible).
+fn simple_part(c: &Condition) -> Condition {
+    Condition {
+        pos: c.pos.clone(),
+        neg: c.neg.clone(),
+        num: c.num.clone(),
+        complex: Vec::new(),
+    }
+}
+
+/// Adds the facts and numeric comparisons of `other` to `into`.
+fn merge_simple(into: &mut Condition, other: &Condition) {
     into.pos.extend(&other.pos);
     into.neg.extend(&other.neg);
     into.num.extend(other.num.iter().cloned());
-    into.complex.extend(other.complex.iter().cloned());
+}
+
+/// The complex formulas of two conditions, in order: borrowed when one of
+/// them has none.
+fn joined<'t>(first: &'t [Formula], second: &'t [Formula]) -> Cow<'t, [Formula]> {
+    if second.is_empty() {
+        Cow::Borrowed(first)
+    } else if first.is_empty() {
+        Cow::Borrowed(second)
+    } else {
+        Cow::Owned([first, second].concat())
+    }
 }

@@ -122,7 +122,9 @@ impl ContinuousModel {
                 }
                 rates[i].push((c.var, c.rate.clone()));
             }
-            lp_duration[i] = a.durative && reads_duration(a) && !point_duration(a);
+            // The cheap test first: a pinned duration needs no walk of the
+            // action's formulas (kilobytes each on compiled PDDL3 tasks).
+            lp_duration[i] = a.durative && !point_duration(a) && reads_duration(a);
         }
         let any_continuous = continuous_vars.iter().any(|&c| c);
         if !any_continuous && !lp_duration.iter().any(|&d| d) {

@@ -160,7 +160,9 @@ pub fn solve_anytime(
     on_plan: &mut dyn FnMut(&Found),
 ) -> Result<AnytimeResult, SearchError> {
     let t0 = Instant::now();
-    check_supported(task)?;
+    if let Err(hit) = check_supported(task, &Watch::new(&opts.limits))? {
+        return Ok(AnytimeResult::stopped_early(task, hit, t0));
+    }
     let lp_before = crate::schedule::lp_stats();
     let mut result = solve_threads(task, opts, first_only, t0, on_plan)?;
     let lp_after = crate::schedule::lp_stats();
@@ -181,9 +183,11 @@ fn solve_threads(
         n => {
             // A task error (a bad event time) is reported once, before the
             // members start; the tables are built under the limits.
-            let watch = Watch::new(&opts.limits);
-            if let Err(hit) = SnapTable::new_watched(task, &watch)? {
-                return Ok(AnytimeResult::stopped_early(task, hit, t0));
+            let watch = Watch::new(&opts.limits).leaking(opts.exit_after);
+            match SnapTable::new_watched(task, &watch)? {
+                Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
+                // Only the check was wanted: each member builds its own.
+                Ok(table) => watch.discard(table),
             }
             portfolio::run(task, opts, n, first_only, t0, on_plan)
         }
@@ -200,7 +204,7 @@ fn solve_single(
 ) -> Result<AnytimeResult, SearchError> {
     // Building the tables of a large task takes a second or more: the
     // limits are watched there too.
-    let watch = Watch::new(&opts.limits);
+    let watch = Watch::new(&opts.limits).leaking(opts.exit_after);
     let table = match SnapTable::new_watched(task, &watch)? {
         Ok(table) => table,
         Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
@@ -208,7 +212,10 @@ fn solve_single(
     let succ = Successors::new(table);
     let mut trpg = match Trpg::new_watched(task, &watch) {
         Ok(trpg) => trpg,
-        Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
+        Err(hit) => {
+            watch.discard(succ);
+            return Ok(AnytimeResult::stopped_early(task, hit, t0));
+        }
     };
     trpg.use_deadlines(opts.til_deadlines);
     trpg.set_relaxation(opts.relaxation);
@@ -220,20 +227,31 @@ fn solve_single(
     Ok(result)
 }
 
-/// Refuses what the search cannot handle, by name.
-fn check_supported(task: &Task) -> Result<(), SearchError> {
+/// Refuses what the search cannot handle, by name; `Ok(Err(hit))` when a
+/// limit passes first (a compiled task's formulas can take a large share
+/// of a second to walk, so the walk over the actions is watched).
+fn check_supported(task: &Task, watch: &Watch) -> Result<Result<(), LimitHit>, SearchError> {
     continuous::ContinuousModel::new(task).map_err(SearchError::Unsupported)?;
     if !task.constraints.is_empty() {
         return Err(SearchError::Unsupported(
             "PDDL3 trajectory constraints (`:constraints`)",
         ));
     }
-    if task.has_nonlinear() {
-        return Err(SearchError::Unsupported(
-            "non-linear numeric expressions (products or quotients of fluents)",
-        ));
+    let nonlinear = SearchError::Unsupported(
+        "non-linear numeric expressions (products or quotients of fluents)",
+    );
+    for a in &task.actions {
+        if watch.tick() || (snap::is_heavy(a) && watch.poll().is_some()) {
+            return Ok(Err(watch.hit().unwrap_or(LimitHit::Time)));
+        }
+        if crate::task::action_has_nonlinear(a) {
+            return Err(nonlinear);
+        }
     }
-    Ok(())
+    if task.rest_has_nonlinear() {
+        return Err(nonlinear);
+    }
+    Ok(Ok(()))
 }
 
 /// The search for a first plan: EHC, then weighted A*.

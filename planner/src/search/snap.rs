@@ -85,7 +85,8 @@ impl<'t> SnapTable<'t> {
         };
         let mut mentions = super::interference::MentionCursor::new(&task.mentions);
         for a in &task.actions {
-            if watch.tick() {
+            if watch.tick() || (is_heavy(a) && watch.poll().is_some()) {
+                watch.discard(table);
                 return Ok(Err(watch.hit().unwrap_or(LimitHit::Time)));
             }
             let mut start = SnapTouch::default();
@@ -170,6 +171,14 @@ impl<'t> SnapTable<'t> {
             self.start.get(action.index())
         }
     }
+}
+
+/// An action with complex conditions (compiled PDDL3 monitors: kilobytes of
+/// formula each) costs as much to walk as thousands of plain ones: the
+/// set-up loops read the clock for each of them, not every
+/// [`Watch::EVERY`] actions.
+pub(crate) fn is_heavy(a: &crate::task::GroundAction) -> bool {
+    !(a.start_cond.complex.is_empty() && a.end_cond.complex.is_empty() && a.inv.complex.is_empty())
 }
 
 fn duration_use(task: &Task, a: &crate::task::GroundAction) -> DurationUse {
