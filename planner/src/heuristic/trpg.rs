@@ -77,7 +77,7 @@ struct RelaxedAction<'t> {
     /// Borrowed from the task where the condition is one of its own (a
     /// compiled PDDL3 task carries kilobytes of monitor formulas per action:
     /// copying them cost a second and a gigabyte on storage p16).
-    complex: Cow<'t, [Formula]>,
+    complex: Vec<Cow<'t, Formula>>,
     add: Vec<u32>,
     del: Vec<u32>,
     effects: Vec<NumEffect>,
@@ -348,7 +348,7 @@ impl<'t> Trpg<'t> {
                 Origin::Snap(snap),
                 dur,
                 &a.start_cond,
-                Cow::Borrowed(&a.start_cond.complex),
+                a.start_cond.complex.iter().map(Cow::Borrowed).collect(),
                 &[],
                 &a.start_eff,
                 &extra_add,
@@ -358,7 +358,10 @@ impl<'t> Trpg<'t> {
             if let Some(p) = pseudo {
                 let mut cond = simple_part(&a.end_cond);
                 merge_simple(&mut cond, &a.inv);
-                let complex = joined(&a.end_cond.complex, &a.inv.complex);
+                let complex = (a.end_cond.complex.iter())
+                    .chain(&a.inv.complex)
+                    .map(Cow::Borrowed)
+                    .collect();
                 // Continuous effects as bounded increments ([`super::continuous`]).
                 let end_eff = super::continuous::end_effects_with_rates(a);
                 let ei = t.push(
@@ -388,7 +391,7 @@ impl<'t> Trpg<'t> {
                 Origin::Axiom,
                 None,
                 &ax.body,
-                Cow::Borrowed(&ax.body.complex),
+                ax.body.complex.iter().map(Cow::Borrowed).collect(),
                 &[],
                 &eff,
                 &[],
@@ -401,7 +404,7 @@ impl<'t> Trpg<'t> {
                 Origin::Event(k as u32),
                 None,
                 &Condition::default(),
-                Cow::Borrowed(&[]),
+                Vec::new(),
                 &[],
                 &ev.effects,
                 &[],
@@ -460,7 +463,7 @@ impl<'t> Trpg<'t> {
         origin: Origin,
         action: Option<ActionId>,
         cond: &Condition,
-        complex: Cow<'t, [Formula]>,
+        complex: Vec<Cow<'t, Formula>>,
         extra_pos: &[u32],
         eff: &Effects,
         extra_add: &[u32],
@@ -478,7 +481,7 @@ impl<'t> Trpg<'t> {
             pos,
             neg: cond.neg.iter().map(|f| f.0).collect(),
             num: cond.num.clone(),
-            complex: complex.clone(),
+            complex,
             add,
             del: eff.del.iter().map(|f| f.0).collect(),
             effects: eff.num.clone(),
@@ -488,11 +491,14 @@ impl<'t> Trpg<'t> {
         for ce in &eff.conditional {
             let mut c = simple_part(cond);
             merge_simple(&mut c, &ce.cond);
-            let complex = if ce.cond.complex.is_empty() {
-                complex.clone()
-            } else {
-                Cow::Owned([&complex[..], &ce.cond.complex[..]].concat())
-            };
+            // The parent's formulas (borrowed ones stay borrowed), then the
+            // effect's own.
+            let mut complex = self
+                .actions
+                .get(idx)
+                .map(|a| a.complex.clone())
+                .unwrap_or_default();
+            complex.extend(ce.cond.complex.iter().cloned().map(Cow::Owned));
             let mut p = c.pos.iter().map(|f| f.0).collect::<Vec<_>>();
             p.extend_from_slice(extra_pos);
             self.actions.push(RelaxedAction {
@@ -1453,14 +1459,3 @@ fn merge_simple(into: &mut Condition, other: &Condition) {
     into.num.extend(other.num.iter().cloned());
 }
 
-/// The complex formulas of two conditions, in order: borrowed when one of
-/// them has none.
-fn joined<'t>(first: &'t [Formula], second: &'t [Formula]) -> Cow<'t, [Formula]> {
-    if second.is_empty() {
-        Cow::Borrowed(first)
-    } else if first.is_empty() {
-        Cow::Borrowed(second)
-    } else {
-        Cow::Owned([first, second].concat())
-    }
-}
