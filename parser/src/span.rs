@@ -164,11 +164,17 @@ mod tests {
 
     #[test]
     fn line_starts_match_a_plain_scan() {
-        let text = "a\nbc\n\n0123456789abcdef\nxyz\n\n\n\n\n\n\n\n\n12345678\n1234567\n123456789\nend";
+        let text =
+            "a\nbc\n\n0123456789abcdef\nxyz\n\n\n\n\n\n\n\n\n12345678\n1234567\n123456789\nend";
         for cut in 0..text.len() {
             let t = &text.as_bytes()[..cut];
             let mut want = vec![0];
-            want.extend(t.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i + 1));
+            want.extend(
+                t.iter()
+                    .enumerate()
+                    .filter(|(_, &b)| b == b'\n')
+                    .map(|(i, _)| i + 1),
+            );
             assert_eq!(line_starts(t), want, "prefix of {cut} bytes");
         }
     }

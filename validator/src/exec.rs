@@ -9,7 +9,6 @@
 //! 4. events of one happening must not interfere (no moving targets);
 //! 5. deletes, adds, then numeric updates are applied.
 
-use std::rc::Rc;
 use crate::effects::{self, EffBuf};
 use crate::error::ValidateError;
 use crate::eval::{DerivedCache, Env, Eval, EvalError, Extra, Reads};
@@ -27,6 +26,7 @@ use indexmap::IndexMap;
 use pddl::ast::{AssignOp, Gd, InitKind, Typed};
 use pddl::Symbol;
 use rustc_hash::FxHashMap;
+use std::rc::Rc;
 
 /// Why execution stopped early.
 pub enum Stop {

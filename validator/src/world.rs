@@ -7,12 +7,12 @@
 //! atoms (VAL issue 27).
 
 use crate::error::ValidateError;
+use hashbrown::HashTable;
 use pddl::ast::{
     Action, DerivedPredicate, Domain, DurativeAction, FunctionType, InitKind, Problem, TypeRef,
     Typed,
 };
 use pddl::Symbol;
-use hashbrown::HashTable;
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::hash::{Hash, Hasher};
 

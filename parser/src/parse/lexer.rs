@@ -336,15 +336,37 @@ mod tests {
         assert_eq!(parse_number("-3e2"), Some(-300.0));
         assert_eq!(parse_number("1.5E+3"), Some(1500.0));
         assert_eq!(parse_number("0.723"), Some(0.723));
-        assert_eq!(parse_number("-0").map(f64::to_bits), Some((-0.0f64).to_bits()));
+        assert_eq!(
+            parse_number("-0").map(f64::to_bits),
+            Some((-0.0f64).to_bits())
+        );
         // The fast path gives the bits `str::parse` gives.
         for text in [
-            "0.1", "0.2", "0.3", "1.1", "2.675", "-7.1", "123456789012345", "12345678901234.5",
-            ".000000000000001", "999999999999999", "5.", ".5", "+3.25", "1234567890123456",
-            "0.1234567890123456", "97.36", "0.723", "100000",
+            "0.1",
+            "0.2",
+            "0.3",
+            "1.1",
+            "2.675",
+            "-7.1",
+            "123456789012345",
+            "12345678901234.5",
+            ".000000000000001",
+            "999999999999999",
+            "5.",
+            ".5",
+            "+3.25",
+            "1234567890123456",
+            "0.1234567890123456",
+            "97.36",
+            "0.723",
+            "100000",
         ] {
             let want: f64 = text.parse().unwrap();
-            assert_eq!(parse_number(text).map(f64::to_bits), Some(want.to_bits()), "{text}");
+            assert_eq!(
+                parse_number(text).map(f64::to_bits),
+                Some(want.to_bits()),
+                "{text}"
+            );
         }
         for bad in [
             "", "-", ".", "inf", "nan", "1e", "1e+", "--1", "1.2.3", "1x", "1e999",

@@ -16,13 +16,13 @@ mod deadline;
 mod timed;
 
 use super::interval::{apply_op, eval_interval, Interval};
-use std::borrow::Cow;
 use super::view::{holds, OpenStep, StateView};
 use crate::limits::{LimitHit, Watch};
 use crate::numeric::{compare_zero, eval_expr};
 use crate::schedule::{to_units, Ticks, EPSILON};
 use crate::step::Snap;
 use crate::task::{ActionId, CompOp, Condition, Effects, Formula, NumCond, NumEffect, Task};
+use std::borrow::Cow;
 
 const INF: u32 = u32::MAX;
 
@@ -1458,4 +1458,3 @@ fn merge_simple(into: &mut Condition, other: &Condition) {
     into.neg.extend(&other.neg);
     into.num.extend(other.num.iter().cloned());
 }
-
