@@ -7,11 +7,14 @@
 //! atoms (VAL issue 27).
 
 use crate::error::ValidateError;
+use hashbrown::HashTable;
 use pddl::ast::{
-    Action, DerivedPredicate, Domain, DurativeAction, FunctionType, Problem, TypeRef, Typed,
+    Action, DerivedPredicate, Domain, DurativeAction, FunctionType, InitKind, Problem, TypeRef,
+    Typed,
 };
 use pddl::Symbol;
 use rustc_hash::{FxHashMap, FxHashSet};
+use std::hash::{Hash, Hasher};
 
 /// Dense id of an object or constant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -41,35 +44,60 @@ impl<'a> Schema<'a> {
     }
 }
 
-/// Interner from `(head symbol, args)` to dense ids; the key is stored as
-/// one slice `[head, arg0, arg1, ...]` so lookups need no allocation.
+/// Interner from `(head symbol, args)` to dense ids. Every key is stored
+/// once, as a slice `[head, arg0, arg1, ...]` of one shared arena; the hash
+/// table holds only ids (compared through the arena), so interning a new
+/// atom allocates nothing of its own and lookups need no allocation.
 #[derive(Default, Debug, Clone)]
 pub struct Interner {
-    map: FxHashMap<Box<[u32]>, u32>,
+    table: HashTable<u32>,
     /// All keys back to back; `spans[id]` is `(start, len)` in it.
     arena: Vec<u32>,
     spans: Vec<(u32, u32)>,
 }
 
+fn key_hash(key: &[u32]) -> u64 {
+    let mut h = rustc_hash::FxHasher::default();
+    key.hash(&mut h);
+    h.finish()
+}
+
+fn key_in<'k>(arena: &'k [u32], spans: &[(u32, u32)], id: u32) -> &'k [u32] {
+    spans
+        .get(id as usize)
+        .and_then(|&(s, l)| arena.get(s as usize..(s + l) as usize))
+        .unwrap_or(&[])
+}
+
 impl Interner {
+    /// An interner with room for `n` keys of `arity` arguments each.
+    pub fn with_capacity(n: usize, arity: usize) -> Interner {
+        Interner {
+            table: HashTable::with_capacity(n),
+            arena: Vec::with_capacity(n * (arity + 1)),
+            spans: Vec::with_capacity(n),
+        }
+    }
+
     /// The id of `key`, creating it when new.
     pub fn intern(&mut self, key: &[u32]) -> u32 {
-        if let Some(&id) = self.map.get(key) {
+        let hash = key_hash(key);
+        let (arena, spans) = (&self.arena, &self.spans);
+        if let Some(&id) = self.table.find(hash, |&id| key_in(arena, spans, id) == key) {
             return id;
         }
         let id = self.spans.len() as u32;
         self.spans.push((self.arena.len() as u32, key.len() as u32));
         self.arena.extend_from_slice(key);
-        self.map.insert(key.into(), id);
+        let (arena, spans) = (&self.arena, &self.spans);
+        self.table
+            .insert_unique(hash, id, |&other| key_hash(key_in(arena, spans, other)));
         id
     }
 
     /// The key of an id: `[head, args...]`.
     pub fn key(&self, id: u32) -> &[u32] {
-        self.spans
-            .get(id as usize)
-            .and_then(|&(s, l)| self.arena.get(s as usize..(s + l) as usize))
-            .unwrap_or(&[])
+        key_in(&self.arena, &self.spans, id)
     }
 }
 
@@ -145,6 +173,13 @@ impl<'a> World<'a> {
             }
             seen
         };
+        let (mut init_atoms, mut init_fluents) = (0, 0);
+        for e in &problem.init {
+            match &e.kind {
+                InitKind::NumAssign(..) | InitKind::ObjAssign(..) => init_fluents += 1,
+                _ => init_atoms += 1,
+            }
+        }
         let mut w = World {
             domain,
             problem,
@@ -156,8 +191,10 @@ impl<'a> World<'a> {
             derived: FxHashMap::default(),
             heads: Vec::new(),
             head_ids: FxHashMap::default(),
-            atoms: Interner::default(),
-            fluents: Interner::default(),
+            // The initial state names most atoms and fluents a plan reads:
+            // sizing the tables for it saves their growth steps.
+            atoms: Interner::with_capacity(init_atoms, 2),
+            fluents: Interner::with_capacity(init_fluents, 2),
             object: object_sym(),
             declares_durative: domain.requirements.iter().any(|r| {
                 matches!(

@@ -24,6 +24,7 @@ use crate::step::Snap;
 use crate::task::{
     ActionId, CompOp, Condition, Effects, Formula, LinExpr, NumCond, NumEffect, Task,
 };
+use std::borrow::Cow;
 
 const INF: u32 = u32::MAX;
 
@@ -88,7 +89,7 @@ enum Origin {
 }
 
 #[derive(Clone, Debug)]
-struct RelaxedAction {
+struct RelaxedAction<'t> {
     origin: Origin,
     /// Index of the relaxed action this conditional effect belongs to.
     parent: Option<usize>,
@@ -98,7 +99,10 @@ struct RelaxedAction {
     pos: Vec<u32>,
     neg: Vec<u32>,
     num: Vec<NumCond>,
-    complex: Vec<Formula>,
+    /// Borrowed from the task where the condition is one of its own (a
+    /// compiled PDDL3 task carries kilobytes of monitor formulas per action:
+    /// copying them cost a second and a gigabyte on storage p16).
+    complex: Vec<Cow<'t, Formula>>,
     add: Vec<u32>,
     del: Vec<u32>,
     effects: Vec<NumEffect>,
@@ -161,7 +165,7 @@ impl Relaxation {
 pub struct Trpg<'t> {
     task: &'t Task,
     n_facts: usize,
-    actions: Vec<RelaxedAction>,
+    actions: Vec<RelaxedAction<'t>>,
     /// Relaxed index of each action's end (durative) or instantaneous/start snap.
     start_index: Vec<usize>,
     end_index: Vec<Option<usize>>,
@@ -354,6 +358,7 @@ impl<'t> Trpg<'t> {
                 && a.end_cond.complex.is_empty()
                 && a.inv.complex.is_empty());
             if watch.tick() || (heavy && watch.poll().is_some()) {
+                watch.discard(t);
                 return Err(stopped());
             }
             let id = ActionId(i as u32);
@@ -377,6 +382,7 @@ impl<'t> Trpg<'t> {
                 Origin::Snap(snap),
                 dur,
                 &a.start_cond,
+                a.start_cond.complex.iter().map(Cow::Borrowed).collect(),
                 &[],
                 &start_eff,
                 &extra_add,
@@ -384,15 +390,20 @@ impl<'t> Trpg<'t> {
             );
             t.start_index.push(si);
             if let Some(p) = pseudo {
-                let mut cond = a.end_cond.clone();
-                merge(&mut cond, &a.inv);
+                let mut cond = simple_part(&a.end_cond);
+                merge_simple(&mut cond, &a.inv);
                 super::continuous::add_invariant_shifts(task, a, &mut cond);
+                let complex = (a.end_cond.complex.iter())
+                    .chain(&a.inv.complex)
+                    .map(Cow::Borrowed)
+                    .collect();
                 // Continuous effects as bounded increments ([`super::continuous`]).
                 let end_eff = super::continuous::end_effects_with_rates(a);
                 let ei = t.push(
                     Origin::Snap(Snap::End(id)),
                     dur,
                     &cond,
+                    complex,
                     &[p],
                     &end_eff,
                     &[],
@@ -411,7 +422,16 @@ impl<'t> Trpg<'t> {
                 add: vec![ax.head],
                 ..Effects::default()
             };
-            t.push(Origin::Axiom, None, &ax.body, &[], &eff, &[], 0);
+            t.push(
+                Origin::Axiom,
+                None,
+                &ax.body,
+                ax.body.complex.iter().map(Cow::Borrowed).collect(),
+                &[],
+                &eff,
+                &[],
+                0,
+            );
         }
         for (k, ev) in task.timeline.iter().enumerate() {
             let first = t.actions.len();
@@ -419,6 +439,7 @@ impl<'t> Trpg<'t> {
                 Origin::Event(k as u32),
                 None,
                 &Condition::default(),
+                Vec::new(),
                 &[],
                 &ev.effects,
                 &[],
@@ -427,10 +448,14 @@ impl<'t> Trpg<'t> {
             t.event_index.push((first..t.actions.len()).collect());
         }
         let n_all = t.n_all();
-        for a in t.actions.iter_mut() {
+        for k in 0..t.actions.len() {
             if watch.tick() {
+                watch.discard(t);
                 return Err(stopped());
             }
+            let Some(a) = t.actions.get_mut(k) else {
+                break;
+            };
             a.pos.sort_unstable();
             a.pos.dedup();
             a.neg.sort_unstable();
@@ -473,7 +498,10 @@ impl<'t> Trpg<'t> {
             })
             .collect();
         match watch.poll() {
-            Some(hit) => Err(hit),
+            Some(hit) => {
+                watch.discard(t);
+                Err(hit)
+            }
             None => Ok(t),
         }
     }
@@ -485,6 +513,7 @@ impl<'t> Trpg<'t> {
         origin: Origin,
         action: Option<ActionId>,
         cond: &Condition,
+        complex: Vec<Cow<'t, Formula>>,
         extra_pos: &[u32],
         eff: &Effects,
         extra_add: &[u32],
@@ -499,10 +528,10 @@ impl<'t> Trpg<'t> {
             origin: origin.clone(),
             parent: None,
             action,
-            pos: pos.clone(),
+            pos,
             neg: cond.neg.iter().map(|f| f.0).collect(),
             num: cond.num.clone(),
-            complex: cond.complex.clone(),
+            complex,
             add,
             del: eff.del.iter().map(|f| f.0).collect(),
             effects: eff.num.clone(),
@@ -510,8 +539,16 @@ impl<'t> Trpg<'t> {
             end: None,
         });
         for ce in &eff.conditional {
-            let mut c = cond.clone();
-            merge(&mut c, &ce.cond);
+            let mut c = simple_part(cond);
+            merge_simple(&mut c, &ce.cond);
+            // The parent's formulas (borrowed ones stay borrowed), then the
+            // effect's own.
+            let mut complex = self
+                .actions
+                .get(idx)
+                .map(|a| a.complex.clone())
+                .unwrap_or_default();
+            complex.extend(ce.cond.complex.iter().cloned().map(Cow::Owned));
             let mut p = c.pos.iter().map(|f| f.0).collect::<Vec<_>>();
             p.extend_from_slice(extra_pos);
             self.actions.push(RelaxedAction {
@@ -521,7 +558,7 @@ impl<'t> Trpg<'t> {
                 pos: p,
                 neg: c.neg.iter().map(|f| f.0).collect(),
                 num: c.num,
-                complex: c.complex,
+                complex,
                 add: ce.add.iter().map(|f| f.0).collect(),
                 del: ce.del.iter().map(|f| f.0).collect(),
                 effects: ce.num.clone(),
@@ -1209,7 +1246,7 @@ impl Extraction<'_, '_> {
                 self.push(Goal::Num(i, k), layer);
             }
         }
-        for f in &a.complex {
+        for f in a.complex.iter() {
             self.formula(f);
         }
         if let Some(p) = a.parent {
@@ -1474,9 +1511,20 @@ fn formula_nums(f: &Formula) -> Vec<&NumCond> {
     }
 }
 
-fn merge(into: &mut Condition, other: &Condition) {
+/// The facts and numeric comparisons of a condition, without its complex
+/// formulas (those are passed on separately, borrowed where possible).
+fn simple_part(c: &Condition) -> Condition {
+    Condition {
+        pos: c.pos.clone(),
+        neg: c.neg.clone(),
+        num: c.num.clone(),
+        complex: Vec::new(),
+    }
+}
+
+/// Adds the facts and numeric comparisons of `other` to `into`.
+fn merge_simple(into: &mut Condition, other: &Condition) {
     into.pos.extend(&other.pos);
     into.neg.extend(&other.neg);
     into.num.extend(other.num.iter().cloned());
-    into.complex.extend(other.complex.iter().cloned());
 }

@@ -135,9 +135,12 @@ impl ContinuousModel {
                 rates[i].push((c.var, c.rate.clone()));
             }
             // A duration that effects read, or over which a rate acts, is the
-            // LP's to choose (within its bounds).
-            lp_duration[i] =
-                a.durative && (reads_duration(a) || !a.continuous.is_empty()) && !point_duration(a);
+            // LP's to choose (within its bounds). The cheap tests first: a
+            // pinned duration needs no walk of the action's formulas
+            // (kilobytes each on compiled PDDL3 tasks).
+            lp_duration[i] = a.durative
+                && !point_duration(a)
+                && (!a.continuous.is_empty() || reads_duration(a));
         }
         let any_continuous = continuous_vars.iter().any(|&c| c);
         if !any_continuous && !lp_duration.iter().any(|&d| d) {
