@@ -138,9 +138,8 @@ impl ContinuousModel {
             // LP's to choose (within its bounds). The cheap tests first: a
             // pinned duration needs no walk of the action's formulas
             // (kilobytes each on compiled PDDL3 tasks).
-            lp_duration[i] = a.durative
-                && !point_duration(a)
-                && (!a.continuous.is_empty() || reads_duration(a));
+            lp_duration[i] =
+                a.durative && !point_duration(a) && (!a.continuous.is_empty() || reads_duration(a));
         }
         let any_continuous = continuous_vars.iter().any(|&c| c);
         if !any_continuous && !lp_duration.iter().any(|&d| d) {
