@@ -333,9 +333,9 @@ fn a_sector_without_places_is_an_error_only_for_the_monte_carlo_model() {
     cfg.bearing_deg = 180.0;
     cfg.half_angle_deg = 30.0;
     cfg.particles = 500;
-    let err = generate(&map, &cfg)
-        .err()
-        .expect("no destination for the MCS");
+    let Err(err) = generate(&map, &cfg) else {
+        panic!("the Monte Carlo mission was made without a destination");
+    };
     assert!(err.to_string().contains("most populous places"), "{err}");
     cfg.pd = PdSource::Heuristic;
     let m = generate(&map, &cfg).expect("the baseline needs no destination");
