@@ -118,13 +118,8 @@ pub fn round(
         }
         for (_, next) in engine.expand(&node, false, &mut closed)? {
             if let Some(plan) = engine.goal(&next) {
-                let Some(cost) = record(plan) else {
-                    // An undefined metric: nothing to compare with.
-                    return Ok(RoundEnd::Reached);
-                };
-                engine.bound = Some(Bound::new(criterion.clone(), cost));
-                if !criterion.improves(aspired, cost) {
-                    return Ok(RoundEnd::Reached);
+                if let Some(end) = adopt(engine, criterion, aspired, record(plan)) {
+                    return Ok(end);
                 }
             }
             let Some(est) = engine.evaluate(&next)? else {
@@ -137,6 +132,22 @@ pub fn round(
         }
     }
     Err(NoPlan::Exhausted)
+}
+
+/// A recorded plan's cost becomes the engine's bound; the round ends once
+/// the cost reaches `aspired`, or at once when the metric is undefined
+/// (nothing to compare with).
+fn adopt(
+    engine: &mut Engine<'_, '_>,
+    criterion: &Criterion,
+    aspired: f64,
+    cost: Option<f64>,
+) -> Option<RoundEnd> {
+    let Some(cost) = cost else {
+        return Some(RoundEnd::Reached);
+    };
+    engine.bound = Some(Bound::new(criterion.clone(), cost));
+    (!criterion.improves(aspired, cost)).then_some(RoundEnd::Reached)
 }
 
 /// Enforced hill-climbing from `start` with helpful actions (as
@@ -179,12 +190,8 @@ pub fn climb(
             }
             for (_, next) in children {
                 if let Some(plan) = engine.goal(&next) {
-                    let Some(cost) = record(plan) else {
-                        return Ok(RoundEnd::Reached);
-                    };
-                    engine.bound = Some(Bound::new(criterion.clone(), cost));
-                    if !criterion.improves(aspired, cost) {
-                        return Ok(RoundEnd::Reached);
+                    if let Some(end) = adopt(engine, criterion, aspired, record(plan)) {
+                        return Ok(end);
                     }
                 }
                 let Some(est) = engine.evaluate(&next)? else {
