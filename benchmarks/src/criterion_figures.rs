@@ -36,10 +36,10 @@ pub struct Part {
     pub home: &'static str,
 }
 
-/// The parts of issue 16, item 6, in report order. A bench is filed under the first
-/// part its id matches; an id matching none is listed under "other". The LP solve has
-/// no bench yet: a criterion group named `lp` (e.g. `planner/benches/lp.rs`, declared
-/// as a `[[bench]]` with `harness = false`) fills its row without any change here.
+/// The parts of issue 16, item 6, in report order, then the checker and mission
+/// generation. A bench is filed under the first part its id matches; an id matching
+/// none is listed under "other". A new bench whose id matches a part (e.g. a group
+/// named `lp` in any `[[bench]]` with `harness = false`) is filed without any change here.
 pub const PARTS: &[Part] = &[
     Part {
         name: "parse",
@@ -56,7 +56,7 @@ pub const PARTS: &[Part] = &[
     Part {
         name: "heuristic evaluation",
         prefixes: &[],
-        suffixes: &["/heuristic"],
+        suffixes: &["/heuristic", "/heuristic-timed"],
         home: "planner/benches/search.rs",
     },
     Part {
@@ -75,7 +75,7 @@ pub const PARTS: &[Part] = &[
         name: "LP solve",
         prefixes: &["lp/", "lp-"],
         suffixes: &[],
-        home: "a criterion group named `lp` (not written yet)",
+        home: "planner/benches/lp.rs",
     },
     Part {
         name: "validation",
@@ -86,6 +86,18 @@ pub const PARTS: &[Part] = &[
     Part {
         name: "MCS",
         prefixes: &["scotland/mcs", "mcs"],
+        suffixes: &[],
+        home: "generators/benches/mcs.rs",
+    },
+    Part {
+        name: "check",
+        prefixes: &["check/", "render-"],
+        suffixes: &[],
+        home: "parser/benches/check.rs",
+    },
+    Part {
+        name: "mission generation",
+        prefixes: &["scotland/"],
         suffixes: &[],
         home: "generators/benches/mcs.rs",
     },
@@ -351,7 +363,15 @@ mod tests {
         let missing: Vec<&str> = missing_parts(&figures).iter().map(|p| p.name).collect();
         assert_eq!(
             missing,
-            ["parse", "ground", "LP solve", "validation", "MCS"],
+            [
+                "parse",
+                "ground",
+                "LP solve",
+                "validation",
+                "MCS",
+                "check",
+                "mission generation"
+            ],
             "{missing:?}"
         );
         assert_eq!(part_of("lp/simplex-100").map(|p| p.name), Some("LP solve"));
@@ -363,6 +383,15 @@ mod tests {
             part_of("scotland/mcs_10000_particles_17_checkpoints").map(|p| p.name),
             Some("MCS")
         );
+        assert_eq!(
+            part_of("scotland/road_graph_build").map(|p| p.name),
+            Some("mission generation")
+        );
+        assert_eq!(
+            part_of("uav-mission/heuristic-timed").map(|p| p.name),
+            Some("heuristic evaluation")
+        );
+        assert_eq!(part_of("check/umts-tw-p50").map(|p| p.name), Some("check"));
     }
 
     #[test]
