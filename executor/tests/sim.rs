@@ -8,40 +8,12 @@ use executor::config::SimConfig;
 use executor::dispatch::DeviationKind;
 use executor::experiment::{self, Experiment};
 use executor::mission::{self, run_seed, RunResult, RunSpec, Strategy};
-use executor::observer::{self, Distribution, Platform, Request};
+use executor::observer::{self, Distribution, Platform};
 use executor::planning::{self, Budget};
 use executor::world::{RouteSpec, World};
-use generators::map::{parse_map, LatLon, Map};
 
-const TINY_MAP: &str = r#"tplan-map 1
-name "Tiny"
-default-terrain rough
-place "Alpha" 56.000 -4.000 5000
-place "Bravo" 56.000 -3.800 4000
-place "Charlie" 56.080 -3.700 3000
-place "Delta" 55.950 -3.650 2000
-road "M1" motorway 20 70 56.000 -4.000 56.000 -3.900 56.000 -3.800
-road "A1" a-road 20 60 56.000 -3.800 56.040 -3.750 56.080 -3.700
-road "B1" b-road 20 30 56.000 -3.800 55.975 -3.720 55.950 -3.650
-road "A2" a-road 20 60 56.000 -4.000 56.060 -3.850 56.080 -3.700
-region urban 55.985 -4.020 55.985 -3.980 56.015 -3.980 56.015 -4.020
-region forested 56.030 -3.790 56.030 -3.720 56.060 -3.720 56.060 -3.790
-"#;
-
-fn tiny() -> Map {
-    parse_map(TINY_MAP).expect("tiny map parses")
-}
-
-/// A lossy sensor and a small Monte Carlo, so searches happen and are quick.
-fn settings() -> SimConfig {
-    let mut c = SimConfig::builtin();
-    c.mission.particles = 400;
-    c.mission.checkpoints = 6;
-    c.sensor.narrow_factor = 0.35;
-    c.sensor.loss_timeout = 10.0;
-    c.world.margin = 10_000.0;
-    c
-}
+mod support;
+use support::{settings, tiny, uav_request, FIRST};
 
 fn routes() -> Vec<RouteSpec> {
     [("Alpha", "Charlie"), ("Alpha", "Delta")]
@@ -52,12 +24,6 @@ fn routes() -> Vec<RouteSpec> {
         })
         .collect()
 }
-
-const FIRST: Budget = Budget {
-    seconds: 30.0,
-    first_only: true,
-    max_plans: None,
-};
 
 fn experiment(runs: usize) -> Experiment {
     Experiment {
@@ -236,22 +202,7 @@ fn a_vehicle_not_at_the_start_waypoint_is_reported_with_step_and_time() {
     let cfg = settings();
     let map = tiny();
     let projection = generators::geom::Projection::new(56.0, -4.0);
-    let req = Request {
-        platform: Platform::Uav,
-        distribution: Distribution::MonteCarlo,
-        lkp: LatLon {
-            lat: 56.0,
-            lon: -3.95,
-        },
-        bearing_deg: 90.0,
-        seed: 1,
-        delay: 0.0,
-        start: LatLon {
-            lat: 56.0,
-            lon: -3.95,
-        },
-        strong_wind: false,
-    };
+    let req = uav_request(Distribution::MonteCarlo);
     let belief = observer::believe(&map, &req, &cfg, &projection).expect("belief");
     let planned = planning::plan(&belief, FIRST);
     let approved = planned.approved.expect("a plan");
@@ -277,22 +228,7 @@ fn a_vehicle_not_at_the_start_waypoint_is_reported_with_step_and_time() {
 fn a_plan_the_validator_rejects_is_never_approved() {
     let cfg = settings();
     let projection = generators::geom::Projection::new(56.0, -4.0);
-    let req = Request {
-        platform: Platform::Uav,
-        distribution: Distribution::Heuristic,
-        lkp: LatLon {
-            lat: 56.0,
-            lon: -3.95,
-        },
-        bearing_deg: 90.0,
-        seed: 1,
-        delay: 0.0,
-        start: LatLon {
-            lat: 56.0,
-            lon: -3.95,
-        },
-        strong_wind: false,
-    };
+    let req = uav_request(Distribution::Heuristic);
     let belief = observer::believe(&tiny(), &req, &cfg, &projection).expect("belief");
     let pattern = belief.patterns.keys().next().expect("a pattern").clone();
     // A pattern flown from the wrong waypoint: the validator refuses it.
