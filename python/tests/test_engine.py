@@ -70,8 +70,13 @@ def up_validate(problem, plan):
 
 
 #: Claimed examples UP's validator cannot check (undefined initial numeric
-#: fluents); their plans are checked by tplan's own validator instead.
+#: fluents, continuous effects); their plans are checked by tplan's own
+#: validator instead.
 NOT_UP_VALIDATABLE = []
+
+
+def has_continuous_effects(kind):
+    return kind.has_increase_continuous_effects() or kind.has_decrease_continuous_effects()
 
 
 def test_the_engine_is_registered_with_the_factory():
@@ -82,14 +87,16 @@ def test_the_engine_is_registered_with_the_factory():
 
 def test_claimed_examples_cover_uses_of_every_claimed_family():
     # The claim is exercised: dozens of UP examples fall inside it, temporal
-    # and classical, with and without metrics (36 of UP 1.3's 66 once
-    # GENERAL_NUMERIC_PLANNING is no longer claimed).
+    # and classical, with and without metrics (38 of UP 1.3's 66: not
+    # GENERAL_NUMERIC_PLANNING, except with linear continuous effects).
     assert len(CLAIMED) >= 30, CLAIMED
     kinds = [EXAMPLES[n].problem.kind for n in CLAIMED]
     assert any(k.has_continuous_time() for k in kinds)
     assert any(k.has_timed_effects() for k in kinds)
     assert any(k.has_state_invariants() for k in kinds)
     assert any(k.has_bounded_types() for k in kinds)
+    assert any(has_continuous_effects(k) and k.has_bounded_types() for k in kinds)
+    assert not any(k.has_non_linear_continuous_effects() or k.has_processes() for k in kinds)
 
 
 @pytest.mark.parametrize("name", CLAIMED)
@@ -103,7 +110,8 @@ def test_claimed_example_is_solved_and_up_validates_the_plan(name):
     assert result.status == Status.SOLVED_SATISFICING, result
     if not up_validator(case.problem, result.plan).supports(case.problem.kind):
         NOT_UP_VALIDATABLE.append(name)
-        assert case.problem.kind.has_undefined_initial_numeric(), name
+        kind = case.problem.kind
+        assert kind.has_undefined_initial_numeric() or has_continuous_effects(kind), name
         with PlanValidator(name="tplan") as validator:
             check = validator.validate(case.problem, result.plan)
         assert check.status == ValidationResultStatus.VALID, check.log_messages
@@ -132,6 +140,90 @@ def test_problem_outside_the_kind_is_refused_before_tplan_runs(name, tmp_path, m
     with OneshotPlanner(name="tplan") as planner:
         planner.error_on_failed_checks = True
         with pytest.raises(UPUsageError):
+            planner.solve(problem)
+    assert not marker.exists()
+
+
+def _battery_problem(initial: float, with_charger: bool):
+    """A robot whose move drains a bounded battery (0..100) at 1 per second
+    for 10 s; optionally a charger (any duration from 1 to 20 s, +2 per
+    second). Linear continuous change: UP calls it general numeric."""
+    from unified_planning.shortcuts import ClosedTimeInterval
+
+    problem = Problem("battery")
+    battery = Fluent("battery", RealType(0, 100))
+    there, charged = Fluent("there", BoolType()), Fluent("charged", BoolType())
+    problem.add_fluent(battery, default_initial_value=initial)
+    problem.add_fluent(there, default_initial_value=False)
+    problem.add_fluent(charged, default_initial_value=False)
+    move = DurativeAction("move")
+    move.set_fixed_duration(10)
+    move.add_condition(StartTiming(), Not(there))
+    move.add_effect(EndTiming(), there, True)
+    move.add_decrease_continuous_effect(ClosedTimeInterval(StartTiming(), EndTiming()), battery, 1)
+    problem.add_action(move)
+    if with_charger:
+        charge = DurativeAction("charge")
+        charge.set_closed_duration_interval(1, 20)
+        charge.add_condition(StartTiming(), Not(charged))
+        charge.add_effect(StartTiming(), charged, True)
+        charge.add_increase_continuous_effect(ClosedTimeInterval(StartTiming(), EndTiming()), battery, 2)
+        problem.add_action(charge)
+    problem.add_goal(there)
+    return problem, move
+
+
+def test_linear_continuous_change_is_planned_within_the_bounds():
+    # The move alone would take the battery from 3 to -7: the planner must
+    # charge first (or alongside); UP's validator has no continuous
+    # effects, so tplan's validator judges the plan (bounds included).
+    problem, _ = _battery_problem(3, with_charger=True)
+    kind = problem.kind
+    assert kind.has_general_numeric_planning() and kind.has_decrease_continuous_effects()
+    assert up_tplan.TPlanEngine.supports(kind) and up_tplan.planning_refusal(problem) is None
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=20)
+    assert result.status == Status.SOLVED_SATISFICING, result
+    names = [ai.action.name for _, ai, _ in result.plan.timed_actions]
+    assert sorted(names) == ["charge", "move"], result.plan
+    with PlanValidator(name="tplan") as validator:
+        check = validator.validate(problem, result.plan)
+    assert check.status == ValidationResultStatus.VALID, check.log_messages
+
+
+def test_bounds_hold_during_continuous_change():
+    # Without a charger the battery (3) cannot last the move: no plan, and
+    # the validator finds the bound broken during the move.
+    from unified_planning.plans import TimeTriggeredPlan
+
+    problem, move = _battery_problem(3, with_charger=False)
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=10)
+    assert result.status in (Status.UNSOLVABLE_PROVEN, Status.UNSOLVABLE_INCOMPLETELY), result
+    plan = TimeTriggeredPlan([(Fraction(0), move(), Fraction(10))])
+    with PlanValidator(name="tplan") as validator:
+        assert validator.validate(problem, plan).status == ValidationResultStatus.INVALID
+    problem, move = _battery_problem(30, with_charger=False)
+    with PlanValidator(name="tplan") as validator:
+        assert validator.validate(problem, plan).status == ValidationResultStatus.VALID
+
+
+def test_continuous_change_with_general_numeric_conditions_is_refused_before_tplan_runs(tmp_path, monkeypatch):
+    # The kind (continuous effects, so GENERAL_NUMERIC_PLANNING in UP) is
+    # claimed, the problem is not: a square in a condition.
+    marker = tmp_path / "ran"
+    fake = tmp_path / "tplan"
+    fake.write_text(f"#!/bin/sh\ntouch {marker}\nexit 70\n")
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("TPLAN", str(fake))
+    problem, move = _battery_problem(50, with_charger=False)
+    battery = problem.fluent("battery")
+    move.add_condition(StartTiming(), GE(Times(battery, battery), 10))
+    assert up_tplan.TPlanEngine.supports(problem.kind)
+    assert "general numeric" in up_tplan.planning_refusal(problem)
+    with OneshotPlanner(name="tplan") as planner:
+        planner.error_on_failed_checks = True
+        with pytest.raises(UPUsageError, match="general numeric"):
             planner.solve(problem)
     assert not marker.exists()
 

@@ -7,9 +7,24 @@ One class, :class:`TPlanEngine`, is a one-shot planner, an anytime planner
 validator (``tplan validate``).
 """
 
-from up_tplan.engine import TPlanEngine, supported_kind, tplan_binary, validation_kind
+from up_tplan.engine import (
+    TPlanEngine,
+    planner_supports,
+    planning_refusal,
+    supported_kind,
+    tplan_binary,
+    validation_kind,
+)
 
-__all__ = ["TPlanEngine", "register", "supported_kind", "tplan_binary", "validation_kind"]
+__all__ = [
+    "TPlanEngine",
+    "planner_supports",
+    "planning_refusal",
+    "register",
+    "supported_kind",
+    "tplan_binary",
+    "validation_kind",
+]
 
 ENGINE_NAME = "tplan"
 

@@ -93,10 +93,19 @@ def supported_kind() -> ProblemKind:
     conditions and effects only; UP 1.3 has no feature for "linear", and its
     ``GENERAL_NUMERIC_PLANNING`` also covers non-linear conditions and
     effects (which tplan refuses), so only ``SIMPLE_NUMERIC_PLANNING`` (linear
-    conditions, constant increments) is claimed. Continuous change and
-    PDDL+ are not planned (the validator's kind, :func:`validation_kind`,
-    claims them)."""
-    kind = ProblemKind(version=2)
+    conditions, constant increments) is claimed.
+
+    Linear continuous change of durative actions is planned
+    (``INCREASE_CONTINUOUS_EFFECTS``, ``DECREASE_CONTINUOUS_EFFECTS``; never
+    ``NON_LINEAR_CONTINUOUS_EFFECTS``, which the planner refuses by name).
+    UP 1.3 marks every problem with a continuous effect of an action
+    ``GENERAL_NUMERIC_PLANNING``, even with constant rates, so
+    :func:`planner_supports` (the engine's ``supports``) lets such a kind in
+    and :func:`planning_refusal` checks the problem itself before tplan
+    runs. PDDL+ processes and events are not planned (the validator's kind,
+    :func:`validation_kind`, claims them)."""
+    # Continuous effects are features of ProblemKind version 3.
+    kind = ProblemKind(version=3)
     kind.set_problem_class("ACTION_BASED")
     kind.set_problem_type("SIMPLE_NUMERIC_PLANNING")
     kind.set_typing("FLAT_TYPING")
@@ -142,7 +151,72 @@ def supported_kind() -> ProblemKind:
     # and reading it is an error (PDDL 2.1, VAL, tplan). Undefined booleans
     # are not claimed: PDDL reads them as false (closed world).
     kind.set_initial_state("UNDEFINED_INITIAL_NUMERIC")
+    kind.set_effects_kind("INCREASE_CONTINUOUS_EFFECTS")
+    kind.set_effects_kind("DECREASE_CONTINUOUS_EFFECTS")
     return kind
+
+
+#: Features the planner does not plan together with continuous change: it
+#: refuses disjunctive conditions and conditional effects on continuously
+#: changing variables by name, and UP's kind does not say which variables
+#: a condition reads (existential conditions become disjunctions).
+_NOT_WITH_CONTINUOUS_CHANGE = frozenset({"CONDITIONAL_EFFECTS", "DISJUNCTIVE_CONDITIONS", "EXISTENTIAL_CONDITIONS"})
+
+
+def _has_continuous_effects(kind: ProblemKind) -> bool:
+    return kind.has_increase_continuous_effects() or kind.has_decrease_continuous_effects()
+
+
+def planner_supports(kind: ProblemKind) -> bool:
+    """Whether the planner claims problems of this kind: inside
+    :func:`supported_kind`, or, with continuous effects, inside it once
+    ``GENERAL_NUMERIC_PLANNING`` is set aside (UP 1.3 sets it for every
+    continuous effect of an action); with continuous effects, never with
+    conditional effects, disjunctive or existential conditions. Such a
+    problem is then checked by :func:`planning_refusal` before tplan runs."""
+    claimed = supported_kind()
+    if _has_continuous_effects(kind) and kind.features & _NOT_WITH_CONTINUOUS_CHANGE:
+        return False
+    if kind <= claimed:
+        return True
+    if not _has_continuous_effects(kind):
+        return False
+    return ProblemKind(kind.features - {"GENERAL_NUMERIC_PLANNING"}, version=kind.version) <= claimed
+
+
+def planning_refusal(problem) -> Optional[str]:
+    """Why tplan's planner does not plan ``problem`` (None if it does):
+    its kind is outside :func:`planner_supports`, or, for a problem with
+    continuous effects (which UP always calls general numeric), the problem
+    is general numeric once each continuous effect ``dx/dt = r`` is read as
+    a discrete ``x += r`` at the action's end (the fluents it changes stay
+    changing fluents, not constants): non-linear conditions or discrete
+    effects, or a rate that is not a constant."""
+    kind = problem.kind
+    if not planner_supports(kind):
+        return "its kind is outside the planner's (up_tplan.planner_supports)"
+    if kind <= supported_kind() or not _has_continuous_effects(kind):
+        return None
+    from unified_planning.model import DurativeAction, EndTiming
+
+    discrete = problem.clone()
+    for action in discrete.actions:
+        if not isinstance(action, DurativeAction):
+            continue
+        rates = [e for effects in action.continuous_effects.values() for e in effects]
+        action.clear_continuous_effects()
+        for effect in rates:
+            if effect.is_continuous_increase():
+                action.add_increase_effect(EndTiming(), effect.fluent, effect.value)
+            else:
+                action.add_decrease_effect(EndTiming(), effect.fluent, effect.value)
+    if discrete.kind.has_general_numeric_planning():
+        return (
+            "general numeric conditions, effects or rates besides its continuous effects (UP's "
+            "GENERAL_NUMERIC_PLANNING once each rate is read as a discrete change); tplan plans linear "
+            "conditions and effects and constant rates"
+        )
+    return None
 
 
 def validation_kind() -> ProblemKind:
@@ -153,11 +227,9 @@ def validation_kind() -> ProblemKind:
     events. Not validated although inside this kind: exponential change (a
     rate that reads the fluent it changes, e.g. ``dx/dt = x``), which tplan
     refuses by name (exit 4, status ``UNKNOWN``); see ``docs/semantics.md``."""
-    # Continuous effects are features of ProblemKind version 3.
     kind = ProblemKind(supported_kind().features, version=3)
     kind.set_problem_type("GENERAL_NUMERIC_PLANNING")
-    for e in ["INCREASE_CONTINUOUS_EFFECTS", "DECREASE_CONTINUOUS_EFFECTS", "NON_LINEAR_CONTINUOUS_EFFECTS"]:
-        kind.set_effects_kind(e)
+    kind.set_effects_kind("NON_LINEAR_CONTINUOUS_EFFECTS")
     kind.set_time("PROCESSES")
     kind.set_time("EVENTS")
     return kind
@@ -256,7 +328,7 @@ class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidato
 
     @staticmethod
     def supports(problem_kind: ProblemKind) -> bool:
-        return problem_kind <= supported_kind()
+        return planner_supports(problem_kind)
 
     @staticmethod
     def supports_plan(plan_kind: PlanKind) -> bool:
@@ -309,6 +381,15 @@ class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidato
         """Runs tplan; yields an INTERMEDIATE result per plan block when
         ``stream`` is set, then the final result (the best plan and the
         status from the exit code)."""
+        if not self.skip_checks and self.supports(problem.kind):
+            # UP's mixin checked (and warned about) the kind; a kind with
+            # continuous effects needs the problem itself checked.
+            reason = planning_refusal(problem)
+            if reason is not None:
+                msg = f"{self.name} does not plan this problem: {reason}"
+                if self.error_on_failed_checks:
+                    raise UPUsageError(msg)
+                warn(msg)
         compiled, map_back = _compile_bounded_types(problem)
         writer = PDDLWriter(compiled, rewrite_bool_assignments=True)
         with tempfile.TemporaryDirectory(prefix="up-tplan-") as tmp:
@@ -415,19 +496,18 @@ class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidato
     def _validate(self, problem: "up.model.AbstractProblem", plan: "up.plans.Plan") -> ValidationResult:
         # Bounded types become conditions (as for planning), so a plan that
         # leaves a bound is invalid; the compiled actions keep their names.
-        if problem.kind.has_bounded_types():
-            from unified_planning.engines.compilers import BoundedTypesRemover
-
-            if not BoundedTypesRemover.supports(problem.kind):
-                # E.g. bounded types with continuous change: the compiler
-                # would drop the continuous effects, so nothing is checked.
-                msg = (
-                    "unsupported: bounded numeric types in a problem outside what UP's BoundedTypesRemover "
-                    "compiles (continuous change, PDDL+ or general numeric effects); bounds cannot be written to PDDL"
-                )
-                return ValidationResult(
-                    ValidationResultStatus.UNKNOWN, self.name, log_messages=[LogMessage(LogLevel.ERROR, msg)]
-                )
+        kind = problem.kind
+        if kind.has_bounded_types() and kind.has_processes() and kind.has_non_linear_continuous_effects():
+            # Bounds become a state invariant, checked at happenings: exact
+            # for linear change and, with `over all` conditions, for the
+            # change of actions; not for a process's polynomial change.
+            msg = (
+                "unsupported: bounded numeric types with non-linear change by PDDL+ processes "
+                "(bounds are checked at happenings, which is exact only for linear change)"
+            )
+            return ValidationResult(
+                ValidationResultStatus.UNKNOWN, self.name, log_messages=[LogMessage(LogLevel.ERROR, msg)]
+            )
         compiled, _ = _compile_bounded_types(problem)
         writer = PDDLWriter(compiled, rewrite_bool_assignments=True)
         with tempfile.TemporaryDirectory(prefix="up-tplan-") as tmp:
@@ -515,16 +595,64 @@ def _plan_text(plan, writer: PDDLWriter, written) -> str:
 
 def _compile_bounded_types(problem):
     """Bounded numeric types have no PDDL form: compile them into
-    conditions with UP's ``BoundedTypesRemover``; returns the problem to
-    write and the function mapping its action instances back (or None)."""
+    conditions with UP's ``BoundedTypesRemover``, or, where it does not
+    apply (it would drop continuous effects), into a state invariant and
+    ``over all`` conditions (:func:`_bounds_as_invariants`); returns the
+    problem to write and the function mapping its action instances back
+    (or None)."""
     if not problem.kind.has_bounded_types():
         return problem, None
     from unified_planning.engines.compilers import BoundedTypesRemover
     from unified_planning.engines import CompilationKind
 
+    if not BoundedTypesRemover.supports(problem.kind):
+        return _bounds_as_invariants(problem)
+
     compiler = BoundedTypesRemover()
     result = compiler.compile(problem, CompilationKind.BOUNDED_TYPES_REMOVING)
     return result.problem, result.map_back_action_instance
+
+
+def _bounds_as_invariants(problem):
+    """The bounds of bounded numeric fluents as a state invariant (PDDL's
+    ``(always ...)``, checked in every state, so at every happening) and,
+    on each durative action that changes a bounded fluent continuously, the
+    same bounds ``over all`` its interval (tplan checks those exactly over
+    the interval, also for polynomial change; for linear change the state
+    invariant alone is exact). ``PDDLWriter`` writes a bounded fluent as a
+    plain one. Returns the problem to write and a map back (by action name)
+    to ``problem``'s actions."""
+    from unified_planning.model import ClosedTimeInterval, DurativeAction, EndTiming, StartTiming
+    from unified_planning.model.fluent import get_all_fluent_exp
+    from unified_planning.plans import ActionInstance
+
+    compiled = problem.clone()
+    em = compiled.environment.expression_manager
+
+    def bounds(fluent_exp) -> List:
+        kind = fluent_exp.fluent().type
+        if not (kind.is_int_type() or kind.is_real_type()):
+            return []
+        found = []
+        if kind.lower_bound is not None:
+            found.append(em.LE(kind.lower_bound, fluent_exp))
+        if kind.upper_bound is not None:
+            found.append(em.LE(fluent_exp, kind.upper_bound))
+        return found
+
+    everywhere = [c for fluent in compiled.fluents for exp in get_all_fluent_exp(compiled, fluent) for c in bounds(exp)]
+    if everywhere:
+        compiled.add_state_invariant(em.And(everywhere))
+    for action in compiled.actions:
+        if isinstance(action, DurativeAction):
+            during = [c for effects in action.continuous_effects.values() for e in effects for c in bounds(e.fluent)]
+            for condition in during:
+                action.add_condition(ClosedTimeInterval(StartTiming(), EndTiming()), condition)
+
+    def map_back(instance):
+        return ActionInstance(problem.action(instance.action.name), instance.actual_parameters)
+
+    return compiled, map_back
 
 
 class _Run:
