@@ -51,7 +51,11 @@ warnings.simplefilter("ignore")
 get_environment().credits_stream = None
 
 EXAMPLES = examples.get_example_problems()
-CLAIMED = sorted(n for n, c in EXAMPLES.items() if up_tplan.TPlanEngine.supports(c.problem.kind))
+CLAIMED = sorted(
+    n
+    for n, c in EXAMPLES.items()
+    if up_tplan.TPlanEngine.supports(c.problem.kind) and up_tplan.planning_refusal(c.problem) is None
+)
 REFUSED = sorted(n for n, c in EXAMPLES.items() if n not in CLAIMED)
 
 
@@ -128,15 +132,17 @@ def test_problem_outside_the_kind_is_refused_before_tplan_runs(name, tmp_path, m
     fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
     monkeypatch.setenv("TPLAN", str(fake))
     problem = EXAMPLES[name].problem
-    assert not up_tplan.TPlanEngine.supports(problem.kind)
-    # Chosen by kind, UP finds no engine (tplan does not claim the kind) ...
-    get_environment().factory.preference_list = ["tplan"]
-    try:
-        with pytest.raises(UPNoSuitableEngineAvailableException):
-            OneshotPlanner(problem_kind=problem.kind)
-    finally:
-        get_environment().factory.preference_list = list(get_environment().factory.engines)
-    # ... and chosen by name, UP's kind check stops the call.
+    assert up_tplan.planning_refusal(problem) is not None
+    if not up_tplan.TPlanEngine.supports(problem.kind):
+        # Chosen by kind, UP finds no engine (tplan does not claim the kind) ...
+        get_environment().factory.preference_list = ["tplan"]
+        try:
+            with pytest.raises(UPNoSuitableEngineAvailableException):
+                OneshotPlanner(problem_kind=problem.kind)
+        finally:
+            get_environment().factory.preference_list = list(get_environment().factory.engines)
+    # ... and chosen by name, UP's kind check or the engine's check of the
+    # problem (general numeric: linear?) stops the call.
     with OneshotPlanner(name="tplan") as planner:
         planner.error_on_failed_checks = True
         with pytest.raises(UPUsageError):
@@ -220,10 +226,10 @@ def test_continuous_change_with_general_numeric_conditions_is_refused_before_tpl
     battery = problem.fluent("battery")
     move.add_condition(StartTiming(), GE(Times(battery, battery), 10))
     assert up_tplan.TPlanEngine.supports(problem.kind)
-    assert "general numeric" in up_tplan.planning_refusal(problem)
+    assert "non-linear expression" in up_tplan.planning_refusal(problem)
     with OneshotPlanner(name="tplan") as planner:
         planner.error_on_failed_checks = True
-        with pytest.raises(UPUsageError, match="general numeric"):
+        with pytest.raises(UPUsageError, match="non-linear expression"):
             planner.solve(problem)
     assert not marker.exists()
 
@@ -320,8 +326,8 @@ def test_exit_codes_map_to_statuses():
     problem.add_goal(q)
     with OneshotPlanner(name="tplan") as planner:
         assert planner.solve(problem, timeout=10).status == Status.UNSOLVABLE_PROVEN
-    # A non-linear condition makes the problem GENERAL_NUMERIC_PLANNING,
-    # which the planner does not claim: UP refuses it before tplan runs. The
+    # A non-linear condition makes the problem GENERAL_NUMERIC_PLANNING; the
+    # engine finds it not linear and refuses it before tplan runs. The
     # validator's wider kind covers it.
     problem = Problem("nonlinear")
     x, y = Fluent("x", RealType()), Fluent("y", RealType())
@@ -336,7 +342,11 @@ def test_exit_codes_map_to_statuses():
     b.add_decrease_effect(y, 1)
     problem.add_action(b)
     problem.add_goal(done)
-    assert not up_tplan.TPlanEngine.supports(problem.kind)
+    assert "non-linear expression `(5 <= (x * y))`" in up_tplan.planning_refusal(problem)
+    with OneshotPlanner(name="tplan") as planner:
+        planner.error_on_failed_checks = True
+        with pytest.raises(UPUsageError, match="non-linear"):
+            planner.solve(problem)
     assert up_tplan.TPlanEngine.supports_validation(problem.kind)
     # Unsupported (exit 4) maps to UNSUPPORTED_PROBLEM.
     assert engine_module._status(4, "", False, False) == Status.UNSUPPORTED_PROBLEM
@@ -520,3 +530,28 @@ def test_every_exit_code_has_its_status(code, stderr, expected, tmp_path, monkey
         result = planner.solve(problem, timeout=5)
     assert result.status == expected
     assert result.plan is None
+
+
+def test_a_tplan_gen_mission_is_claimed_planned_and_validated(tmp_path):
+    # What python/examples/plan_mission.py does, shortened: `tplan gen`
+    # writes a mission (4 candidate patterns: UP's PDDL reader needs 13 s
+    # for the default 20), UP reads it (its reader takes timed fluents only as
+    # `(at t (assign ...))`), and the engine claims it although UP calls it
+    # general numeric (a changing fluent on the right of an increase).
+    import re
+    import subprocess
+
+    from unified_planning.io import PDDLReader
+
+    gen = [up_tplan.tplan_binary(), "gen", "uav", "--seed", "1", "--max-patterns", "4", "--out", str(tmp_path)]
+    subprocess.run(gen, check=True, capture_output=True)
+    problem_text = re.sub(r"\(at ([0-9.]+) \(= ", r"(at \1 (assign ", (tmp_path / "problem.pddl").read_text())
+    problem = PDDLReader().parse_problem_string((tmp_path / "domain.pddl").read_text(), problem_text)
+    assert problem.kind.has_general_numeric_planning()
+    assert up_tplan.TPlanEngine.supports(problem.kind) and up_tplan.planning_refusal(problem) is None
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=20)
+    assert result.status == Status.SOLVED_SATISFICING, result
+    with PlanValidator(name="tplan") as validator:
+        check = validator.validate(problem, result.plan)
+    assert check.status == ValidationResultStatus.VALID, check.log_messages

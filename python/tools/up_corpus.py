@@ -4,11 +4,20 @@ UP's own validator.
 
 Usage::
 
-    python python/tools/up_corpus.py --tplan target/release/tplan --out /tmp/up-corpus
+    python python/tools/up_corpus.py --tplan target/release/tplan --out /tmp/up-corpus \
+        [--val ../shared/tools/val/Validate]
 
 Prints one line per problem (``name  stage  detail``) and a summary of the
-counts: written / read by tplan / planned / validated by UP. The table is the
-figure quoted in ``python/README.md``; the exact command is above.
+counts: written / read by tplan / planned / validated by UP; a plan UP's
+validator cannot check (undefined initial values, continuous effects) is
+checked with ``tplan validate`` instead (``tplan-valid``). With ``--val``,
+every plan is also checked by VAL (``Validate -t 0.001``; ``val-valid``
+counts them). The table is the figure quoted in ``python/README.md``; the
+exact command is above.
+
+The problems are written as a user would (``PDDLWriter(problem)``), so
+bounds of bounded numeric types are not written (the engine compiles them
+into conditions first).
 """
 
 from __future__ import annotations
@@ -75,16 +84,29 @@ def validate(problem, plan):
     return res.status == ValidationResultStatus.VALID, res.reason or ""
 
 
+def val_validates(val: str, dom: Path, prob: Path, plan: Path) -> bool:
+    """VAL's verdict (``Validate -t 0.001``; libVAL.so is looked for next to
+    the binary)."""
+    env = dict(os.environ)
+    folder = str(Path(val).resolve().parent)
+    env["LD_LIBRARY_PATH"] = folder + os.pathsep + env.get("LD_LIBRARY_PATH", "")
+    done = subprocess.run([val, "-t", "0.001", str(dom), str(prob), str(plan)], capture_output=True, text=True, env=env)
+    return done.returncode == 0 and "Plan valid" in done.stdout
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--tplan", default="target/release/tplan")
     ap.add_argument("--out", default="/tmp/up-corpus")
     ap.add_argument("--time-limit", type=float, default=10.0)
     ap.add_argument("--only", default=None, help="substring of the problem names to run")
+    ap.add_argument("--val", default=None, help="VAL's Validate binary: also check every plan with VAL")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    counts = {"total": 0, "written": 0, "read": 0, "planned": 0, "validated": 0}
+    counts = {"total": 0, "written": 0, "read": 0, "planned": 0, "validated": 0, "tplan-valid": 0}
+    if args.val:
+        counts["val-valid"] = 0
     warnings.simplefilter("ignore")
     for name, problem in problems():
         if args.only and args.only not in name:
@@ -115,6 +137,13 @@ def main() -> int:
             print(f"{name}\tplan-exit-{run.returncode}\t{why}")
             continue
         counts["planned"] += 1
+        plan_file = out / f"{safe}.plan"
+        plan_file.write_text(last_plan_block(run.stdout) + "\n")
+        val_note = ""
+        if args.val:
+            val_ok = val_validates(args.val, dom, prob, plan_file)
+            counts["val-valid"] += val_ok
+            val_note = "\tVAL valid" if val_ok else "\tVAL rejects"
         try:
             plan = to_up_plan(problem, last_plan_block(run.stdout), writer)
             ok, reason = validate(problem, plan)
@@ -123,11 +152,15 @@ def main() -> int:
             continue
         if ok:
             counts["validated"] += 1
-            print(f"{name}\tvalid")
+            print(f"{name}\tvalid{val_note}")
         elif ok is None:
-            print(f"{name}\tplanned-not-validatable\t{reason}")
+            own = subprocess.run([args.tplan, "validate", str(dom), str(prob), str(plan_file)], capture_output=True)
+            if own.returncode == 0:
+                counts["tplan-valid"] += 1
+            verdict = "tplan-valid" if own.returncode == 0 else f"tplan-validate-exit-{own.returncode}"
+            print(f"{name}\tplanned-not-validatable-by-up\t{reason}; {verdict}{val_note}")
         else:
-            print(f"{name}\tup-invalid\t{reason}".replace("\n", " "))
+            print(f"{name}\tup-invalid\t{reason}{val_note}".replace("\n", " "))
     print("summary\t" + "  ".join(f"{k}={v}" for k, v in counts.items()))
     return 0
 

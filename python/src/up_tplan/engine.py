@@ -89,21 +89,23 @@ def tplan_binary() -> str:
 def supported_kind() -> ProblemKind:
     """Exactly what tplan *plans* from UP problems (written by
     ``PDDLWriter``). Bounded numeric types are compiled away with UP's
-    ``BoundedTypesRemover`` before writing. tplan plans linear numeric
-    conditions and effects only; UP 1.3 has no feature for "linear", and its
+    ``BoundedTypesRemover`` before writing (with continuous change: see
+    :func:`_bounds_as_invariants`). tplan plans linear numeric conditions
+    and effects only; UP 1.3 has no feature for "linear", and its
     ``GENERAL_NUMERIC_PLANNING`` also covers non-linear conditions and
-    effects (which tplan refuses), so only ``SIMPLE_NUMERIC_PLANNING`` (linear
-    conditions, constant increments) is claimed.
+    effects (which tplan refuses), so this kind holds only
+    ``SIMPLE_NUMERIC_PLANNING`` (linear conditions, constant increments).
 
     Linear continuous change of durative actions is planned
     (``INCREASE_CONTINUOUS_EFFECTS``, ``DECREASE_CONTINUOUS_EFFECTS``; never
     ``NON_LINEAR_CONTINUOUS_EFFECTS``, which the planner refuses by name).
     UP 1.3 marks every problem with a continuous effect of an action
-    ``GENERAL_NUMERIC_PLANNING``, even with constant rates, so
-    :func:`planner_supports` (the engine's ``supports``) lets such a kind in
-    and :func:`planning_refusal` checks the problem itself before tplan
-    runs. PDDL+ processes and events are not planned (the validator's kind,
-    :func:`validation_kind`, claims them)."""
+    ``GENERAL_NUMERIC_PLANNING``, even with constant rates, and also linear
+    problems with a changing fluent on the right of an effect; so
+    :func:`planner_supports` (the engine's ``supports``) lets general
+    numeric kinds in and :func:`planning_refusal` checks the problem itself
+    (linear) before tplan runs. PDDL+ processes and events are not planned
+    (the validator's kind, :func:`validation_kind`, claims them)."""
     # Continuous effects are features of ProblemKind version 3.
     kind = ProblemKind(version=3)
     kind.set_problem_class("ACTION_BASED")
@@ -169,54 +171,112 @@ def _has_continuous_effects(kind: ProblemKind) -> bool:
 
 def planner_supports(kind: ProblemKind) -> bool:
     """Whether the planner claims problems of this kind: inside
-    :func:`supported_kind`, or, with continuous effects, inside it once
-    ``GENERAL_NUMERIC_PLANNING`` is set aside (UP 1.3 sets it for every
-    continuous effect of an action); with continuous effects, never with
-    conditional effects, disjunctive or existential conditions. Such a
-    problem is then checked by :func:`planning_refusal` before tplan runs."""
-    claimed = supported_kind()
+    :func:`supported_kind` once ``GENERAL_NUMERIC_PLANNING`` is set aside,
+    and with continuous effects, never with conditional effects,
+    disjunctive or existential conditions. UP 1.3 has no feature for
+    "linear": its ``GENERAL_NUMERIC_PLANNING`` holds linear problems that
+    tplan plans (a changing fluent on the right of an effect, any
+    continuous effect of an action) and non-linear ones that it refuses, so
+    a general numeric problem is checked by :func:`planning_refusal` before
+    tplan runs (UP's factory, choosing by kind, may pick tplan for a
+    non-linear problem, which is then refused)."""
     if _has_continuous_effects(kind) and kind.features & _NOT_WITH_CONTINUOUS_CHANGE:
         return False
-    if kind <= claimed:
-        return True
-    if not _has_continuous_effects(kind):
-        return False
-    return ProblemKind(kind.features - {"GENERAL_NUMERIC_PLANNING"}, version=kind.version) <= claimed
+    return ProblemKind(kind.features - {"GENERAL_NUMERIC_PLANNING"}, version=kind.version) <= supported_kind()
 
 
 def planning_refusal(problem) -> Optional[str]:
     """Why tplan's planner does not plan ``problem`` (None if it does):
-    its kind is outside :func:`planner_supports`, or, for a problem with
-    continuous effects (which UP always calls general numeric), the problem
-    is general numeric once each continuous effect ``dx/dt = r`` is read as
-    a discrete ``x += r`` at the action's end (the fluents it changes stay
-    changing fluents, not constants): non-linear conditions or discrete
-    effects, or a rate that is not a constant."""
+    its kind is outside :func:`planner_supports`, or it is general numeric
+    and not linear: a condition, goal, constraint, numeric effect, duration,
+    action cost or metric that is not linear in the fluents that change
+    (static fluents are constants), or a rate of continuous change that is
+    not a constant (each continuous effect ``dx/dt = r`` is read as a
+    discrete ``x += r`` at the action's end)."""
     kind = problem.kind
     if not planner_supports(kind):
         return "its kind is outside the planner's (up_tplan.planner_supports)"
-    if kind <= supported_kind() or not _has_continuous_effects(kind):
+    if not kind.has_general_numeric_planning():
         return None
     from unified_planning.model import DurativeAction, EndTiming
 
     discrete = problem.clone()
     for action in discrete.actions:
-        if not isinstance(action, DurativeAction):
-            continue
-        rates = [e for effects in action.continuous_effects.values() for e in effects]
-        action.clear_continuous_effects()
-        for effect in rates:
-            if effect.is_continuous_increase():
-                action.add_increase_effect(EndTiming(), effect.fluent, effect.value)
-            else:
-                action.add_decrease_effect(EndTiming(), effect.fluent, effect.value)
-    if discrete.kind.has_general_numeric_planning():
-        return (
-            "general numeric conditions, effects or rates besides its continuous effects (UP's "
-            "GENERAL_NUMERIC_PLANNING once each rate is read as a discrete change); tplan plans linear "
-            "conditions and effects and constant rates"
-        )
+        if isinstance(action, DurativeAction):
+            rates = [e for effects in action.continuous_effects.values() for e in effects]
+            action.clear_continuous_effects()
+            for effect in rates:
+                if not (effect.value.is_int_constant() or effect.value.is_real_constant()):
+                    return f"the rate `{effect.value}` of `{action.name}` is not a constant"
+                if effect.is_continuous_increase():
+                    action.add_increase_effect(EndTiming(), effect.fluent, effect.value)
+                else:
+                    action.add_decrease_effect(EndTiming(), effect.fluent, effect.value)
+    static = discrete.get_static_fluents()
+    degrees: Dict = {}
+    for where, expression in _expressions(discrete):
+        if _degree(expression, static, degrees) > 1:
+            return f"a non-linear expression `{expression}` ({where}); tplan plans linear numeric conditions and effects"
     return None
+
+
+def _degree(expression, static, memo: Dict) -> int:
+    """The degree of ``expression`` in the fluents that change (a static
+    fluent, parameters and constants have degree 0; grounding makes static
+    fluents constants, as tplan does); 2 stands for anything non-linear."""
+    if expression in memo:
+        return memo[expression]
+    if expression.is_fluent_exp():
+        found = 0 if expression.fluent() in static else 1
+    elif expression.is_times():
+        found = sum(_degree(a, static, memo) for a in expression.args)
+    elif expression.is_div():
+        numerator, denominator = (_degree(a, static, memo) for a in expression.args)
+        found = numerator if denominator == 0 else 2
+    else:
+        found = max((_degree(a, static, memo) for a in expression.args), default=0)
+    memo[expression] = min(found, 2)
+    return memo[expression]
+
+
+def _expressions(problem) -> Iterator[Tuple[str, "up.model.FNode"]]:
+    """Every expression of ``problem`` with where it is: conditions, goals,
+    constraints, effect values and conditions, durations, costs, metrics."""
+    from unified_planning.model import DurativeAction, InstantaneousAction
+
+    def of_effect(where, effect):
+        yield where, effect.value
+        if effect.is_conditional():
+            yield where, effect.condition
+
+    for action in problem.actions:
+        where = f"in `{action.name}`"
+        if isinstance(action, InstantaneousAction):
+            for condition in action.preconditions:
+                yield where, condition
+            for effect in action.effects:
+                yield from of_effect(where, effect)
+        elif isinstance(action, DurativeAction):
+            for conditions in action.conditions.values():
+                for condition in conditions:
+                    yield where, condition
+            for effects in action.effects.values():
+                for effect in effects:
+                    yield from of_effect(where, effect)
+            yield where, action.duration.lower
+            yield where, action.duration.upper
+    for goal in problem.goals:
+        yield "a goal", goal
+    for constraint in problem.trajectory_constraints:
+        yield "a constraint", constraint
+    for effects in problem.timed_effects.values():
+        for effect in effects:
+            yield from of_effect("a timed effect", effect)
+    for metric in problem.quality_metrics:
+        if hasattr(metric, "expression"):
+            yield "the metric", metric.expression
+        for cost in getattr(metric, "costs", {}).values():
+            yield "an action cost", cost
 
 
 def validation_kind() -> ProblemKind:
@@ -382,8 +442,8 @@ class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidato
         ``stream`` is set, then the final result (the best plan and the
         status from the exit code)."""
         if not self.skip_checks and self.supports(problem.kind):
-            # UP's mixin checked (and warned about) the kind; a kind with
-            # continuous effects needs the problem itself checked.
+            # UP's mixin checked (and warned about) the kind; a general
+            # numeric one needs the problem itself checked.
             reason = planning_refusal(problem)
             if reason is not None:
                 msg = f"{self.name} does not plan this problem: {reason}"
