@@ -352,17 +352,30 @@ def test_exit_codes_map_to_statuses():
     assert engine_module._status(4, "", False, False) == Status.UNSUPPORTED_PROBLEM
 
 
-#: UP examples that tplan validates but does not plan: general numeric,
-#: continuous change (linear and polynomial) and PDDL+ processes and events.
+def up_validates(kind):
+    return TimeTriggeredPlanValidator.supports(kind) or SequentialPlanValidator.supports(kind)
+
+
+#: UP examples whose plans only tplan's validator judges: those it validates
+#: but does not plan (non-linear change, PDDL+ processes and events,
+#: conditional effects on continuously changing variables) and claimed ones
+#: UP's validator cannot check (continuous change). Not `basic_undef_numeric`,
+#: whose labels UP never checks and PDDL contradicts: its "valid" plan
+#: `increase_one(o1)` leaves `value(o1)` at 2 under the goal `value(o1) == 1`,
+#: and its "invalid" `increase_one(o2)` increases an undefined value, which
+#: starts from 0 in PDDL 2.1 and VAL (docs/semantics.md).
 VALIDATION_ONLY = sorted(
     n
     for n, c in EXAMPLES.items()
-    if up_tplan.TPlanEngine.supports_validation(c.problem.kind) and not up_tplan.TPlanEngine.supports(c.problem.kind)
+    if up_tplan.TPlanEngine.supports_validation(c.problem.kind)
+    and (n not in CLAIMED or not up_validates(c.problem.kind))
+    and n != "basic_undef_numeric"
 )
 
 
 def test_the_validator_claims_continuous_change_and_pddl_plus():
     kinds = [EXAMPLES[n].problem.kind for n in VALIDATION_ONLY]
+    assert any(has_continuous_effects(k) and k.has_bounded_types() for k in kinds), VALIDATION_ONLY
     assert any(k.has_processes() for k in kinds), VALIDATION_ONLY
     assert any(k.has_non_linear_continuous_effects() for k in kinds), VALIDATION_ONLY
 
@@ -376,7 +389,7 @@ def test_the_validator_claims_continuous_change_and_pddl_plus():
         for i in range(len(plans))
     ],
 )
-def test_validator_judges_examples_it_validates_but_does_not_plan(name, which, index):
+def test_validator_judges_examples_up_cannot_validate_or_tplan_does_not_plan(name, which, index):
     case = EXAMPLES[name]
     plan = (case.valid_plans if which == "valid" else case.invalid_plans)[index]
     with PlanValidator(name="tplan") as validator:
@@ -392,8 +405,7 @@ def test_validator_judges_examples_it_validates_but_does_not_plan(name, which, i
 VALIDATION_CASES = [
     (name, kind, i)
     for name in CLAIMED
-    if TimeTriggeredPlanValidator.supports(EXAMPLES[name].problem.kind)
-    or SequentialPlanValidator.supports(EXAMPLES[name].problem.kind)
+    if up_validates(EXAMPLES[name].problem.kind)
     for kind, plans in (("valid", EXAMPLES[name].valid_plans), ("invalid", EXAMPLES[name].invalid_plans))
     for i in range(len(plans))
 ]
