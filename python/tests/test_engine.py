@@ -153,7 +153,8 @@ def test_problem_outside_the_kind_is_refused_before_tplan_runs(name, tmp_path, m
 def _battery_problem(initial: float, with_charger: bool):
     """A robot whose move drains a bounded battery (0..100) at 1 per second
     for 10 s; optionally a charger (any duration from 1 to 20 s, +2 per
-    second). Linear continuous change: UP calls it general numeric."""
+    second, a static fluent). Linear continuous change: UP calls it general
+    numeric."""
     from unified_planning.shortcuts import ClosedTimeInterval
 
     problem = Problem("battery")
@@ -173,7 +174,9 @@ def _battery_problem(initial: float, with_charger: bool):
         charge.set_closed_duration_interval(1, 20)
         charge.add_condition(StartTiming(), Not(charged))
         charge.add_effect(StartTiming(), charged, True)
-        charge.add_increase_continuous_effect(ClosedTimeInterval(StartTiming(), EndTiming()), battery, 2)
+        rate = Fluent("charge_rate", RealType())
+        problem.add_fluent(rate, default_initial_value=2)
+        charge.add_increase_continuous_effect(ClosedTimeInterval(StartTiming(), EndTiming()), battery, rate)
         problem.add_action(charge)
     problem.add_goal(there)
     return problem, move
@@ -232,6 +235,17 @@ def test_continuous_change_with_general_numeric_conditions_is_refused_before_tpl
         with pytest.raises(UPUsageError, match="non-linear expression"):
             planner.solve(problem)
     assert not marker.exists()
+
+
+def test_a_rate_that_reads_a_changing_fluent_is_refused():
+    # A rate from a static fluent is a constant once grounded (the charger
+    # above); a rate from a fluent an action changes is not planned.
+    problem, _ = _battery_problem(50, with_charger=True)
+    boost = InstantaneousAction("boost")
+    boost.add_increase_effect(problem.fluent("charge_rate"), 1)
+    problem.add_action(boost)
+    assert up_tplan.TPlanEngine.supports(problem.kind)
+    assert "the rate `charge_rate` of `charge` reads a changing fluent" in up_tplan.planning_refusal(problem)
 
 
 def _metric_value(problem, plan):

@@ -191,8 +191,8 @@ def planning_refusal(problem) -> Optional[str]:
     and not linear: a condition, goal, constraint, numeric effect, duration,
     action cost or metric that is not linear in the fluents that change
     (static fluents are constants), or a rate of continuous change that is
-    not a constant (each continuous effect ``dx/dt = r`` is read as a
-    discrete ``x += r`` at the action's end)."""
+    a constant or static fluent (each continuous effect ``dx/dt = r`` is
+    read as a discrete ``x += r`` at the action's end)."""
     kind = problem.kind
     if not planner_supports(kind):
         return "its kind is outside the planner's (up_tplan.planner_supports)"
@@ -201,19 +201,22 @@ def planning_refusal(problem) -> Optional[str]:
     from unified_planning.model import DurativeAction, EndTiming
 
     discrete = problem.clone()
+    rates = []
     for action in discrete.actions:
         if isinstance(action, DurativeAction):
-            rates = [e for effects in action.continuous_effects.values() for e in effects]
+            effects = [e for timed in action.continuous_effects.values() for e in timed]
             action.clear_continuous_effects()
-            for effect in rates:
-                if not (effect.value.is_int_constant() or effect.value.is_real_constant()):
-                    return f"the rate `{effect.value}` of `{action.name}` is not a constant"
+            for effect in effects:
+                rates.append((action.name, effect.value))
                 if effect.is_continuous_increase():
                     action.add_increase_effect(EndTiming(), effect.fluent, effect.value)
                 else:
                     action.add_decrease_effect(EndTiming(), effect.fluent, effect.value)
     static = discrete.get_static_fluents()
     degrees: Dict = {}
+    for name, rate in rates:
+        if _degree(rate, static, degrees) > 0:
+            return f"the rate `{rate}` of `{name}` reads a changing fluent; tplan plans constant rates"
     for where, expression in _expressions(discrete):
         if _degree(expression, static, degrees) > 1:
             return f"a non-linear expression `{expression}` ({where}); tplan plans linear numeric conditions and effects"
@@ -277,6 +280,8 @@ def _expressions(problem) -> Iterator[Tuple[str, "up.model.FNode"]]:
             yield "the metric", metric.expression
         for cost in getattr(metric, "costs", {}).values():
             yield "an action cost", cost
+        if getattr(metric, "default", None) is not None:
+            yield "the default action cost", metric.default
 
 
 def validation_kind() -> ProblemKind:
