@@ -191,8 +191,8 @@ def planning_refusal(problem) -> Optional[str]:
     and not linear: a condition, goal, constraint, numeric effect, duration,
     action cost or metric that is not linear in the fluents that change
     (static fluents are constants), or a rate of continuous change that is
-    a constant or static fluent (each continuous effect ``dx/dt = r`` is
-    read as a discrete ``x += r`` at the action's end)."""
+    neither a constant nor a static fluent (each continuous effect
+    ``dx/dt = r`` is read as a discrete ``x += r`` at the action's end)."""
     kind = problem.kind
     if not planner_supports(kind):
         return "its kind is outside the planner's (up_tplan.planner_supports)"
