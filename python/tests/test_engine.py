@@ -51,7 +51,11 @@ warnings.simplefilter("ignore")
 get_environment().credits_stream = None
 
 EXAMPLES = examples.get_example_problems()
-CLAIMED = sorted(n for n, c in EXAMPLES.items() if up_tplan.TPlanEngine.supports(c.problem.kind))
+CLAIMED = sorted(
+    n
+    for n, c in EXAMPLES.items()
+    if up_tplan.TPlanEngine.supports(c.problem.kind) and up_tplan.planning_refusal(c.problem) is None
+)
 REFUSED = sorted(n for n, c in EXAMPLES.items() if n not in CLAIMED)
 
 
@@ -70,8 +74,13 @@ def up_validate(problem, plan):
 
 
 #: Claimed examples UP's validator cannot check (undefined initial numeric
-#: fluents); their plans are checked by tplan's own validator instead.
+#: fluents, continuous effects); their plans are checked by tplan's own
+#: validator instead.
 NOT_UP_VALIDATABLE = []
+
+
+def has_continuous_effects(kind):
+    return kind.has_increase_continuous_effects() or kind.has_decrease_continuous_effects()
 
 
 def test_the_engine_is_registered_with_the_factory():
@@ -82,14 +91,16 @@ def test_the_engine_is_registered_with_the_factory():
 
 def test_claimed_examples_cover_uses_of_every_claimed_family():
     # The claim is exercised: dozens of UP examples fall inside it, temporal
-    # and classical, with and without metrics (36 of UP 1.3's 66 once
-    # GENERAL_NUMERIC_PLANNING is no longer claimed).
+    # and classical, with and without metrics (38 of UP 1.3's 66: not
+    # GENERAL_NUMERIC_PLANNING, except with linear continuous effects).
     assert len(CLAIMED) >= 30, CLAIMED
     kinds = [EXAMPLES[n].problem.kind for n in CLAIMED]
     assert any(k.has_continuous_time() for k in kinds)
     assert any(k.has_timed_effects() for k in kinds)
     assert any(k.has_state_invariants() for k in kinds)
     assert any(k.has_bounded_types() for k in kinds)
+    assert any(has_continuous_effects(k) and k.has_bounded_types() for k in kinds)
+    assert not any(k.has_non_linear_continuous_effects() or k.has_processes() for k in kinds)
 
 
 @pytest.mark.parametrize("name", CLAIMED)
@@ -103,7 +114,8 @@ def test_claimed_example_is_solved_and_up_validates_the_plan(name):
     assert result.status == Status.SOLVED_SATISFICING, result
     if not up_validator(case.problem, result.plan).supports(case.problem.kind):
         NOT_UP_VALIDATABLE.append(name)
-        assert case.problem.kind.has_undefined_initial_numeric(), name
+        kind = case.problem.kind
+        assert kind.has_undefined_initial_numeric() or has_continuous_effects(kind), name
         with PlanValidator(name="tplan") as validator:
             check = validator.validate(case.problem, result.plan)
         assert check.status == ValidationResultStatus.VALID, check.log_messages
@@ -120,20 +132,120 @@ def test_problem_outside_the_kind_is_refused_before_tplan_runs(name, tmp_path, m
     fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
     monkeypatch.setenv("TPLAN", str(fake))
     problem = EXAMPLES[name].problem
-    assert not up_tplan.TPlanEngine.supports(problem.kind)
-    # Chosen by kind, UP finds no engine (tplan does not claim the kind) ...
-    get_environment().factory.preference_list = ["tplan"]
-    try:
-        with pytest.raises(UPNoSuitableEngineAvailableException):
-            OneshotPlanner(problem_kind=problem.kind)
-    finally:
-        get_environment().factory.preference_list = list(get_environment().factory.engines)
-    # ... and chosen by name, UP's kind check stops the call.
+    assert up_tplan.planning_refusal(problem) is not None
+    if not up_tplan.TPlanEngine.supports(problem.kind):
+        # Chosen by kind, UP finds no engine (tplan does not claim the kind) ...
+        get_environment().factory.preference_list = ["tplan"]
+        try:
+            with pytest.raises(UPNoSuitableEngineAvailableException):
+                OneshotPlanner(problem_kind=problem.kind)
+        finally:
+            get_environment().factory.preference_list = list(get_environment().factory.engines)
+    # ... and chosen by name, UP's kind check or the engine's check of the
+    # problem (general numeric: linear?) stops the call.
     with OneshotPlanner(name="tplan") as planner:
         planner.error_on_failed_checks = True
         with pytest.raises(UPUsageError):
             planner.solve(problem)
     assert not marker.exists()
+
+
+def _battery_problem(initial: float, with_charger: bool):
+    """A robot whose move drains a bounded battery (0..100) at 1 per second
+    for 10 s; optionally a charger (any duration from 1 to 20 s, +2 per
+    second, a static fluent). Linear continuous change: UP calls it general
+    numeric."""
+    from unified_planning.shortcuts import ClosedTimeInterval
+
+    problem = Problem("battery")
+    battery = Fluent("battery", RealType(0, 100))
+    there, charged = Fluent("there", BoolType()), Fluent("charged", BoolType())
+    problem.add_fluent(battery, default_initial_value=initial)
+    problem.add_fluent(there, default_initial_value=False)
+    problem.add_fluent(charged, default_initial_value=False)
+    move = DurativeAction("move")
+    move.set_fixed_duration(10)
+    move.add_condition(StartTiming(), Not(there))
+    move.add_effect(EndTiming(), there, True)
+    move.add_decrease_continuous_effect(ClosedTimeInterval(StartTiming(), EndTiming()), battery, 1)
+    problem.add_action(move)
+    if with_charger:
+        charge = DurativeAction("charge")
+        charge.set_closed_duration_interval(1, 20)
+        charge.add_condition(StartTiming(), Not(charged))
+        charge.add_effect(StartTiming(), charged, True)
+        rate = Fluent("charge_rate", RealType())
+        problem.add_fluent(rate, default_initial_value=2)
+        charge.add_increase_continuous_effect(ClosedTimeInterval(StartTiming(), EndTiming()), battery, rate)
+        problem.add_action(charge)
+    problem.add_goal(there)
+    return problem, move
+
+
+def test_linear_continuous_change_is_planned_within_the_bounds():
+    # The move alone would take the battery from 3 to -7: the planner must
+    # charge first (or alongside); UP's validator has no continuous
+    # effects, so tplan's validator judges the plan (bounds included).
+    problem, _ = _battery_problem(3, with_charger=True)
+    kind = problem.kind
+    assert kind.has_general_numeric_planning() and kind.has_decrease_continuous_effects()
+    assert up_tplan.TPlanEngine.supports(kind) and up_tplan.planning_refusal(problem) is None
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=20)
+    assert result.status == Status.SOLVED_SATISFICING, result
+    names = [ai.action.name for _, ai, _ in result.plan.timed_actions]
+    assert sorted(names) == ["charge", "move"], result.plan
+    with PlanValidator(name="tplan") as validator:
+        check = validator.validate(problem, result.plan)
+    assert check.status == ValidationResultStatus.VALID, check.log_messages
+
+
+def test_bounds_hold_during_continuous_change():
+    # Without a charger the battery (3) cannot last the move: no plan, and
+    # the validator finds the bound broken during the move.
+    from unified_planning.plans import TimeTriggeredPlan
+
+    problem, move = _battery_problem(3, with_charger=False)
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=10)
+    assert result.status in (Status.UNSOLVABLE_PROVEN, Status.UNSOLVABLE_INCOMPLETELY), result
+    plan = TimeTriggeredPlan([(Fraction(0), move(), Fraction(10))])
+    with PlanValidator(name="tplan") as validator:
+        assert validator.validate(problem, plan).status == ValidationResultStatus.INVALID
+    problem, move = _battery_problem(30, with_charger=False)
+    with PlanValidator(name="tplan") as validator:
+        assert validator.validate(problem, plan).status == ValidationResultStatus.VALID
+
+
+def test_continuous_change_with_general_numeric_conditions_is_refused_before_tplan_runs(tmp_path, monkeypatch):
+    # The kind (continuous effects, so GENERAL_NUMERIC_PLANNING in UP) is
+    # claimed, the problem is not: a square in a condition.
+    marker = tmp_path / "ran"
+    fake = tmp_path / "tplan"
+    fake.write_text(f"#!/bin/sh\ntouch {marker}\nexit 70\n")
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("TPLAN", str(fake))
+    problem, move = _battery_problem(50, with_charger=False)
+    battery = problem.fluent("battery")
+    move.add_condition(StartTiming(), GE(Times(battery, battery), 10))
+    assert up_tplan.TPlanEngine.supports(problem.kind)
+    assert "non-linear expression" in up_tplan.planning_refusal(problem)
+    with OneshotPlanner(name="tplan") as planner:
+        planner.error_on_failed_checks = True
+        with pytest.raises(UPUsageError, match="non-linear expression"):
+            planner.solve(problem)
+    assert not marker.exists()
+
+
+def test_a_rate_that_reads_a_changing_fluent_is_refused():
+    # A rate from a static fluent is a constant once grounded (the charger
+    # above); a rate from a fluent an action changes is not planned.
+    problem, _ = _battery_problem(50, with_charger=True)
+    boost = InstantaneousAction("boost")
+    boost.add_increase_effect(problem.fluent("charge_rate"), 1)
+    problem.add_action(boost)
+    assert up_tplan.TPlanEngine.supports(problem.kind)
+    assert "the rate `charge_rate` of `charge` reads a changing fluent" in up_tplan.planning_refusal(problem)
 
 
 def _metric_value(problem, plan):
@@ -228,8 +340,8 @@ def test_exit_codes_map_to_statuses():
     problem.add_goal(q)
     with OneshotPlanner(name="tplan") as planner:
         assert planner.solve(problem, timeout=10).status == Status.UNSOLVABLE_PROVEN
-    # A non-linear condition makes the problem GENERAL_NUMERIC_PLANNING,
-    # which the planner does not claim: UP refuses it before tplan runs. The
+    # A non-linear condition makes the problem GENERAL_NUMERIC_PLANNING; the
+    # engine finds it not linear and refuses it before tplan runs. The
     # validator's wider kind covers it.
     problem = Problem("nonlinear")
     x, y = Fluent("x", RealType()), Fluent("y", RealType())
@@ -244,23 +356,40 @@ def test_exit_codes_map_to_statuses():
     b.add_decrease_effect(y, 1)
     problem.add_action(b)
     problem.add_goal(done)
-    assert not up_tplan.TPlanEngine.supports(problem.kind)
+    assert "non-linear expression `(5 <= (x * y))`" in up_tplan.planning_refusal(problem)
+    with OneshotPlanner(name="tplan") as planner:
+        planner.error_on_failed_checks = True
+        with pytest.raises(UPUsageError, match="non-linear"):
+            planner.solve(problem)
     assert up_tplan.TPlanEngine.supports_validation(problem.kind)
     # Unsupported (exit 4) maps to UNSUPPORTED_PROBLEM.
     assert engine_module._status(4, "", False, False) == Status.UNSUPPORTED_PROBLEM
 
 
-#: UP examples that tplan validates but does not plan: general numeric,
-#: continuous change (linear and polynomial) and PDDL+ processes and events.
+def up_validates(kind):
+    return TimeTriggeredPlanValidator.supports(kind) or SequentialPlanValidator.supports(kind)
+
+
+#: UP examples whose plans only tplan's validator judges: those it validates
+#: but does not plan (non-linear change, PDDL+ processes and events,
+#: conditional effects on continuously changing variables) and claimed ones
+#: UP's validator cannot check (continuous change). Not `basic_undef_numeric`,
+#: whose labels UP never checks and PDDL contradicts: its "valid" plan
+#: `increase_one(o1)` leaves `value(o1)` at 2 under the goal `value(o1) == 1`,
+#: and its "invalid" `increase_one(o2)` increases an undefined value, which
+#: starts from 0 in PDDL 2.1 and VAL (docs/semantics.md).
 VALIDATION_ONLY = sorted(
     n
     for n, c in EXAMPLES.items()
-    if up_tplan.TPlanEngine.supports_validation(c.problem.kind) and not up_tplan.TPlanEngine.supports(c.problem.kind)
+    if up_tplan.TPlanEngine.supports_validation(c.problem.kind)
+    and (n not in CLAIMED or not up_validates(c.problem.kind))
+    and n != "basic_undef_numeric"
 )
 
 
 def test_the_validator_claims_continuous_change_and_pddl_plus():
     kinds = [EXAMPLES[n].problem.kind for n in VALIDATION_ONLY]
+    assert any(has_continuous_effects(k) and k.has_bounded_types() for k in kinds), VALIDATION_ONLY
     assert any(k.has_processes() for k in kinds), VALIDATION_ONLY
     assert any(k.has_non_linear_continuous_effects() for k in kinds), VALIDATION_ONLY
 
@@ -274,7 +403,7 @@ def test_the_validator_claims_continuous_change_and_pddl_plus():
         for i in range(len(plans))
     ],
 )
-def test_validator_judges_examples_it_validates_but_does_not_plan(name, which, index):
+def test_validator_judges_examples_up_cannot_validate_or_tplan_does_not_plan(name, which, index):
     case = EXAMPLES[name]
     plan = (case.valid_plans if which == "valid" else case.invalid_plans)[index]
     with PlanValidator(name="tplan") as validator:
@@ -290,8 +419,7 @@ def test_validator_judges_examples_it_validates_but_does_not_plan(name, which, i
 VALIDATION_CASES = [
     (name, kind, i)
     for name in CLAIMED
-    if TimeTriggeredPlanValidator.supports(EXAMPLES[name].problem.kind)
-    or SequentialPlanValidator.supports(EXAMPLES[name].problem.kind)
+    if up_validates(EXAMPLES[name].problem.kind)
     for kind, plans in (("valid", EXAMPLES[name].valid_plans), ("invalid", EXAMPLES[name].invalid_plans))
     for i in range(len(plans))
 ]
@@ -428,3 +556,28 @@ def test_every_exit_code_has_its_status(code, stderr, expected, tmp_path, monkey
         result = planner.solve(problem, timeout=5)
     assert result.status == expected
     assert result.plan is None
+
+
+def test_a_tplan_gen_mission_is_claimed_planned_and_validated(tmp_path):
+    # What python/examples/plan_mission.py does, shortened: `tplan gen`
+    # writes a mission (4 candidate patterns: UP's PDDL reader needs 13 s
+    # for the default 20), UP reads it (its reader takes timed fluents only as
+    # `(at t (assign ...))`), and the engine claims it although UP calls it
+    # general numeric (a changing fluent on the right of an increase).
+    import re
+    import subprocess
+
+    from unified_planning.io import PDDLReader
+
+    gen = [up_tplan.tplan_binary(), "gen", "uav", "--seed", "1", "--max-patterns", "4", "--out", str(tmp_path)]
+    subprocess.run(gen, check=True, capture_output=True)
+    problem_text = re.sub(r"\(at ([0-9.]+) \(= ", r"(at \1 (assign ", (tmp_path / "problem.pddl").read_text())
+    problem = PDDLReader().parse_problem_string((tmp_path / "domain.pddl").read_text(), problem_text)
+    assert problem.kind.has_general_numeric_planning()
+    assert up_tplan.TPlanEngine.supports(problem.kind) and up_tplan.planning_refusal(problem) is None
+    with OneshotPlanner(name="tplan") as planner:
+        result = planner.solve(problem, timeout=20)
+    assert result.status == Status.SOLVED_SATISFICING, result
+    with PlanValidator(name="tplan") as validator:
+        check = validator.validate(problem, result.plan)
+    assert check.status == ValidationResultStatus.VALID, check.log_messages

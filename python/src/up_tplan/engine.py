@@ -89,14 +89,25 @@ def tplan_binary() -> str:
 def supported_kind() -> ProblemKind:
     """Exactly what tplan *plans* from UP problems (written by
     ``PDDLWriter``). Bounded numeric types are compiled away with UP's
-    ``BoundedTypesRemover`` before writing. tplan plans linear numeric
-    conditions and effects only; UP 1.3 has no feature for "linear", and its
+    ``BoundedTypesRemover`` before writing (with continuous change: see
+    :func:`_bounds_as_invariants`). tplan plans linear numeric conditions
+    and effects only; UP 1.3 has no feature for "linear", and its
     ``GENERAL_NUMERIC_PLANNING`` also covers non-linear conditions and
-    effects (which tplan refuses), so only ``SIMPLE_NUMERIC_PLANNING`` (linear
-    conditions, constant increments) is claimed. Continuous change and
-    PDDL+ are not planned (the validator's kind, :func:`validation_kind`,
-    claims them)."""
-    kind = ProblemKind(version=2)
+    effects (which tplan refuses), so this kind holds only
+    ``SIMPLE_NUMERIC_PLANNING`` (linear conditions, constant increments).
+
+    Linear continuous change of durative actions is planned
+    (``INCREASE_CONTINUOUS_EFFECTS``, ``DECREASE_CONTINUOUS_EFFECTS``; never
+    ``NON_LINEAR_CONTINUOUS_EFFECTS``, which the planner refuses by name).
+    UP 1.3 marks every problem with a continuous effect of an action
+    ``GENERAL_NUMERIC_PLANNING``, even with constant rates, and also linear
+    problems with a changing fluent on the right of an effect; so
+    :func:`planner_supports` (the engine's ``supports``) lets general
+    numeric kinds in and :func:`planning_refusal` checks the problem itself
+    (linear) before tplan runs. PDDL+ processes and events are not planned
+    (the validator's kind, :func:`validation_kind`, claims them)."""
+    # Continuous effects are features of ProblemKind version 3.
+    kind = ProblemKind(version=3)
     kind.set_problem_class("ACTION_BASED")
     kind.set_problem_type("SIMPLE_NUMERIC_PLANNING")
     kind.set_typing("FLAT_TYPING")
@@ -142,7 +153,135 @@ def supported_kind() -> ProblemKind:
     # and reading it is an error (PDDL 2.1, VAL, tplan). Undefined booleans
     # are not claimed: PDDL reads them as false (closed world).
     kind.set_initial_state("UNDEFINED_INITIAL_NUMERIC")
+    kind.set_effects_kind("INCREASE_CONTINUOUS_EFFECTS")
+    kind.set_effects_kind("DECREASE_CONTINUOUS_EFFECTS")
     return kind
+
+
+#: Features the planner does not plan together with continuous change: it
+#: refuses disjunctive conditions and conditional effects on continuously
+#: changing variables by name, and UP's kind does not say which variables
+#: a condition reads (existential conditions become disjunctions).
+_NOT_WITH_CONTINUOUS_CHANGE = frozenset({"CONDITIONAL_EFFECTS", "DISJUNCTIVE_CONDITIONS", "EXISTENTIAL_CONDITIONS"})
+
+
+def _has_continuous_effects(kind: ProblemKind) -> bool:
+    return kind.has_increase_continuous_effects() or kind.has_decrease_continuous_effects()
+
+
+def planner_supports(kind: ProblemKind) -> bool:
+    """Whether the planner claims problems of this kind: inside
+    :func:`supported_kind` once ``GENERAL_NUMERIC_PLANNING`` is set aside,
+    and with continuous effects, never with conditional effects,
+    disjunctive or existential conditions. UP 1.3 has no feature for
+    "linear": its ``GENERAL_NUMERIC_PLANNING`` holds linear problems that
+    tplan plans (a changing fluent on the right of an effect, any
+    continuous effect of an action) and non-linear ones that it refuses, so
+    a general numeric problem is checked by :func:`planning_refusal` before
+    tplan runs (UP's factory, choosing by kind, may pick tplan for a
+    non-linear problem, which is then refused)."""
+    if _has_continuous_effects(kind) and kind.features & _NOT_WITH_CONTINUOUS_CHANGE:
+        return False
+    return ProblemKind(kind.features - {"GENERAL_NUMERIC_PLANNING"}, version=kind.version) <= supported_kind()
+
+
+def planning_refusal(problem) -> Optional[str]:
+    """Why tplan's planner does not plan ``problem`` (None if it does):
+    its kind is outside :func:`planner_supports`, or it is general numeric
+    and not linear: a condition, goal, constraint, numeric effect, duration,
+    action cost or metric that is not linear in the fluents that change
+    (static fluents are constants), or a rate of continuous change that is
+    neither a constant nor a static fluent (each continuous effect
+    ``dx/dt = r`` is read as a discrete ``x += r`` at the action's end)."""
+    kind = problem.kind
+    if not planner_supports(kind):
+        return "its kind is outside the planner's (up_tplan.planner_supports)"
+    if not kind.has_general_numeric_planning():
+        return None
+    from unified_planning.model import DurativeAction, EndTiming
+
+    discrete = problem.clone()
+    rates = []
+    for action in discrete.actions:
+        if isinstance(action, DurativeAction):
+            effects = [e for timed in action.continuous_effects.values() for e in timed]
+            action.clear_continuous_effects()
+            for effect in effects:
+                rates.append((action.name, effect.value))
+                if effect.is_continuous_increase():
+                    action.add_increase_effect(EndTiming(), effect.fluent, effect.value)
+                else:
+                    action.add_decrease_effect(EndTiming(), effect.fluent, effect.value)
+    static = discrete.get_static_fluents()
+    degrees: Dict = {}
+    for name, rate in rates:
+        if _degree(rate, static, degrees) > 0:
+            return f"the rate `{rate}` of `{name}` reads a changing fluent; tplan plans constant rates"
+    for where, expression in _expressions(discrete):
+        if _degree(expression, static, degrees) > 1:
+            return f"a non-linear expression `{expression}` ({where}); tplan plans linear numeric conditions and effects"
+    return None
+
+
+def _degree(expression, static, memo: Dict) -> int:
+    """The degree of ``expression`` in the fluents that change (a static
+    fluent, parameters and constants have degree 0; grounding makes static
+    fluents constants, as tplan does); 2 stands for anything non-linear."""
+    if expression in memo:
+        return memo[expression]
+    if expression.is_fluent_exp():
+        found = 0 if expression.fluent() in static else 1
+    elif expression.is_times():
+        found = sum(_degree(a, static, memo) for a in expression.args)
+    elif expression.is_div():
+        numerator, denominator = (_degree(a, static, memo) for a in expression.args)
+        found = numerator if denominator == 0 else 2
+    else:
+        found = max((_degree(a, static, memo) for a in expression.args), default=0)
+    memo[expression] = min(found, 2)
+    return memo[expression]
+
+
+def _expressions(problem) -> Iterator[Tuple[str, "up.model.FNode"]]:
+    """Every expression of ``problem`` with where it is: conditions, goals,
+    constraints, effect values and conditions, durations, costs, metrics."""
+    from unified_planning.model import DurativeAction, InstantaneousAction
+
+    def of_effect(where, effect):
+        yield where, effect.value
+        if effect.is_conditional():
+            yield where, effect.condition
+
+    for action in problem.actions:
+        where = f"in `{action.name}`"
+        if isinstance(action, InstantaneousAction):
+            for condition in action.preconditions:
+                yield where, condition
+            for effect in action.effects:
+                yield from of_effect(where, effect)
+        elif isinstance(action, DurativeAction):
+            for conditions in action.conditions.values():
+                for condition in conditions:
+                    yield where, condition
+            for effects in action.effects.values():
+                for effect in effects:
+                    yield from of_effect(where, effect)
+            yield where, action.duration.lower
+            yield where, action.duration.upper
+    for goal in problem.goals:
+        yield "a goal", goal
+    for constraint in problem.trajectory_constraints:
+        yield "a constraint", constraint
+    for effects in problem.timed_effects.values():
+        for effect in effects:
+            yield from of_effect("a timed effect", effect)
+    for metric in problem.quality_metrics:
+        if hasattr(metric, "expression"):
+            yield "the metric", metric.expression
+        for cost in getattr(metric, "costs", {}).values():
+            yield "an action cost", cost
+        if getattr(metric, "default", None) is not None:
+            yield "the default action cost", metric.default
 
 
 def validation_kind() -> ProblemKind:
@@ -153,11 +292,9 @@ def validation_kind() -> ProblemKind:
     events. Not validated although inside this kind: exponential change (a
     rate that reads the fluent it changes, e.g. ``dx/dt = x``), which tplan
     refuses by name (exit 4, status ``UNKNOWN``); see ``docs/semantics.md``."""
-    # Continuous effects are features of ProblemKind version 3.
     kind = ProblemKind(supported_kind().features, version=3)
     kind.set_problem_type("GENERAL_NUMERIC_PLANNING")
-    for e in ["INCREASE_CONTINUOUS_EFFECTS", "DECREASE_CONTINUOUS_EFFECTS", "NON_LINEAR_CONTINUOUS_EFFECTS"]:
-        kind.set_effects_kind(e)
+    kind.set_effects_kind("NON_LINEAR_CONTINUOUS_EFFECTS")
     kind.set_time("PROCESSES")
     kind.set_time("EVENTS")
     return kind
@@ -256,7 +393,7 @@ class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidato
 
     @staticmethod
     def supports(problem_kind: ProblemKind) -> bool:
-        return problem_kind <= supported_kind()
+        return planner_supports(problem_kind)
 
     @staticmethod
     def supports_plan(plan_kind: PlanKind) -> bool:
@@ -309,6 +446,15 @@ class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidato
         """Runs tplan; yields an INTERMEDIATE result per plan block when
         ``stream`` is set, then the final result (the best plan and the
         status from the exit code)."""
+        if not self.skip_checks and self.supports(problem.kind):
+            # UP's mixin checked (and warned about) the kind; a general
+            # numeric one needs the problem itself checked.
+            reason = planning_refusal(problem)
+            if reason is not None:
+                msg = f"{self.name} does not plan this problem: {reason}"
+                if self.error_on_failed_checks:
+                    raise UPUsageError(msg)
+                warn(msg)
         compiled, map_back = _compile_bounded_types(problem)
         writer = PDDLWriter(compiled, rewrite_bool_assignments=True)
         with tempfile.TemporaryDirectory(prefix="up-tplan-") as tmp:
@@ -415,19 +561,18 @@ class TPlanEngine(Engine, OneshotPlannerMixin, AnytimePlannerMixin, PlanValidato
     def _validate(self, problem: "up.model.AbstractProblem", plan: "up.plans.Plan") -> ValidationResult:
         # Bounded types become conditions (as for planning), so a plan that
         # leaves a bound is invalid; the compiled actions keep their names.
-        if problem.kind.has_bounded_types():
-            from unified_planning.engines.compilers import BoundedTypesRemover
-
-            if not BoundedTypesRemover.supports(problem.kind):
-                # E.g. bounded types with continuous change: the compiler
-                # would drop the continuous effects, so nothing is checked.
-                msg = (
-                    "unsupported: bounded numeric types in a problem outside what UP's BoundedTypesRemover "
-                    "compiles (continuous change, PDDL+ or general numeric effects); bounds cannot be written to PDDL"
-                )
-                return ValidationResult(
-                    ValidationResultStatus.UNKNOWN, self.name, log_messages=[LogMessage(LogLevel.ERROR, msg)]
-                )
+        kind = problem.kind
+        if kind.has_bounded_types() and kind.has_processes() and kind.has_non_linear_continuous_effects():
+            # Bounds become a state invariant, checked at happenings: exact
+            # for linear change and, with `over all` conditions, for the
+            # change of actions; not for a process's polynomial change.
+            msg = (
+                "unsupported: bounded numeric types with non-linear change by PDDL+ processes "
+                "(bounds are checked at happenings, which is exact only for linear change)"
+            )
+            return ValidationResult(
+                ValidationResultStatus.UNKNOWN, self.name, log_messages=[LogMessage(LogLevel.ERROR, msg)]
+            )
         compiled, _ = _compile_bounded_types(problem)
         writer = PDDLWriter(compiled, rewrite_bool_assignments=True)
         with tempfile.TemporaryDirectory(prefix="up-tplan-") as tmp:
@@ -515,16 +660,64 @@ def _plan_text(plan, writer: PDDLWriter, written) -> str:
 
 def _compile_bounded_types(problem):
     """Bounded numeric types have no PDDL form: compile them into
-    conditions with UP's ``BoundedTypesRemover``; returns the problem to
-    write and the function mapping its action instances back (or None)."""
+    conditions with UP's ``BoundedTypesRemover``, or, where it does not
+    apply (it would drop continuous effects), into a state invariant and
+    ``over all`` conditions (:func:`_bounds_as_invariants`); returns the
+    problem to write and the function mapping its action instances back
+    (or None)."""
     if not problem.kind.has_bounded_types():
         return problem, None
     from unified_planning.engines.compilers import BoundedTypesRemover
     from unified_planning.engines import CompilationKind
 
+    if not BoundedTypesRemover.supports(problem.kind):
+        return _bounds_as_invariants(problem)
+
     compiler = BoundedTypesRemover()
     result = compiler.compile(problem, CompilationKind.BOUNDED_TYPES_REMOVING)
     return result.problem, result.map_back_action_instance
+
+
+def _bounds_as_invariants(problem):
+    """The bounds of bounded numeric fluents as a state invariant (PDDL's
+    ``(always ...)``, checked in every state, so at every happening) and,
+    on each durative action that changes a bounded fluent continuously, the
+    same bounds ``over all`` its interval (tplan checks those exactly over
+    the interval, also for polynomial change; for linear change the state
+    invariant alone is exact). ``PDDLWriter`` writes a bounded fluent as a
+    plain one. Returns the problem to write and a map back (by action name)
+    to ``problem``'s actions."""
+    from unified_planning.model import ClosedTimeInterval, DurativeAction, EndTiming, StartTiming
+    from unified_planning.model.fluent import get_all_fluent_exp
+    from unified_planning.plans import ActionInstance
+
+    compiled = problem.clone()
+    em = compiled.environment.expression_manager
+
+    def bounds(fluent_exp) -> List:
+        kind = fluent_exp.fluent().type
+        if not (kind.is_int_type() or kind.is_real_type()):
+            return []
+        found = []
+        if kind.lower_bound is not None:
+            found.append(em.LE(kind.lower_bound, fluent_exp))
+        if kind.upper_bound is not None:
+            found.append(em.LE(fluent_exp, kind.upper_bound))
+        return found
+
+    everywhere = [c for fluent in compiled.fluents for exp in get_all_fluent_exp(compiled, fluent) for c in bounds(exp)]
+    if everywhere:
+        compiled.add_state_invariant(em.And(everywhere))
+    for action in compiled.actions:
+        if isinstance(action, DurativeAction):
+            during = [c for effects in action.continuous_effects.values() for e in effects for c in bounds(e.fluent)]
+            for condition in during:
+                action.add_condition(ClosedTimeInterval(StartTiming(), EndTiming()), condition)
+
+    def map_back(instance):
+        return ActionInstance(problem.action(instance.action.name), instance.actual_parameters)
+
+    return compiled, map_back
 
 
 class _Run:
