@@ -336,10 +336,7 @@ pub fn compile_with_budget(
     watch: &Watch,
     monitor_budget: usize,
 ) -> Result<Task, CompileError> {
-    if let Some(hit) = watch.poll() {
-        return Err(CompileError::Limit(hit));
-    }
-    let mut out = task.clone();
+    let mut out = clone_watched(task, watch)?;
     let result = compile_into(task, &mut out, watch, monitor_budget);
     match result {
         Ok(()) => Ok(out),
@@ -348,6 +345,63 @@ pub fn compile_with_budget(
             Err(e)
         }
     }
+}
+
+/// A copy of `task`, polling `watch` between actions: copying a task of a
+/// million actions takes longer than the 0.1 s a limit may be overrun by.
+fn clone_watched(task: &Task, watch: &Watch) -> Result<Task, CompileError> {
+    let Task {
+        domain_name,
+        problem_name,
+        facts,
+        vars,
+        init,
+        actions,
+        timeline,
+        axiom_strata,
+        goal,
+        constraints,
+        preferences,
+        soft_goals,
+        trajectory_preferences,
+        metric,
+        mentions,
+        fact_index,
+        var_index,
+    } = task;
+    let mut copied = Vec::with_capacity(actions.len());
+    for (k, a) in actions.iter().enumerate() {
+        if k % 1024 == 0 {
+            if let Some(hit) = watch.poll() {
+                crate::dispose::in_background(copied);
+                return Err(CompileError::Limit(hit));
+            }
+        }
+        copied.push(a.clone());
+    }
+    if let Some(hit) = watch.poll() {
+        crate::dispose::in_background(copied);
+        return Err(CompileError::Limit(hit));
+    }
+    Ok(Task {
+        domain_name: domain_name.clone(),
+        problem_name: problem_name.clone(),
+        facts: facts.clone(),
+        vars: vars.clone(),
+        init: init.clone(),
+        actions: copied,
+        timeline: timeline.clone(),
+        axiom_strata: axiom_strata.clone(),
+        goal: goal.clone(),
+        constraints: constraints.clone(),
+        preferences: preferences.clone(),
+        soft_goals: soft_goals.clone(),
+        trajectory_preferences: trajectory_preferences.clone(),
+        metric: metric.clone(),
+        mentions: mentions.clone(),
+        fact_index: fact_index.clone(),
+        var_index: var_index.clone(),
+    })
 }
 
 fn compile_into(
@@ -373,9 +427,11 @@ fn compile_into(
     {
         let mut facts = Facts { task: out };
         for (k, c) in task.constraints.iter().enumerate() {
+            stop(watch)?;
             monitors.push(monitor(&tolerant_constraint(c), k, &mut facts)?);
         }
         for (j, p) in task.preferences.iter().enumerate() {
+            stop(watch)?;
             let p = &Preference {
                 constraint: tolerant_constraint(&p.constraint),
                 ..p.clone()
@@ -404,9 +460,9 @@ fn compile_into(
         .filter(|(f, _, _)| *f != Formula::False)
         .map(|(f, add, del)| ConditionalEffect {
             cond: as_condition(f.clone()),
-            add: add.clone(),
-            del: del.clone(),
-            num: Vec::new(),
+            add: add.as_slice().into(),
+            del: del.as_slice().into(),
+            num: ThinVec::new(),
         })
         .chain(soft.iter().filter_map(|s| s.flag.clone()))
         .collect();
@@ -452,8 +508,8 @@ fn compile_into(
             None => out.timeline.push(TimedEvent {
                 time: t,
                 effects: Effects {
-                    add,
-                    del,
+                    add: add.into(),
+                    del: del.into(),
                     ..Effects::default()
                 },
             }),
@@ -466,9 +522,9 @@ fn compile_into(
         if let Some(v) = violated {
             ev.effects.conditional.push(ConditionalEffect {
                 cond: as_condition(negate(&check)),
-                add: vec![v],
-                del: Vec::new(),
-                num: Vec::new(),
+                add: thin_vec![v],
+                del: ThinVec::new(),
+                num: ThinVec::new(),
             });
         }
         ev.effects.add.sort_unstable();
@@ -513,9 +569,9 @@ fn soft_monitor(
             holds.push(Formula::NotFact(v));
             Some(ConditionalEffect {
                 cond: as_condition(negate(&check)),
-                add: vec![v],
-                del: Vec::new(),
-                num: Vec::new(),
+                add: thin_vec![v],
+                del: ThinVec::new(),
+                num: ThinVec::new(),
             })
         }
         _ => None,
@@ -545,8 +601,8 @@ fn decided_false(c: &Constraint) -> bool {
 }
 
 fn extend_condition(c: &mut Condition, extra: &Condition) {
-    c.pos.extend(&extra.pos);
-    c.neg.extend(&extra.neg);
+    c.pos.extend(extra.pos.iter().copied());
+    c.neg.extend(extra.neg.iter().copied());
     c.num.extend(extra.num.iter().cloned());
     c.complex.extend(extra.complex.iter().cloned());
     c.pos.sort_unstable();

@@ -10,6 +10,12 @@
 use indexmap::IndexMap;
 pub use pddl::ast::{AssignOp, CompOp, Optimization};
 pub use pddl::Symbol;
+/// The list type of ground actions' parts: one pointer wide, an empty list
+/// allocates nothing, and it derefs to a slice (`&cond.pos[..]`, `.iter()`).
+/// Millions of actions with about twenty mostly empty lists each made a
+/// `Vec` (three words) per list the largest part of a big task's memory
+/// (benchmarks/results/grounder.md).
+pub use thin_vec::{thin_vec, ThinVec};
 
 /// A ground atom (propositional fact).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -203,15 +209,23 @@ impl Formula {
 /// condition, and every complex formula must hold.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Condition {
-    pub pos: Vec<FactId>,
-    pub neg: Vec<FactId>,
-    pub num: Vec<NumCond>,
-    pub complex: Vec<Formula>,
+    pub pos: ThinVec<FactId>,
+    pub neg: ThinVec<FactId>,
+    pub num: ThinVec<NumCond>,
+    pub complex: ThinVec<Formula>,
 }
 
 impl Condition {
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty() && self.neg.is_empty() && self.num.is_empty() && self.complex.is_empty()
+    }
+
+    /// Frees the spare capacity of every list (the grounder's last step).
+    pub fn shrink_to_fit(&mut self) {
+        self.pos.shrink_to_fit();
+        self.neg.shrink_to_fit();
+        self.num.shrink_to_fit();
+        self.complex.shrink_to_fit();
     }
 }
 
@@ -228,19 +242,19 @@ pub struct NumEffect {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct ConditionalEffect {
     pub cond: Condition,
-    pub add: Vec<FactId>,
-    pub del: Vec<FactId>,
-    pub num: Vec<NumEffect>,
+    pub add: ThinVec<FactId>,
+    pub del: ThinVec<FactId>,
+    pub num: ThinVec<NumEffect>,
 }
 
 /// The effects of one snap action or timed event. Deletes are applied before
 /// adds (a fact both deleted and added ends true), as in PDDL 2.1.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Effects {
-    pub add: Vec<FactId>,
-    pub del: Vec<FactId>,
-    pub num: Vec<NumEffect>,
-    pub conditional: Vec<ConditionalEffect>,
+    pub add: ThinVec<FactId>,
+    pub del: ThinVec<FactId>,
+    pub num: ThinVec<NumEffect>,
+    pub conditional: ThinVec<ConditionalEffect>,
 }
 
 impl Effects {
@@ -249,6 +263,20 @@ impl Effects {
             && self.del.is_empty()
             && self.num.is_empty()
             && self.conditional.is_empty()
+    }
+
+    /// Frees the spare capacity of every list (the grounder's last step).
+    pub fn shrink_to_fit(&mut self) {
+        self.add.shrink_to_fit();
+        self.del.shrink_to_fit();
+        self.num.shrink_to_fit();
+        for c in &mut self.conditional {
+            c.cond.shrink_to_fit();
+            c.add.shrink_to_fit();
+            c.del.shrink_to_fit();
+            c.num.shrink_to_fit();
+        }
+        self.conditional.shrink_to_fit();
     }
 }
 
@@ -265,8 +293,125 @@ pub struct ContinuousEffect {
 /// `<=` and `>=`, as VAL reads them).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct DurationBounds {
-    pub min: Vec<LinExpr>,
-    pub max: Vec<LinExpr>,
+    pub min: OneOrMany<LinExpr>,
+    pub max: OneOrMany<LinExpr>,
+}
+
+/// A list that keeps a single element inline and more on the heap: a
+/// duration bound is almost always one expression, and a heap block for it
+/// cost more than the expression itself on tasks of millions of actions.
+/// Derefs to a slice, as [`ThinVec`] does.
+#[derive(Clone)]
+pub struct OneOrMany<T>(Items<T>);
+
+#[derive(Clone)]
+enum Items<T> {
+    Empty,
+    One(T),
+    Many(ThinVec<T>),
+}
+
+impl<T> OneOrMany<T> {
+    pub const fn new() -> Self {
+        OneOrMany(Items::Empty)
+    }
+
+    pub fn push(&mut self, item: T) {
+        self.0 = match std::mem::replace(&mut self.0, Items::Empty) {
+            Items::Empty => Items::One(item),
+            Items::One(first) => Items::Many(thin_vec![first, item]),
+            Items::Many(mut items) => {
+                items.push(item);
+                Items::Many(items)
+            }
+        };
+    }
+
+    /// Frees spare heap capacity; one element or none moves inline.
+    pub fn shrink_to_fit(&mut self) {
+        if let Items::Many(items) = &mut self.0 {
+            if items.len() > 1 {
+                items.shrink_to_fit();
+                return;
+            }
+            self.0 = match items.pop() {
+                Some(item) => Items::One(item),
+                None => Items::Empty,
+            };
+        }
+    }
+}
+
+impl<T> Default for OneOrMany<T> {
+    fn default() -> Self {
+        OneOrMany::new()
+    }
+}
+
+impl<T> std::ops::Deref for OneOrMany<T> {
+    type Target = [T];
+    fn deref(&self) -> &[T] {
+        match &self.0 {
+            Items::Empty => &[],
+            Items::One(item) => std::slice::from_ref(item),
+            Items::Many(items) => items,
+        }
+    }
+}
+
+impl<T> std::ops::DerefMut for OneOrMany<T> {
+    fn deref_mut(&mut self) -> &mut [T] {
+        match &mut self.0 {
+            Items::Empty => &mut [],
+            Items::One(item) => std::slice::from_mut(item),
+            Items::Many(items) => items,
+        }
+    }
+}
+
+impl<T: std::fmt::Debug> std::fmt::Debug for OneOrMany<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
+    }
+}
+
+impl<T: PartialEq> PartialEq for OneOrMany<T> {
+    fn eq(&self, other: &Self) -> bool {
+        **self == **other
+    }
+}
+
+impl<T> From<Vec<T>> for OneOrMany<T> {
+    fn from(items: Vec<T>) -> Self {
+        items.into_iter().collect()
+    }
+}
+
+impl<T> FromIterator<T> for OneOrMany<T> {
+    fn from_iter<I: IntoIterator<Item = T>>(iter: I) -> Self {
+        let mut out = OneOrMany::new();
+        for item in iter {
+            out.push(item);
+        }
+        out.shrink_to_fit();
+        out
+    }
+}
+
+impl<'a, T> IntoIterator for &'a OneOrMany<T> {
+    type Item = &'a T;
+    type IntoIter = std::slice::Iter<'a, T>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+impl<'a, T> IntoIterator for &'a mut OneOrMany<T> {
+    type Item = &'a mut T;
+    type IntoIter = std::slice::IterMut<'a, T>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter_mut()
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -274,7 +419,7 @@ pub struct GroundAction {
     /// Schema name as written in the domain (interned exactly, not lowercased).
     pub schema: Symbol,
     /// Argument object names as written in the problem/domain (interned exactly).
-    pub args: Vec<Symbol>,
+    pub args: ThinVec<Symbol>,
     pub durative: bool,
     /// Precondition (instantaneous) or `at start` condition (durative).
     pub start_cond: Condition,
@@ -287,10 +432,24 @@ pub struct GroundAction {
     /// `at end` effects (durative only).
     pub end_eff: Effects,
     pub duration: DurationBounds,
-    pub continuous: Vec<ContinuousEffect>,
+    pub continuous: ThinVec<ContinuousEffect>,
 }
 
 impl GroundAction {
+    /// Frees the spare capacity of every list (the grounder's last step:
+    /// lists grown by pushing keep up to four times what they hold).
+    pub fn shrink_to_fit(&mut self) {
+        self.args.shrink_to_fit();
+        self.start_cond.shrink_to_fit();
+        self.start_eff.shrink_to_fit();
+        self.inv.shrink_to_fit();
+        self.end_cond.shrink_to_fit();
+        self.end_eff.shrink_to_fit();
+        self.duration.min.shrink_to_fit();
+        self.duration.max.shrink_to_fit();
+        self.continuous.shrink_to_fit();
+    }
+
     /// `(schema arg1 arg2)`, the form a plan file uses.
     pub fn display_name(&self) -> String {
         let mut out = format!("({}", self.schema.as_str());
@@ -544,4 +703,57 @@ pub fn action_has_nonlinear(a: &GroundAction) -> bool {
             .chain(&a.duration.max)
             .any(|e| !e.is_linear())
         || a.continuous.iter().any(|c| !c.rate.is_linear())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_or_many_keeps_order_and_compares_as_a_slice() {
+        let mut list = OneOrMany::new();
+        assert!(list.is_empty());
+        list.push(LinExpr::constant(1.0));
+        assert_eq!(list.len(), 1);
+        list.push(LinExpr::constant(2.0));
+        list.push(LinExpr::constant(3.0));
+        list.shrink_to_fit();
+        let values: Vec<f64> = list.iter().map(|e| e.constant).collect();
+        assert_eq!(values, [1.0, 2.0, 3.0]);
+        let same: OneOrMany<LinExpr> = vec![
+            LinExpr::constant(1.0),
+            LinExpr::constant(2.0),
+            LinExpr::constant(3.0),
+        ]
+        .into();
+        assert_eq!(list, same);
+        for e in &mut list {
+            e.constant *= 2.0;
+        }
+        assert_eq!(list[2].constant, 6.0);
+        assert_ne!(list, same);
+    }
+
+    #[test]
+    fn a_shrunk_list_of_one_moves_inline() {
+        let mut list: OneOrMany<u32> = vec![4, 5].into();
+        list.push(6);
+        let mut one: OneOrMany<u32> = OneOrMany::new();
+        one.push(7);
+        one.shrink_to_fit();
+        assert!(matches!(one.0, Items::One(7)));
+        let from_vec: OneOrMany<u32> = vec![9].into();
+        assert!(matches!(from_vec.0, Items::One(9)));
+        assert_eq!(&list[..], &[4, 5, 6]);
+    }
+
+    /// The layout that lets the largest corpus tasks fit in memory
+    /// (benchmarks/results/grounder.md): every list one pointer wide,
+    /// duration bounds inline.
+    #[test]
+    fn a_ground_action_stays_small() {
+        assert_eq!(std::mem::size_of::<Condition>(), 32);
+        assert_eq!(std::mem::size_of::<Effects>(), 32);
+        assert!(std::mem::size_of::<GroundAction>() <= 280);
+    }
 }

@@ -20,7 +20,7 @@ fn fact(name: &str) -> Fact {
 fn action(k: usize, add: &[u32], del: &[u32]) -> GroundAction {
     GroundAction {
         schema: Symbol::intern(&format!("a{k}")),
-        args: vec![],
+        args: vec![].into(),
         durative: false,
         start_cond: Condition::default(),
         start_eff: Effects {
@@ -32,7 +32,7 @@ fn action(k: usize, add: &[u32], del: &[u32]) -> GroundAction {
         end_cond: Condition::default(),
         end_eff: Effects::default(),
         duration: DurationBounds::default(),
-        continuous: vec![],
+        continuous: vec![].into(),
     }
 }
 
@@ -51,7 +51,7 @@ fn base(init: &[u32]) -> Task {
         timeline: vec![TimedEvent {
             time: 2.5,
             effects: Effects {
-                add: vec![FactId(2)],
+                add: vec![FactId(2)].into(),
                 ..Effects::default()
             },
         }],

@@ -161,7 +161,7 @@ impl Task {
                 add: ce.add.clone(),
                 del: ce.del.clone(),
                 num: ce.num.clone(),
-                conditional: Vec::new(),
+                conditional: ThinVec::new(),
             };
             self.effects_lines(&inner, &format!("{indent}  "), out);
         }

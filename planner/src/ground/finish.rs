@@ -106,16 +106,31 @@ impl Map {
             .filter(|&x| x != NONE)
             .map(FactId)
     }
-    fn facts(&self, v: &mut Vec<FactId>) {
-        v.retain_mut(|f| match self.fact(*f) {
-            Some(n) => {
-                *f = n;
-                true
+    fn facts(&self, v: &mut ThinVec<FactId>) {
+        let kept = self.remap_facts(v);
+        v.truncate(kept);
+        v.shrink_to_fit();
+    }
+    /// Renames the facts of `v` in place, drops the ones that are gone, sorts
+    /// and deduplicates the rest at the front; returns how many there are.
+    fn remap_facts(&self, v: &mut [FactId]) -> usize {
+        let mut kept = 0;
+        for i in 0..v.len() {
+            if let Some(n) = self.fact(v[i]) {
+                v[kept] = n;
+                kept += 1;
             }
-            None => false,
-        });
-        v.sort_unstable();
-        v.dedup();
+        }
+        let live = &mut v[..kept];
+        live.sort_unstable();
+        let mut unique = 0;
+        for i in 0..live.len() {
+            if unique == 0 || live[i] != live[unique - 1] {
+                live[unique] = live[i];
+                unique += 1;
+            }
+        }
+        unique
     }
     fn var(&self, v: VarId) -> VarId {
         VarId(self.vars.get(v.index()).copied().unwrap_or(NONE))
@@ -434,6 +449,7 @@ pub fn finish(
             c.var = map.var(c.var);
             map.lin(&mut c.rate);
         }
+        a.shrink_to_fit();
     }
     if let Some(e) = stopped {
         crate::dispose::in_background(actions);
@@ -493,7 +509,8 @@ pub fn finish(
         task.preferences.push(pref);
     }
     let mut init = p.init;
-    map.facts(&mut init);
+    let kept = map.remap_facts(&mut init);
+    init.truncate(kept);
     task.init = init;
     if let Some(mut m) = p.metric {
         map.lin(&mut m.expr);

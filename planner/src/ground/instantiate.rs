@@ -668,7 +668,7 @@ impl<'a> Inst<'a> {
             end_cond,
             end_eff,
             duration,
-            continuous,
+            continuous: continuous.into(),
         }))
     }
 

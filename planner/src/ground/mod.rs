@@ -66,11 +66,12 @@ pub struct GroundOptions {
     pub cancel: Option<crate::cancel::CancelToken>,
 }
 
-/// Resident bytes per ground action while grounding, measured on the
-/// largest corpus tasks (driverlog and depots hand-coded, 2026-12-12: ~1.24
-/// KiB, the action with its small vectors plus the phases' working data),
+/// Resident bytes per ground action while grounding (peak RSS over actions),
+/// measured on the largest corpus tasks with the compact action layout of
+/// `task.rs` (2026-12-17: 628 B on driverlog hand-coded p16 and p17, 701 B
+/// on depots hand-coded p06; it was ~1.27 KiB with a `Vec` per list),
 /// rounded up.
-pub const BYTES_PER_ACTION: usize = 1300;
+pub const BYTES_PER_ACTION: usize = 750;
 
 /// The memory the system can give without swapping (`MemAvailable` of
 /// `/proc/meminfo`), when known: the default for [`GroundOptions::max_bytes`].

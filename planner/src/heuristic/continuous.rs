@@ -138,7 +138,7 @@ mod tests {
     fn a_rate_becomes_a_bounded_increment() {
         let a = GroundAction {
             schema: pddl::Symbol::intern("pump"),
-            args: Vec::new(),
+            args: Vec::new().into(),
             durative: true,
             start_cond: Default::default(),
             start_eff: Default::default(),
@@ -146,13 +146,14 @@ mod tests {
             end_cond: Default::default(),
             end_eff: Default::default(),
             duration: DurationBounds {
-                min: vec![LinExpr::constant(1.0)],
-                max: vec![LinExpr::constant(100.0)],
+                min: vec![LinExpr::constant(1.0)].into(),
+                max: vec![LinExpr::constant(100.0)].into(),
             },
             continuous: vec![ContinuousEffect {
                 var: VarId(0),
                 rate: LinExpr::constant(-3.0),
-            }],
+            }]
+            .into(),
         };
         let eff = end_effects_with_rates(&a);
         assert_eq!(eff.num.len(), 1);
@@ -170,7 +171,7 @@ mod tests {
         };
         let a = GroundAction {
             schema: pddl::Symbol::intern("fly"),
-            args: Vec::new(),
+            args: Vec::new().into(),
             durative: true,
             start_cond: Default::default(),
             start_eff: Default::default(),
@@ -178,19 +179,21 @@ mod tests {
                 num: vec![NumCond {
                     expr: battery,
                     op: CompOp::Ge,
-                }],
+                }]
+                .into(),
                 ..Default::default()
             },
             end_cond: Default::default(),
             end_eff: Default::default(),
             duration: DurationBounds {
-                min: vec![LinExpr::constant(5.0)],
-                max: vec![LinExpr::constant(5.0)],
+                min: vec![LinExpr::constant(5.0)].into(),
+                max: vec![LinExpr::constant(5.0)].into(),
             },
             continuous: vec![ContinuousEffect {
                 var: VarId(0),
                 rate: LinExpr::constant(-3.0),
-            }],
+            }]
+            .into(),
         };
         let mut cond = a.inv.clone();
         let task = Task {

@@ -68,7 +68,7 @@ fn facts(ids: &[u32]) -> Vec<FactId> {
 
 fn needs(pos: &[u32]) -> Condition {
     Condition {
-        pos: facts(pos),
+        pos: facts(pos).into(),
         ..Condition::default()
     }
 }
@@ -87,22 +87,22 @@ fn job(name: &str, d: f64, start: &[u32], end: &[u32], adds: &[u32], gain: f64) 
     };
     GroundAction {
         schema: pddl::Symbol::intern(name),
-        args: vec![],
+        args: vec![].into(),
         durative: true,
         start_cond: needs(start),
         start_eff: Effects::default(),
         inv: Condition::default(),
         end_cond: needs(end),
         end_eff: Effects {
-            add: facts(adds),
-            num,
+            add: facts(adds).into(),
+            num: num.into(),
             ..Effects::default()
         },
         duration: DurationBounds {
-            min: vec![LinExpr::constant(d)],
-            max: vec![LinExpr::constant(d)],
+            min: vec![LinExpr::constant(d)].into(),
+            max: vec![LinExpr::constant(d)].into(),
         },
-        continuous: vec![],
+        continuous: vec![].into(),
     }
 }
 
@@ -110,8 +110,8 @@ fn til(time: f64, add: &[u32], del: &[u32]) -> TimedEvent {
     TimedEvent {
         time,
         effects: Effects {
-            add: facts(add),
-            del: facts(del),
+            add: facts(add).into(),
+            del: facts(del).into(),
             ..Effects::default()
         },
     }
@@ -166,7 +166,8 @@ fn auto_picks_the_timed_graph_for_timed_literals_without_timed_fluents() {
         var: VarId(0),
         op: AssignOp::Assign,
         expr: LinExpr::constant(1.0),
-    }];
+    }]
+    .into();
     assert_eq!(
         Relaxation::Auto.for_task(&fluent),
         Relaxation::Counting,
@@ -257,7 +258,8 @@ fn a_gain_waits_for_the_timed_fluent_that_makes_it_worth_something() {
         var: VarId(0),
         op: AssignOp::Increase,
         expr: LinExpr::var(VarId(1)),
-    }];
+    }]
+    .into();
     task.vars = ["(reward)", "(worth)"]
         .iter()
         .map(|n| NumVar {
@@ -272,7 +274,8 @@ fn a_gain_waits_for_the_timed_fluent_that_makes_it_worth_something() {
                 var: VarId(1),
                 op: AssignOp::Assign,
                 expr: LinExpr::constant(5.0),
-            }],
+            }]
+            .into(),
             ..Effects::default()
         },
     }];
@@ -283,7 +286,8 @@ fn a_gain_waits_for_the_timed_fluent_that_makes_it_worth_something() {
                 ..LinExpr::var(VarId(0))
             },
             op: CompOp::Ge,
-        }],
+        }]
+        .into(),
         ..Condition::default()
     };
     let e = timed(&task).estimate(&Snapshot::initial(&task)).unwrap();
@@ -308,7 +312,8 @@ fn durative_gains_accumulate_once_per_duration() {
                 ..LinExpr::var(VarId(0))
             },
             op: CompOp::Ge,
-        }],
+        }]
+        .into(),
         ..Condition::default()
     };
     task.goal = goal(3.0);

@@ -338,7 +338,7 @@ impl<'t> Trpg<'t> {
             base_count: Vec::new(),
             needs_check: Vec::new(),
             uses_duration: vec![false; task.actions.len()],
-            goal_num: task.goal.num.clone(),
+            goal_num: task.goal.num.to_vec(),
             task_goal_num: task.goal.num.len(),
             deadlines: deadline::Deadlines::default(),
             adds: FlatLists::default(),
@@ -419,7 +419,7 @@ impl<'t> Trpg<'t> {
         }
         for ax in task.axiom_strata.iter().flatten() {
             let eff = Effects {
-                add: vec![ax.head],
+                add: vec![ax.head].into(),
                 ..Effects::default()
             };
             t.push(
@@ -530,11 +530,11 @@ impl<'t> Trpg<'t> {
             action,
             pos,
             neg: cond.neg.iter().map(|f| f.0).collect(),
-            num: cond.num.clone(),
+            num: cond.num.to_vec(),
             complex,
             add,
             del: eff.del.iter().map(|f| f.0).collect(),
-            effects: eff.num.clone(),
+            effects: eff.num.to_vec(),
             cost,
             end: None,
         });
@@ -557,11 +557,11 @@ impl<'t> Trpg<'t> {
                 action,
                 pos: p,
                 neg: c.neg.iter().map(|f| f.0).collect(),
-                num: c.num,
+                num: c.num.to_vec(),
                 complex,
                 add: ce.add.iter().map(|f| f.0).collect(),
                 del: ce.del.iter().map(|f| f.0).collect(),
-                effects: ce.num.clone(),
+                effects: ce.num.to_vec(),
                 cost: 0,
                 end: None,
             });
@@ -1518,13 +1518,13 @@ fn simple_part(c: &Condition) -> Condition {
         pos: c.pos.clone(),
         neg: c.neg.clone(),
         num: c.num.clone(),
-        complex: Vec::new(),
+        complex: Default::default(),
     }
 }
 
 /// Adds the facts and numeric comparisons of `other` to `into`.
 fn merge_simple(into: &mut Condition, other: &Condition) {
-    into.pos.extend(&other.pos);
-    into.neg.extend(&other.neg);
+    into.pos.extend(other.pos.iter().copied());
+    into.neg.extend(other.neg.iter().copied());
     into.num.extend(other.num.iter().cloned());
 }

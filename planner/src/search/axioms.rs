@@ -67,21 +67,21 @@ mod tests {
                     Axiom {
                         head: FactId(2),
                         body: Condition {
-                            pos: vec![FactId(0)],
+                            pos: vec![FactId(0)].into(),
                             ..Condition::default()
                         },
                     },
                     Axiom {
                         head: FactId(4),
                         body: Condition {
-                            pos: vec![FactId(2), FactId(3)],
+                            pos: vec![FactId(2), FactId(3)].into(),
                             ..Condition::default()
                         },
                     },
                     Axiom {
                         head: FactId(3),
                         body: Condition {
-                            pos: vec![FactId(1)],
+                            pos: vec![FactId(1)].into(),
                             ..Condition::default()
                         },
                     },
@@ -89,7 +89,7 @@ mod tests {
                 vec![Axiom {
                     head: FactId(5),
                     body: Condition {
-                        neg: vec![FactId(4)],
+                        neg: vec![FactId(4)].into(),
                         ..Condition::default()
                     },
                 }],

@@ -191,7 +191,7 @@ mod tests {
         }
         let action = GroundAction {
             schema: crate::task::Symbol::intern("a"),
-            args: Vec::new(),
+            args: Vec::new().into(),
             durative: false,
             start_cond,
             start_eff: Effects {
@@ -199,14 +199,15 @@ mod tests {
                     var: reward,
                     op: effect_op,
                     expr: LinExpr::var(gain),
-                }],
+                }]
+                .into(),
                 ..Effects::default()
             },
             inv: Condition::default(),
             end_cond: Condition::default(),
             end_eff: Effects::default(),
             duration: DurationBounds::default(),
-            continuous: Vec::new(),
+            continuous: Vec::new().into(),
         };
         let var = |name: &str| NumVar {
             name: name.into(),
@@ -222,7 +223,8 @@ mod tests {
                         var: gain,
                         op: AssignOp::Assign,
                         expr: LinExpr::constant(2.0),
-                    }],
+                    }]
+                    .into(),
                     ..Effects::default()
                 },
             }],
@@ -230,7 +232,8 @@ mod tests {
                 num: vec![NumCond {
                     expr: LinExpr::var(reward),
                     op: CompOp::Gt,
-                }],
+                }]
+                .into(),
                 ..Condition::default()
             },
             metric: Some(Metric {

@@ -41,7 +41,7 @@ fn durative(
 ) -> GroundAction {
     GroundAction {
         schema: pddl::Symbol::intern(name),
-        args: vec![],
+        args: vec![].into(),
         durative: true,
         start_cond: start.0,
         start_eff: start.1,
@@ -49,10 +49,10 @@ fn durative(
         end_cond: end.0,
         end_eff: end.1,
         duration: DurationBounds {
-            min: vec![LinExpr::constant(d)],
-            max: vec![LinExpr::constant(d)],
+            min: vec![LinExpr::constant(d)].into(),
+            max: vec![LinExpr::constant(d)].into(),
         },
-        continuous: vec![],
+        continuous: vec![].into(),
     }
 }
 
@@ -91,7 +91,7 @@ fn two_jobs() -> Task {
             // c deletes `shared`, which a's invariant needs.
             GroundAction {
                 schema: pddl::Symbol::intern("c"),
-                args: vec![],
+                args: vec![].into(),
                 durative: false,
                 start_cond: cond(&[], &[]),
                 start_eff: eff(&[], &[4]),
@@ -99,7 +99,7 @@ fn two_jobs() -> Task {
                 end_cond: Condition::default(),
                 end_eff: Effects::default(),
                 duration: DurationBounds::default(),
-                continuous: vec![],
+                continuous: vec![].into(),
             },
         ],
         goal: cond(&[2, 3], &[]),
@@ -234,7 +234,7 @@ fn numeric_goals_are_not_assumed() {
         }],
         actions: vec![GroundAction {
             schema: pddl::Symbol::intern("earn"),
-            args: vec![],
+            args: vec![].into(),
             durative: false,
             start_cond: Condition::default(),
             start_eff: Effects {
@@ -242,20 +242,22 @@ fn numeric_goals_are_not_assumed() {
                     var: VarId(0),
                     op: AssignOp::Increase,
                     expr: LinExpr::constant(1.0),
-                }],
+                }]
+                .into(),
                 ..Effects::default()
             },
             inv: Condition::default(),
             end_cond: Condition::default(),
             end_eff: Effects::default(),
             duration: DurationBounds::default(),
-            continuous: vec![],
+            continuous: vec![].into(),
         }],
         goal: Condition {
             num: vec![NumCond {
                 expr: LinExpr::var(VarId(0)),
                 op: CompOp::Gt,
-            }],
+            }]
+            .into(),
             ..Condition::default()
         },
         ..Task::default()
@@ -303,17 +305,18 @@ fn til_deadlines_make_late_actions_unreachable_in_the_relaxation() {
 /// 5, always applicable) both reach the goal; minimise the cost.
 fn two_prices() -> Task {
     let cost = |c: f64| Effects {
-        add: vec![FactId(1)],
+        add: vec![FactId(1)].into(),
         num: vec![NumEffect {
             var: VarId(0),
             op: AssignOp::Increase,
             expr: LinExpr::constant(c),
-        }],
+        }]
+        .into(),
         ..Effects::default()
     };
     let instant = |name: &str, pre: Condition, eff: Effects| GroundAction {
         schema: pddl::Symbol::intern(name),
-        args: vec![],
+        args: vec![].into(),
         durative: false,
         start_cond: pre,
         start_eff: eff,
@@ -321,7 +324,7 @@ fn two_prices() -> Task {
         end_cond: Condition::default(),
         end_eff: Effects::default(),
         duration: DurationBounds::default(),
-        continuous: vec![],
+        continuous: vec![].into(),
     };
     Task {
         facts: vec![fact("ready"), fact("goal")],
