@@ -320,8 +320,10 @@ pub fn compile(task: &Task) -> Result<Task, CompileError> {
     compile_watched(task, &Watch::unlimited())
 }
 
-/// [`compile`] under the limits of `watch`, polled once per action and per
-/// timed event (each one receives a copy of every monitor's formulas, which
+/// [`compile`] under the limits of `watch`, polled every 1,024 actions while
+/// the task is copied, once per constraint and preference while their
+/// monitors are built, and once per action and per timed event while they
+/// receive the monitors (each one a copy of every monitor's formulas, which
 /// on large constraint sets is megabytes per action): a passed deadline or a
 /// raised cancel token ends it with [`CompileError::Limit`]. The partial task
 /// is freed on another thread, so that the caller gets the error at once.
