@@ -235,11 +235,18 @@ impl Term {
     }
 }
 
+/// The arguments of an atom or fluent. Up to two are stored inline (no heap
+/// allocation): a large problem is mostly atoms and fluents of one or two
+/// arguments, and one allocation per element was a fifth of the parse. Reads
+/// as a slice (`&args[..]`, `args.iter()`, `args.len()`); build one with
+/// `collect()`, `Args::new()`, `Args::from_vec` or `smallvec::smallvec!`.
+pub type Args = smallvec::SmallVec<[Term; 2]>;
+
 /// A predicate applied to terms: `(at ?uav s1s)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Atom {
     pub pred: Name,
-    pub args: Vec<Term>,
+    pub args: Args,
     pub span: Span,
 }
 
@@ -247,7 +254,7 @@ pub struct Atom {
 #[derive(Clone, Debug, PartialEq)]
 pub struct FluentTerm {
     pub func: Name,
-    pub args: Vec<Term>,
+    pub args: Args,
     pub span: Span,
 }
 

@@ -48,29 +48,30 @@ pub fn load(domain: &Path, problem: Option<&Path>, plans: &[PathBuf]) -> Result<
 /// a caller's strings): `(name, text)` each, the names used in diagnostics.
 pub fn load_texts(domain: (&str, &str), problem: (&str, &str)) -> Result<Loaded, LoadError> {
     let mut sources = SourceMap::new();
-    let dom = Some((sources.add(domain.0, domain.1), domain.1.to_string()));
-    let prob = Some((sources.add(problem.0, problem.1), problem.1.to_string()));
+    let dom = Some(sources.add(domain.0, domain.1));
+    let prob = Some(sources.add(problem.0, problem.1));
     parse_and_check(sources, Diagnostics::default(), dom, Some(prob), &[])
 }
 
 /// Parses what was read (`None`: reading failed, already reported) and
-/// checks it; `problem` is `None` when no problem was asked for.
+/// checks it; `problem` is `None` when no problem was asked for. The texts
+/// are parsed where they lie in `sources` (one copy of each file).
 fn parse_and_check(
     mut sources: SourceMap,
     mut diags: Diagnostics,
-    domain: Option<(FileId, String)>,
-    problem: Option<Option<(FileId, String)>>,
+    domain: Option<FileId>,
+    problem: Option<Option<FileId>>,
     plans: &[PathBuf],
 ) -> Result<Loaded, LoadError> {
-    let dom = domain.and_then(|(id, text)| keep(parse_domain(&text, id), &mut diags));
+    let dom = domain.and_then(|id| keep(parse_domain(text_of(&sources, id), id), &mut diags));
     let asked_problem = problem.is_some();
     let prob = problem
         .flatten()
-        .and_then(|(id, text)| keep(parse_problem(&text, id), &mut diags));
+        .and_then(|id| keep(parse_problem(text_of(&sources, id), id), &mut diags));
     let mut plan_files = Vec::with_capacity(plans.len());
     for p in plans {
-        if let Some((id, text)) = read(&mut sources, p, &mut diags) {
-            if let Some(ps) = keep(parse_plans(&text, id), &mut diags) {
+        if let Some(id) = read(&mut sources, p, &mut diags) {
+            if let Some(ps) = keep(parse_plans(text_of(&sources, id), id), &mut diags) {
                 plan_files.push((id, ps));
             }
         }
@@ -124,6 +125,11 @@ fn parse_and_check(
     }
 }
 
+/// The text of a file just added to `sources`.
+fn text_of(sources: &SourceMap, id: FileId) -> &str {
+    sources.get(id).map_or("", |f| f.text.as_str())
+}
+
 fn keep<T>(r: Result<T, Diagnostics>, diags: &mut Diagnostics) -> Option<T> {
     match r {
         Ok(v) => Some(v),
@@ -136,7 +142,7 @@ fn keep<T>(r: Result<T, Diagnostics>, diags: &mut Diagnostics) -> Option<T> {
 
 /// Reads `path` into `sources`. On failure pushes a diagnostic; a non-UTF-8
 /// file is still added (lossily) so the diagnostic can point at the bad byte.
-fn read(sources: &mut SourceMap, path: &Path, diags: &mut Diagnostics) -> Option<(FileId, String)> {
+fn read(sources: &mut SourceMap, path: &Path, diags: &mut Diagnostics) -> Option<FileId> {
     let name = path.display().to_string();
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
@@ -149,10 +155,7 @@ fn read(sources: &mut SourceMap, path: &Path, diags: &mut Diagnostics) -> Option
         }
     };
     match String::from_utf8(bytes) {
-        Ok(text) => {
-            let id = sources.add(name, text.clone());
-            Some((id, text))
-        }
+        Ok(text) => Some(sources.add(name, text)),
         Err(e) => {
             let at = e.utf8_error().valid_up_to();
             let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();

@@ -54,7 +54,7 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
         eprintln!("error: the tolerance must be a non-negative number");
         return Ok(Code::Usage.into());
     }
-    let loaded = match pddl::load::load(&args.domain, Some(&args.problem), &[]) {
+    let mut loaded = match pddl::load::load(&args.domain, Some(&args.problem), &[]) {
         Ok(l) => l,
         Err(e) => {
             eprint!("{}", pddl::render::render(&e.diagnostics, &e.sources));
@@ -67,10 +67,12 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
             pddl::render::render(&loaded.warnings, &loaded.sources)
         );
     }
+    // The texts move out of `loaded` (a copy of a large problem file would
+    // cost its size again in page faults).
+    let mut sources: SourceMap = std::mem::take(&mut loaded.sources);
     let Some(problem) = loaded.problem.as_ref() else {
         anyhow::bail!("no problem was loaded");
     };
-    let mut sources: SourceMap = loaded.sources.clone();
     // Plan files are parsed here (syntax errors are input errors); what the
     // steps mean (unknown actions, wrong arguments) is judged by the validator.
     let mut plans: Vec<(String, FileId, pddl::ast::Plan)> = Vec::new();
@@ -84,8 +86,9 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
                 continue;
             }
         };
-        let id = sources.add(path.display().to_string(), text.clone());
-        match pddl::parse::parse_plans(&text, id) {
+        let id = sources.add(path.display().to_string(), text);
+        let text = sources.get(id).map_or("", |f| f.text.as_str());
+        match pddl::parse::parse_plans(text, id) {
             Ok(ps) => {
                 let n = ps.len();
                 for (k, p) in ps.into_iter().enumerate() {
@@ -151,6 +154,10 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let all_valid = reports.iter().all(|(_, r)| r.is_valid());
+    // The process ends now: the operating system takes the trees, texts and
+    // reports back whole, faster than freeing them node by node (on a large
+    // problem the frees were a tenth of the run).
+    std::mem::forget((reports, plans, sources, loaded));
     Ok(if all_valid {
         Code::Success.into()
     } else {

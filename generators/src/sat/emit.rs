@@ -72,7 +72,7 @@ mod build {
         Name::new(s, Span::DUMMY)
     }
 
-    fn terms(args: &[&str]) -> Vec<Term> {
+    fn terms(args: &[&str]) -> Args {
         args.iter().map(|a| Term::Const(name(a))).collect()
     }
 

@@ -97,11 +97,25 @@ pub(crate) fn term(p: &mut Parser<'_>) -> PResult<Term> {
     }
 }
 
-/// Terms up to the next `)` (not consumed), collected through the parser's
-/// scratch stack so the result is allocated once at its exact size.
+/// Terms up to the next `)` (not consumed). One or two stay inline in
+/// [`Args`]; longer lists are collected through the parser's scratch stack
+/// so the heap part is allocated once at its exact size.
 #[inline]
-fn terms(p: &mut Parser<'_>) -> PResult<Vec<Term>> {
+fn terms(p: &mut Parser<'_>) -> PResult<Args> {
+    let mut args = Args::new();
+    while !p.at_close() {
+        if args.len() == args.inline_size() {
+            return long_terms(p, args);
+        }
+        args.push(term(p)?);
+    }
+    Ok(args)
+}
+
+#[cold]
+fn long_terms(p: &mut Parser<'_>, first: Args) -> PResult<Args> {
     let base = p.scratch.len();
+    p.scratch.extend(first);
     while !p.at_close() {
         match term(p) {
             Ok(t) => p.scratch.push(t),
@@ -111,7 +125,7 @@ fn terms(p: &mut Parser<'_>) -> PResult<Vec<Term>> {
             }
         }
     }
-    Ok(p.scratch.drain(base..).collect())
+    Ok(Args::from_vec(p.scratch.drain(base..).collect()))
 }
 
 /// The rest of `(f t1 ...)` after the `(`.
@@ -153,7 +167,7 @@ pub(crate) fn fluent_term(p: &mut Parser<'_>) -> PResult<FluentTerm> {
         let func = p.name("function `(f ...)`")?;
         Ok(FluentTerm {
             func,
-            args: Vec::new(),
+            args: Args::new(),
             span: func.span,
         })
     }
@@ -204,7 +218,7 @@ pub(crate) fn num_expr(p: &mut Parser<'_>) -> PResult<NumExpr> {
                 let func = p.make_name(t);
                 NumExprKind::Fluent(FluentTerm {
                     func,
-                    args: Vec::new(),
+                    args: Args::new(),
                     span,
                 })
             } else if is_var(text) {
@@ -316,7 +330,7 @@ fn side(p: &mut Parser<'_>) -> PResult<Side> {
                     p.name("name")?;
                     Ok(Side::Term(Term::Function(Box::new(FluentTerm {
                         func: n,
-                        args: Vec::new(),
+                        args: Args::new(),
                         span: n.span,
                     }))))
                 } else {
@@ -372,7 +386,7 @@ fn side_to_num(p: &mut Parser<'_>, s: Side) -> PResult<NumExpr> {
         Side::Term(Term::Function(ft)) => Ok(fluent_num(*ft)),
         Side::Term(Term::Const(n)) => Ok(fluent_num(FluentTerm {
             func: n,
-            args: Vec::new(),
+            args: Args::new(),
             span: n.span,
         })),
         Side::Term(Term::Var(v)) => {

@@ -21,6 +21,12 @@ impl<T: StripSpans> StripSpans for Vec<T> {
     }
 }
 
+impl StripSpans for Args {
+    fn strip_spans(&mut self) {
+        self.iter_mut().for_each(StripSpans::strip_spans);
+    }
+}
+
 impl<T: StripSpans> StripSpans for Option<T> {
     fn strip_spans(&mut self) {
         if let Some(x) = self {

@@ -239,7 +239,7 @@ struct Found {
 fn counter(n: Name, span: Span) -> FluentTerm {
     FluentTerm {
         func: Name::new(&format!("{COUNTER_PREFIX}{}", n.orig.as_str()), span),
-        args: Vec::new(),
+        args: Args::new(),
         span,
     }
 }
