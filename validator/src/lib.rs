@@ -270,9 +270,9 @@ fn run(ex: &mut Exec<'_, '_>, report: &mut PlanReport, last_plan_time: f64) -> R
                 total_time: Some(total_time),
                 ..extra
             };
-            let st = snapshot.as_ref().unwrap_or(&ex.state).clone();
+            let st = snapshot.as_ref().unwrap_or(&ex.state);
             ex.cache.clear();
-            let mut ev = Eval::new(&mut ex.w, &st, &mut ex.cache, &extra);
+            let mut ev = Eval::new(&mut ex.w, st, &mut ex.cache, &extra);
             ev.num(&m.expr, &Env::default())
                 .map_err(|e| exec::eval_stop(e, Some(end_time), vec![], "computing the metric"))?
         }

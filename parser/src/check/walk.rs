@@ -360,7 +360,8 @@ impl<'a> Walker<'a> {
         number: bool,
         misuse: &'static str,
     ) -> Option<FuncRet> {
-        let Some(sig) = self.env.funcs.get(&f.func.sym) else {
+        let env: &'a Env = self.env;
+        let Some(sig) = env.funcs.get(&f.func.sym) else {
             self.not_a_function(f, number, misuse);
             for t in &f.args {
                 self.term(t);
@@ -368,12 +369,7 @@ impl<'a> Walker<'a> {
             return None;
         };
         let ret = sig.ret.clone();
-        let env: &'a Env = self.env;
-        let params = env
-            .funcs
-            .get(&f.func.sym)
-            .map(|s| s.params.as_slice())
-            .unwrap_or(&[]);
+        let params = sig.params.as_slice();
         if number {
             match &ret {
                 FuncRet::Number => self.used.mark(Requirement::NumericFluents, f.span),
