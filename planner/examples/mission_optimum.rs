@@ -3,7 +3,7 @@
 //!
 //!     cargo run --release -p planner --example mission_optimum -- \
 //!         [--sizes 6-17] [--seeds 1-10] [--limit SECONDS] [--csv FILE] [--no-dominance] [--threads N]
-//!         [--relaxation auto|counting|timed] [--no-aspiration]
+//!         [--relaxation auto|counting|timed] [--no-aspiration] [--no-reward-bound] [--no-post]
 //!
 //! Each mission is `tplan gen uav --seed S --max-patterns N --modes 2`
 //! (more modes when two do not give N candidates). One anytime run of
@@ -14,7 +14,11 @@
 //! switches off the dominance pruning (`SearchOptions::dominance`);
 //! `--relaxation` forces the heuristic's graph (`SearchOptions::relaxation`);
 //! `--no-aspiration` runs the earlier improvement rounds
-//! (`SearchOptions::aspiration`, `planner::search::aspire`).
+//! (`SearchOptions::aspiration`, `planner::search::aspire`);
+//! `--no-reward-bound` switches off the time-aware reward bound
+//! (`SearchOptions::reward_bound`, `planner::search::reward_bound`);
+//! `--no-post` the post-processing, waiting for richer steps included
+//! (`SearchOptions::post`, `planner::search::delay`).
 
 #[path = "../tests/support/uav_optimum.rs"]
 mod uav_optimum;
@@ -64,12 +68,30 @@ fn main() {
     let mut csv: Option<String> = None;
     let mut dominance = true;
     let mut aspiration = true;
+    let mut reward_bound = true;
+    let mut post = true;
+    let mut show = false;
     let mut threads = 1usize;
     let mut relaxation = Relaxation::Auto;
     let mut i = 0;
     while i < args.len() {
         if args[i] == "--no-dominance" {
             dominance = false;
+            i += 1;
+            continue;
+        }
+        if args[i] == "--no-reward-bound" {
+            reward_bound = false;
+            i += 1;
+            continue;
+        }
+        if args[i] == "--show" {
+            show = true;
+            i += 1;
+            continue;
+        }
+        if args[i] == "--no-post" {
+            post = false;
             i += 1;
             continue;
         }
@@ -130,6 +152,8 @@ fn main() {
             let mut opts = SearchOptions {
                 dominance,
                 aspiration,
+                reward_bound,
+                post,
                 threads,
                 relaxation,
                 ..SearchOptions::default()
@@ -173,7 +197,7 @@ fn main() {
                 }
             };
             println!(
-                "size {size:2} seed {seed:2}: optimum {:.4} ({} patterns, {} labels, {:.2} s); tplan {:.4} at 1 s ({:.1}%), {:.4} at {limit} s ({:.1}%), {} plans, stop {:?}{}",
+                "size {size:2} seed {seed:2}: optimum {:.4} ({} patterns, {} labels, {:.2} s); tplan {:.4} at 1 s ({:.1}%), {:.4} at {limit} s ({:.1}%), {} plans, {} of {} evaluated pruned, stop {:?}{}",
                 opt.reward,
                 opt.steps.len(),
                 opt.labels,
@@ -183,9 +207,17 @@ fn main() {
                 vl,
                 100.0 * frac(vl),
                 r.plans.len(),
+                r.stats.pruned_by_bound,
+                r.stats.evaluated,
                 r.stop,
                 if valid { "" } else { "; BEST PLAN INVALID" }
             );
+            if show {
+                println!("optimal plan:\n{}", model.plan_text(&opt.steps));
+                if let Some(b) = r.best() {
+                    println!("tplan's best plan:\n{}", print_ipc(&b.plan));
+                }
+            }
             if let Some(f) = out.as_mut() {
                 let _ = writeln!(
                     f,

@@ -162,3 +162,127 @@ fn aspiration_rounds_end_at_the_optimum_of_small_missions() {
         }
     }
 }
+
+/// The happenings of a plan text (as the reference solver writes it) with
+/// every timed event, in time order, for the planner's successor function.
+fn happenings(
+    task: &planner::task::Task,
+    succ: &planner::search::successor::Successors<'_>,
+    text: &str,
+) -> Vec<planner::post::replay::Happening> {
+    use planner::post::replay::{sort, Happening, Kind};
+    let mut seq = Vec::new();
+    for (step, line) in text.lines().enumerate() {
+        let (time, rest) = line.split_once(": ").expect("time");
+        let (name, dur) = rest.split_once(" [").expect("duration");
+        let ticks = |s: &str| (s.parse::<f64>().expect("number") * 1000.0).round() as i64;
+        let start = ticks(time);
+        let end = start + ticks(dur.trim_end_matches(']'));
+        let id = task
+            .actions
+            .iter()
+            .position(|a| a.display_name().eq_ignore_ascii_case(name))
+            .unwrap_or_else(|| panic!("no ground action {name}"));
+        let action = planner::task::ActionId(id as u32);
+        let step = step as u32;
+        seq.push(Happening {
+            kind: Kind::Start(action),
+            time: start,
+            step,
+        });
+        seq.push(Happening {
+            kind: Kind::End(action),
+            time: end,
+            step,
+        });
+    }
+    for (k, e) in succ.table.events.iter().enumerate() {
+        seq.push(Happening {
+            kind: Kind::Event(k as u32),
+            time: e.time,
+            step: u32::MAX,
+        });
+    }
+    sort(&mut seq);
+    seq
+}
+
+/// The time-aware reward bound (`planner::search::reward_bound`) applies to
+/// the UAV family, and in every state along an optimal plan it promises at
+/// least the optimum (it is sound where it matters: it never prunes the
+/// optimal plan's prefixes against a worse incumbent).
+#[test]
+fn the_reward_bound_stays_above_the_optimum_along_optimal_plans() {
+    use planner::post::replay::snap;
+    use planner::search::reward_bound::RewardBound;
+    use planner::search::snap::SnapTable;
+    use planner::search::successor::Successors;
+    let d = domain();
+    let mut missions: Vec<pddl::ast::Problem> = [(1, 4), (2, 5), (3, 6)]
+        .into_iter()
+        .map(|(seed, size)| generated(seed, size))
+        .collect();
+    missions.push(pddl::parse::parse_problem(WAIT_PROBLEM, pddl::FileId(1)).expect("problem"));
+    for (i, p) in missions.iter().enumerate() {
+        let model = uav_optimum::read(p).expect("UAV model");
+        let opt = model.solve(5_000_000).expect("within the label cap");
+        let task = ground(&d, p, &GroundOptions::default())
+            .expect("grounds")
+            .task;
+        let succ = Successors::new(SnapTable::new(&task).expect("table"));
+        let bound = RewardBound::new(&succ).expect("the bound applies to UAV missions");
+        let seq = happenings(&task, &succ, &model.plan_text(&opt.steps));
+        let mut state = succ.initial();
+        let last = seq
+            .iter()
+            .rposition(|h| !matches!(h.kind, planner::post::replay::Kind::Event(_)))
+            .expect("a step");
+        for h in &seq[..=last] {
+            let promised = -bound.optimistic_cost(&state).expect("bounded");
+            assert!(
+                promised >= opt.reward - 1e-6,
+                "mission {i}: the bound promises {promised} before {h:?}, the optimum is {}",
+                opt.reward
+            );
+            state = succ
+                .apply(&state, snap(h.kind))
+                .expect("the optimal plan applies");
+        }
+        let done = succ
+            .finish(&state)
+            .expect("the optimal plan reaches the goal");
+        let reward = -bound.optimistic_cost(&done.state).expect("bounded");
+        assert!(
+            reward >= opt.reward - 1e-6,
+            "mission {i}: {reward} vs {}",
+            opt.reward
+        );
+    }
+}
+
+/// A plan that ends its only spiral at once (reward 1) is rewritten by the
+/// post-step that waits for richer timed-fluent steps
+/// (`planner::search::delay`): the spiral then ends after the step to 5, and
+/// the result is valid with the value the planner gives it.
+#[test]
+fn the_delay_step_ends_a_pattern_after_the_richer_step() {
+    use planner::post::replay::replay;
+    use planner::search::criterion::Criterion;
+    use planner::search::delay::wait_for_richer_steps;
+    use planner::search::snap::SnapTable;
+    use planner::search::successor::Successors;
+    let d = domain();
+    let p = pddl::parse::parse_problem(WAIT_PROBLEM, pddl::FileId(1)).expect("problem");
+    let task = ground(&d, &p, &GroundOptions::default())
+        .expect("grounds")
+        .task;
+    let succ = Successors::new(SnapTable::new(&task).expect("table"));
+    let eager = "0.000: (doSpiral origin origin s1) [100.000]\n";
+    let plan = replay(&succ, &happenings(&task, &succ, eager)).expect("the eager plan replays");
+    assert_eq!(plan.metric, Some(1.0));
+    let limits = planner::search::Limits::default();
+    let waited = wait_for_richer_steps(&succ, &Criterion::new(&task), &limits, plan);
+    assert_eq!(waited.metric, Some(5.0), "{waited:?}");
+    let v = validated(&d, &p, &print_ipc(&waited));
+    assert!((v - 5.0).abs() < 1e-6, "the validator reads {v}");
+}

@@ -20,8 +20,16 @@
 //! space: then no better plan exists, unless duplicate pruning (which
 //! ignores temporal constraints) may have hidden one, which the result says.
 //!
-//! Every plan is post-processed ([`crate::post`]) before it is recorded,
-//! unless [`SearchOptions::post`] is off.
+//! Every plan is post-processed ([`crate::post`]), extended at its end
+//! with more rewarding actions where the reward bound's sequence allows
+//! ([`super::extend`]), and its ends are tried later, after richer
+//! timed-fluent steps ([`super::delay`]), before it is recorded, unless
+//! [`SearchOptions::post`] is off.
+//!
+//! Where the task has one and [`SearchOptions::reward_bound`] is on (the
+//! default), every round's bound also prunes by the time-aware reward bound
+//! ([`super::reward_bound`]): states whose remaining windows cannot add
+//! enough to beat the incumbent.
 //!
 //! Every search of the run prunes states dominated in a monotone metric
 //! variable ([`super::dominance`]) unless [`SearchOptions::dominance`] is off.
@@ -29,11 +37,14 @@
 use super::aspire;
 use super::astar;
 use super::criterion::{Criterion, CriterionKind};
+use super::delay;
 use super::dominance::monotone_vars;
 use super::ehc;
 use super::engine::{Bound, Engine, NoPlan, Node, SearchStats};
+use super::extend;
 use super::limits::LimitHit;
 use super::plan::Plan;
+use super::reward_bound::RewardBound;
 use super::successor::Successors;
 use super::{Outcome, SearchOptions};
 use crate::heuristic::Trpg;
@@ -130,6 +141,14 @@ pub(crate) fn run(
     } else {
         Vec::new()
     };
+    // The reward bound's tables serve the pruning and the extension of
+    // every plan found ([`super::extend`]).
+    let tables = if opts.reward_bound || opts.post {
+        RewardBound::new(succ).map(std::sync::Arc::new)
+    } else {
+        None
+    };
+    let reward = tables.clone().filter(|_| opts.reward_bound);
     let first = {
         let mut engine = Engine::new(succ, trpg, opts.limits.clone());
         engine.monotone = monotone.clone();
@@ -158,7 +177,12 @@ pub(crate) fn run(
         // Deorder, reschedule and shorten the plan before anyone sees it;
         // the bound of the next round is the improved cost.
         let plan = if opts.post {
-            crate::post::improve(succ, &criterion, &opts.limits, plan).0
+            let plan = crate::post::improve(succ, &criterion, &opts.limits, plan).0;
+            let plan = match &tables {
+                Some(bound) => extend::extend_at_end(succ, bound, &criterion, &opts.limits, plan),
+                None => plan,
+            };
+            delay::wait_for_richer_steps(succ, &criterion, &opts.limits, plan)
         } else {
             plan
         };
@@ -208,7 +232,7 @@ pub(crate) fn run(
             trpg.set_bound(criterion.relaxed_bound(aspired));
             let mut engine = Engine::new(succ, trpg, opts.limits.clone());
             engine.monotone = monotone.clone();
-            engine.bound = Some(Bound::new(criterion.clone(), best));
+            engine.bound = Some(Bound::new(criterion.clone(), best).with_reward(reward.clone()));
             let mode = if complete {
                 // After climbs that all got stuck, the complete round runs
                 // until it improves (or exhausts); otherwise under a budget
@@ -260,7 +284,7 @@ pub(crate) fn run(
         trpg.set_bound(bound);
         let mut engine = Engine::new(succ, trpg, opts.limits.clone());
         engine.monotone = monotone.clone();
-        engine.bound = Some(Bound::new(criterion.clone(), best));
+        engine.bound = Some(Bound::new(criterion.clone(), best).with_reward(reward.clone()));
         let found = improve(&mut engine, &mut use_ehc, weight);
         stats.absorb(&engine.stats);
         match found {

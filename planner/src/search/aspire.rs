@@ -146,7 +146,8 @@ fn adopt(
     let Some(cost) = cost else {
         return Some(RoundEnd::Reached);
     };
-    engine.bound = Some(Bound::new(criterion.clone(), cost));
+    let reward = engine.bound.as_ref().and_then(|b| b.reward.clone());
+    engine.bound = Some(Bound::new(criterion.clone(), cost).with_reward(reward));
     (!criterion.improves(aspired, cost)).then_some(RoundEnd::Reached)
 }
 

@@ -6,6 +6,7 @@ use super::criterion::{Criterion, MakespanPrune};
 use super::dominance::Monotone;
 use super::limits::{LimitHit, Limits, Watch};
 use super::plan::Plan;
+use super::reward_bound::RewardBound;
 use super::state::{trace_iter, State, StepKind};
 use super::successor::{action_makespan, Snap, Successors};
 use crate::heuristic::{Estimate, Trpg};
@@ -59,6 +60,9 @@ pub struct Bound {
     /// The incumbent's cost (see [`Criterion::cost`]).
     pub incumbent: f64,
     makespan: Option<MakespanPrune>,
+    /// The time-aware reward bound, when the task has one
+    /// ([`super::reward_bound`]).
+    pub reward: Option<std::sync::Arc<RewardBound>>,
 }
 
 impl Bound {
@@ -68,7 +72,14 @@ impl Bound {
             criterion,
             incumbent,
             makespan,
+            reward: None,
         }
+    }
+
+    /// The bound, also pruning by `reward` ([`super::reward_bound`]).
+    pub fn with_reward(mut self, reward: Option<std::sync::Arc<RewardBound>>) -> Bound {
+        self.reward = reward;
+        self
     }
 }
 
@@ -146,6 +157,11 @@ impl<'a, 't> Engine<'a, 't> {
 
     /// True when the bound's makespan test shows `s` cannot beat the incumbent.
     fn beaten(&self, s: &State) -> bool {
+        if let Some(b) = &self.bound {
+            if (b.reward.as_ref()).is_some_and(|r| r.prunes(s, &b.criterion, b.incumbent)) {
+                return true;
+            }
+        }
         let Some(prune) = self.bound.as_ref().and_then(|b| b.makespan) else {
             return false;
         };

@@ -24,15 +24,18 @@ pub mod bitset;
 pub mod closed;
 pub mod continuous;
 pub mod criterion;
+pub mod delay;
 pub mod dominance;
 pub mod ehc;
 pub mod engine;
 pub mod eval;
+pub mod extend;
 pub mod interference;
 pub use crate::limits;
 pub mod open_list;
 pub mod plan;
 pub mod portfolio;
+pub mod reward_bound;
 pub mod snap;
 pub mod state;
 pub mod successor;
@@ -71,6 +74,9 @@ pub struct SearchOptions {
     /// Prune states dominated in a monotone metric variable
     /// ([`dominance`], [`closed`]).
     pub dominance: bool,
+    /// Prune improvement rounds by the time-aware reward bound
+    /// ([`reward_bound`]) where the task has one.
+    pub reward_bound: bool,
     /// Search threads: 1 runs one search; more run a portfolio of
     /// differently configured searches ([`portfolio`]); 0 means one per
     /// available core.
@@ -107,6 +113,7 @@ impl Default for SearchOptions {
             relaxation: Relaxation::Auto,
             aspiration: true,
             dominance: true,
+            reward_bound: true,
             threads: 1,
             post: true,
             exit_after: false,

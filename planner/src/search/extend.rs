@@ -1,0 +1,257 @@
+//! Extending a plan at its end with more rewarding actions, for metrics
+//! the time-aware reward bound reads ([`super::reward_bound`]).
+//!
+//! The improvement rounds often stop a plan while time and windows remain:
+//! a vehicle that could fly its best pattern once more still goes home. For
+//! a task with a sequence (facts of which at most one holds, taken and given
+//! back by the actions that earn), the plan is tried with one more
+//! sequential gain action appended after its last step: directly when the
+//! plan's final sequence fact is the one that action takes, else after one
+//! transition action that takes the final fact and gives the needed one (a
+//! flight). The candidate's happenings are placed at their earliest times
+//! after the plan's end among the timed events, replayed through the
+//! search's successor function ([`crate::post::replay`]), so they are
+//! checked exactly as every plan the search emits, and kept only when the
+//! cost is strictly better; then the next extension is tried. When no
+//! extension at the end pays, a gain of the plan is tried repeated in place
+//! (a transition back to its start, the gain again, every later step
+//! shifted): it gives back the same fact, so the rest still applies, and
+//! the replay says whether the later windows still hold. Budgeted by
+//! [`MAX_REPLAYS`]; the search's limits are polled between replays.
+
+use super::criterion::Criterion;
+use super::limits::Limits;
+use super::plan::Plan;
+use super::reward_bound::{take_give, RewardBound};
+use super::successor::Successors;
+use crate::post::replay::{self, snap, Happening, Kind};
+use crate::schedule::{to_ticks, Ticks, EPSILON};
+use crate::task::{ActionId, FactId};
+
+/// Replays allowed per plan.
+pub const MAX_REPLAYS: usize = 96;
+
+/// What an extension appends: an optional transition, then the gain.
+struct Extension {
+    transition: Option<(ActionId, Ticks)>,
+    gain: (ActionId, Ticks),
+}
+
+/// `plan`, or a better plan with rewarding actions appended.
+pub fn extend_at_end(
+    succ: &Successors<'_>,
+    bound: &RewardBound,
+    criterion: &Criterion,
+    limits: &Limits,
+    plan: Plan,
+) -> Plan {
+    let Some(mut best_cost) = criterion.cost(&plan) else {
+        return plan;
+    };
+    let task = succ.task();
+    let sequence = bound.sequence();
+    if sequence.is_empty() {
+        return plan;
+    }
+    let mut index = vec![u32::MAX; task.facts.len()];
+    for (k, f) in sequence.iter().enumerate() {
+        index[f.index()] = k as u32;
+    }
+    let duration = |a: usize| -> Option<Ticks> {
+        let action = task.actions.get(a)?;
+        let lo = action
+            .duration
+            .min
+            .iter()
+            .map(|e| e.eval(&task.init_values(), 0.0))
+            .try_fold(0.0f64, |m, v| v.map(|v| m.max(v)))?;
+        to_ticks(lo)
+    };
+    // Transitions by (taken, given) member, the shortest kept.
+    let mut transitions: rustc_hash::FxHashMap<(u32, u32), (ActionId, Ticks)> =
+        rustc_hash::FxHashMap::default();
+    for (i, a) in task.actions.iter().enumerate() {
+        if !a.durative {
+            continue;
+        }
+        if let (Some(x), Some(y)) = take_give(a, &index) {
+            if x == y {
+                continue;
+            }
+            let Some(d) = duration(i) else { continue };
+            let entry = transitions.entry((x, y)).or_insert((ActionId(i as u32), d));
+            if d < entry.1 {
+                *entry = (ActionId(i as u32), d);
+            }
+        }
+    }
+    let gains: Vec<(ActionId, Ticks, u32)> = bound
+        .sequential_gain_actions()
+        .into_iter()
+        .filter_map(|a| {
+            let take = take_give(&task.actions[a], &index).0?;
+            Some((ActionId(a as u32), duration(a)?, take))
+        })
+        .collect();
+    let mut best = plan;
+    let mut replays = 0usize;
+    'grow: loop {
+        let Some(final_fact) = final_member(succ, &best, sequence) else {
+            break;
+        };
+        let at = index[final_fact.index()];
+        for &(gain, d, take) in &gains {
+            let transition = if take == at {
+                None
+            } else {
+                match transitions.get(&(at, take)) {
+                    Some(&t) => Some(t),
+                    None => continue,
+                }
+            };
+            if replays >= MAX_REPLAYS || limits.check(0).is_some() {
+                break 'grow;
+            }
+            replays += 1;
+            let ext = Extension {
+                transition,
+                gain: (gain, d),
+            };
+            let Some(p) = replay::replay(succ, &appended(succ, &best, &ext)) else {
+                continue;
+            };
+            if let Some(cost) = criterion.cost(&p) {
+                if criterion.improves(cost, best_cost) {
+                    best_cost = cost;
+                    best = p;
+                    continue 'grow;
+                }
+            }
+        }
+        // Repeat a gain in place: back to its start, once more, then on as
+        // before (it gives the same fact again, so the rest still applies).
+        let seq = full_sequence(succ, &best);
+        for (i, h) in seq.iter().enumerate() {
+            let Kind::End(action) = h.kind else { continue };
+            let Some(&(gain, d, take)) = gains.iter().find(|g| g.0 == action) else {
+                continue;
+            };
+            let Some(give) = take_give(&task.actions[gain.index()], &index).1 else {
+                continue;
+            };
+            let transition = if give == take {
+                None
+            } else {
+                match transitions.get(&(give, take)) {
+                    Some(&t) => Some(t),
+                    None => continue,
+                }
+            };
+            if replays >= MAX_REPLAYS || limits.check(0).is_some() {
+                break 'grow;
+            }
+            replays += 1;
+            let ext = Extension {
+                transition,
+                gain: (gain, d),
+            };
+            let Some(p) = replay::replay(succ, &inserted(&seq, i, &ext, best.steps.len())) else {
+                continue;
+            };
+            if let Some(cost) = criterion.cost(&p) {
+                if criterion.improves(cost, best_cost) {
+                    best_cost = cost;
+                    best = p;
+                    continue 'grow;
+                }
+            }
+        }
+        break;
+    }
+    best
+}
+
+/// `seq` with `ext` inserted after happening `i`, every later action
+/// happening shifted by the time it takes (events stay at their times).
+fn inserted(seq: &[Happening], i: usize, ext: &Extension, steps: usize) -> Vec<Happening> {
+    let mut t = seq[i].time + EPSILON;
+    let mut step = steps as u32;
+    let mut added = Vec::new();
+    for (action, d) in ext.transition.iter().chain(std::iter::once(&ext.gain)) {
+        added.push(Happening {
+            kind: Kind::Start(*action),
+            time: t,
+            step,
+        });
+        added.push(Happening {
+            kind: Kind::End(*action),
+            time: t + d,
+            step,
+        });
+        t += d + EPSILON;
+        step += 1;
+    }
+    let shift = t - seq[i].time;
+    let mut out: Vec<Happening> = seq.to_vec();
+    for h in out.iter_mut().skip(i + 1) {
+        if !matches!(h.kind, Kind::Event(_)) {
+            h.time += shift;
+        }
+    }
+    out.extend(added);
+    replay::sort(&mut out);
+    out
+}
+
+/// The plan's happenings with every timed event (also those after its last
+/// happening), in time order.
+pub(crate) fn full_sequence(succ: &Successors<'_>, plan: &Plan) -> Vec<Happening> {
+    let mut seq = replay::linearise(succ, plan);
+    let listed = seq
+        .iter()
+        .filter(|h| matches!(h.kind, Kind::Event(_)))
+        .count();
+    for (k, e) in succ.table.events.iter().enumerate().skip(listed) {
+        seq.push(Happening {
+            kind: Kind::Event(k as u32),
+            time: e.time,
+            step: u32::MAX,
+        });
+    }
+    seq
+}
+
+/// The sequence fact that holds after `plan` (its final state before the
+/// remaining timed events).
+fn final_member(succ: &Successors<'_>, plan: &Plan, sequence: &[FactId]) -> Option<FactId> {
+    let seq = replay::linearise(succ, plan);
+    let mut state = succ.initial();
+    for h in &seq {
+        state = succ.apply(&state, snap(h.kind))?;
+    }
+    sequence.iter().copied().find(|&f| state.facts.contains(f))
+}
+
+/// The happenings of `plan` with `ext` appended after its end, among all
+/// timed events, in time order.
+fn appended(succ: &Successors<'_>, plan: &Plan, ext: &Extension) -> Vec<Happening> {
+    let mut seq = full_sequence(succ, plan);
+    let mut t = plan.makespan + EPSILON;
+    let mut step = plan.steps.len() as u32;
+    for (action, d) in ext.transition.iter().chain(std::iter::once(&ext.gain)) {
+        seq.push(Happening {
+            kind: Kind::Start(*action),
+            time: t,
+            step,
+        });
+        seq.push(Happening {
+            kind: Kind::End(*action),
+            time: t + d,
+            step,
+        });
+        t += d + EPSILON;
+        step += 1;
+    }
+    replay::sort(&mut seq);
+    seq
+}
