@@ -46,8 +46,8 @@ pub fn wait_for_richer_steps(
     let mut from = 0usize;
     'outer: loop {
         let seq = super::extend::full_sequence(succ, &best);
-        for i in from..seq.len() {
-            let Kind::End(action) = seq[i].kind else {
+        for (i, h) in seq.iter().enumerate().skip(from) {
+            let Kind::End(action) = h.kind else {
                 continue;
             };
             let reads = &readers[action.index()];

@@ -95,10 +95,7 @@ pub fn extend_at_end(
         .collect();
     let mut best = plan;
     let mut replays = 0usize;
-    'grow: loop {
-        let Some(final_fact) = final_member(succ, &best, sequence) else {
-            break;
-        };
+    'grow: while let Some(final_fact) = final_member(succ, &best, sequence) {
         let at = index[final_fact.index()];
         for &(gain, d, take) in &gains {
             let transition = if take == at {
@@ -175,9 +172,9 @@ pub fn extend_at_end(
 /// happening shifted by the time it takes (events stay at their times).
 fn inserted(seq: &[Happening], i: usize, ext: &Extension, steps: usize) -> Vec<Happening> {
     let mut t = seq[i].time + EPSILON;
-    let mut step = steps as u32;
     let mut added = Vec::new();
-    for (action, d) in ext.transition.iter().chain(std::iter::once(&ext.gain)) {
+    let moves = ext.transition.iter().chain(std::iter::once(&ext.gain));
+    for (step, (action, d)) in (steps as u32..).zip(moves) {
         added.push(Happening {
             kind: Kind::Start(*action),
             time: t,
@@ -189,7 +186,6 @@ fn inserted(seq: &[Happening], i: usize, ext: &Extension, steps: usize) -> Vec<H
             step,
         });
         t += d + EPSILON;
-        step += 1;
     }
     let shift = t - seq[i].time;
     let mut out: Vec<Happening> = seq.to_vec();
@@ -237,8 +233,8 @@ fn final_member(succ: &Successors<'_>, plan: &Plan, sequence: &[FactId]) -> Opti
 fn appended(succ: &Successors<'_>, plan: &Plan, ext: &Extension) -> Vec<Happening> {
     let mut seq = full_sequence(succ, plan);
     let mut t = plan.makespan + EPSILON;
-    let mut step = plan.steps.len() as u32;
-    for (action, d) in ext.transition.iter().chain(std::iter::once(&ext.gain)) {
+    let moves = ext.transition.iter().chain(std::iter::once(&ext.gain));
+    for (step, (action, d)) in (plan.steps.len() as u32..).zip(moves) {
         seq.push(Happening {
             kind: Kind::Start(*action),
             time: t,
@@ -250,7 +246,6 @@ fn appended(succ: &Successors<'_>, plan: &Plan, ext: &Extension) -> Vec<Happenin
             step,
         });
         t += d + EPSILON;
-        step += 1;
     }
     replay::sort(&mut seq);
     seq

@@ -162,7 +162,7 @@ impl RewardBound {
                     {
                         return None;
                     }
-                    let mut window: Vec<FactId> = a.inv.pos.iter().copied().collect();
+                    let mut window: Vec<FactId> = a.inv.pos.to_vec();
                     if at_end {
                         window.extend(a.end_cond.pos.iter().copied());
                     } else {
