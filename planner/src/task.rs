@@ -533,6 +533,12 @@ fn nonlinear_effs(e: &Effects) -> bool {
 /// True when some expression of the action (conditions, effects, duration
 /// bounds, rates) has a non-linear remainder.
 pub fn action_has_nonlinear(a: &GroundAction) -> bool {
+    action_has_nonlinear_besides_rates(a) || a.continuous.iter().any(|c| !c.rate.is_linear())
+}
+
+/// [`action_has_nonlinear`] without the continuous rates (which the search
+/// solves exactly as polynomials).
+pub fn action_has_nonlinear_besides_rates(a: &GroundAction) -> bool {
     nonlinear_cond(&a.start_cond)
         || nonlinear_cond(&a.inv)
         || nonlinear_cond(&a.end_cond)
@@ -543,5 +549,4 @@ pub fn action_has_nonlinear(a: &GroundAction) -> bool {
             .iter()
             .chain(&a.duration.max)
             .any(|e| !e.is_linear())
-        || a.continuous.iter().any(|c| !c.rate.is_linear())
 }

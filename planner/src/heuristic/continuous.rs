@@ -41,6 +41,17 @@ fn with_rates<'a>(a: &GroundAction, base: &'a Effects) -> Cow<'a, Effects> {
     let mut eff = base.clone();
     for c in &a.continuous {
         let rate = &c.rate;
+        if is_nonlinear_rate(a, rate) {
+            // Non-linear change: the variable may move any amount either way.
+            for k in [NONLINEAR_SPAN, -NONLINEAR_SPAN] {
+                eff.num.push(NumEffect {
+                    var: c.var,
+                    op: AssignOp::Increase,
+                    expr: LinExpr::constant(k),
+                });
+            }
+            continue;
+        }
         eff.num.push(NumEffect {
             var: c.var,
             op: AssignOp::Increase,
@@ -53,6 +64,25 @@ fn with_rates<'a>(a: &GroundAction, base: &'a Effects) -> Cow<'a, Effects> {
         });
     }
     Cow::Owned(eff)
+}
+
+/// How far the relaxation lets a non-linear rate move its variable, either
+/// way, at either end of the action: far enough to reach any condition, so
+/// the relaxation never calls a state a dead end for want of it (it gives
+/// no guidance on how much; the search checks the change exactly).
+pub const NONLINEAR_SPAN: f64 = 1e9;
+
+/// True when `rate` is non-linear change as far as `a` alone shows: a
+/// non-linear part, `?duration`, or a variable `a` itself changes
+/// continuously (a rate that reads a variable another action changes is
+/// seen at its value in the state, as before).
+fn is_nonlinear_rate(a: &GroundAction, rate: &LinExpr) -> bool {
+    !rate.is_linear()
+        || rate.duration != 0.0
+        || rate
+            .terms
+            .iter()
+            .any(|&(v, _)| a.continuous.iter().any(|c| c.var == v))
 }
 
 /// Adds to `cond` (the end snap's condition, invariants included) a copy of

@@ -10,6 +10,7 @@
 pub mod duration;
 pub mod linear;
 pub mod lp;
+pub mod poly;
 pub mod stn;
 
 pub use duration::{choose_duration, DurationChoice};

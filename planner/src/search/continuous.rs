@@ -25,8 +25,9 @@
 //! time are checked at once; the others go to the LP (with the STN's
 //! constraints), solved whenever the state has any, snapped to the tick grid
 //! and checked exactly ([`crate::schedule::lp`]): a state whose LP fails is
-//! dropped. Rates must not read continuously changing variables or
-//! `?duration` (that would be non-linear change): such tasks are refused.
+//! dropped. Rates that read continuously changing variables, `?duration`
+//! or products of fluents (non-linear change) are solved exactly at pinned
+//! times instead ([`nonlinear`]).
 
 use super::eval::View;
 use super::state::{OpenAction, State, NO_MAX};
@@ -39,6 +40,8 @@ use crate::task::{
 };
 use std::rc::Rc;
 
+mod nonlinear;
+
 /// Per task: tracked variables, rates and LP-chosen durations.
 #[derive(Clone, Debug)]
 pub struct ContinuousModel {
@@ -49,6 +52,9 @@ pub struct ContinuousModel {
     rates: Vec<Vec<(VarId, LinExpr)>>,
     /// Per action: the LP chooses its duration (an end node is reserved at start).
     lp_duration: Vec<bool>,
+    /// Non-linear change: happening times are pinned and change is solved
+    /// exactly as polynomials ([`nonlinear`]); `None` for linear change.
+    exact: Option<nonlinear::Exact>,
 }
 
 /// Per state: the tracked values and the LP rows so far.
@@ -145,16 +151,13 @@ impl ContinuousModel {
         if !any_continuous && !lp_duration.iter().any(|&d| d) {
             return Ok(None);
         }
-        for rs in &rates {
-            for (_, rate) in rs {
-                if !rate.is_linear()
-                    || rate.duration != 0.0
-                    || rate.terms.iter().any(|&(v, _)| continuous_vars[v.index()])
-                {
-                    return Err("non-linear continuous change (a rate that reads a continuously changing variable, ?duration or a product of fluents)");
-                }
-            }
-        }
+        // Non-linear change (a rate reading a changing variable, ?duration
+        // or a product of fluents) is solved exactly at pinned times.
+        let exact = if nonlinear::is_nonlinear(task, &continuous_vars) {
+            Some(nonlinear::check(task, &continuous_vars)?)
+        } else {
+            None
+        };
         // The closure: whatever is read or written together with a tracked
         // variable (or an LP-chosen duration) is tracked.
         loop {
@@ -262,11 +265,16 @@ impl ContinuousModel {
                 list.push(VarId(i as u32));
             }
         }
+        if exact.is_some() {
+            // Durations are fixed by the pinned times, never by the LP.
+            lp_duration.iter_mut().for_each(|d| *d = false);
+        }
         Ok(Some(ContinuousModel {
             slot,
             tracked: list,
             rates,
             lp_duration,
+            exact,
         }))
     }
 
@@ -457,12 +465,26 @@ impl ContinuousModel {
             let mut rows = Vec::new();
             // Values just before the step.
             let mut pre = cs.forms.clone();
-            for (slot, form) in pre.iter_mut().enumerate() {
-                let rate = cs.rates[slot];
-                if rate != 0.0 {
-                    let f = form.as_mut()?;
-                    f.add_scaled(&Form::time(node), rate);
-                    f.add_scaled(&Form::time(cs.last_chain), -rate);
+            if let Some(exact) = &self.exact {
+                let ending = match *step {
+                    StepInfo::End(_, o) => Some(o),
+                    _ => None,
+                };
+                let (time, span, traj) =
+                    self.exact_interval(exact, task, prev, next, node, cs.last_chain, ending)?;
+                next.stn.fix(node, time).ok()?;
+                for (v, p) in &traj {
+                    let slot = self.slot.get(v.index()).copied().flatten()? as usize;
+                    *pre.get_mut(slot)? = Some(Form::constant(p.at(span)));
+                }
+            } else {
+                for (slot, form) in pre.iter_mut().enumerate() {
+                    let rate = cs.rates[slot];
+                    if rate != 0.0 {
+                        let f = form.as_mut()?;
+                        f.add_scaled(&Form::time(node), rate);
+                        f.add_scaled(&Form::time(cs.last_chain), -rate);
+                    }
                 }
             }
             let values = &prev.values;
@@ -514,7 +536,7 @@ impl ContinuousModel {
             }
             // Rates of the actions open after the step.
             let mut rates = vec![0.0; cs.rates.len()];
-            for o in &next.open {
+            for o in next.open.iter().filter(|_| self.exact.is_none()) {
                 for (var, rate) in self.rates.get(o.action.index())? {
                     let f = self.expr_form(rate, &post, &next.values, &Form::constant(0.0))?;
                     if !f.is_constant() {

@@ -255,7 +255,7 @@ fn check_supported(task: &Task, watch: &Watch) -> Result<Result<(), LimitHit>, S
         if watch.tick() || (snap::is_heavy(a) && watch.poll().is_some()) {
             return Ok(Err(watch.hit().unwrap_or(LimitHit::Time)));
         }
-        if crate::task::action_has_nonlinear(a) {
+        if crate::task::action_has_nonlinear_besides_rates(a) {
             return Err(nonlinear);
         }
     }
