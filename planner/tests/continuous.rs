@@ -274,25 +274,26 @@ fn invariant_violated_only_mid_interval_is_avoided() {
     );
 }
 
-/// A rate that reads a continuously changing variable is non-linear
-/// change: refused by name.
+/// A rate that reads the variable it changes is exponential change (not
+/// polynomial): refused by name. (Polynomial non-linear change is planned:
+/// `tests/nonlinear.rs`.)
 #[test]
-fn non_linear_continuous_change_is_refused_by_name() {
+fn exponential_continuous_change_is_refused_by_name() {
     let domain = "
-(define (domain fall)
+(define (domain grow)
   (:requirements :durative-actions :fluents :continuous-effects)
-  (:predicates (landed))
-  (:functions (d) (v))
-  (:durative-action fall
+  (:predicates (done))
+  (:functions (x))
+  (:durative-action grow
     :parameters ()
-    :duration (<= ?duration 10)
-    :condition (over all (<= (d) 100))
-    :effect (and (increase (v) (* #t 9.8)) (increase (d) (* #t (v))) (at end (landed)))))";
-    let problem = "(define (problem p) (:domain fall)
-      (:init (= (d) 0) (= (v) 0)) (:goal (landed)))";
+    :duration (= ?duration 1)
+    :condition (over all (<= (x) 100))
+    :effect (and (increase (x) (* #t (x))) (at end (done)))))";
+    let problem = "(define (problem p) (:domain grow)
+      (:init (= (x) 1)) (:goal (done)))";
     match plan_outcome(domain, problem) {
         Err(SearchError::Unsupported(what)) => {
-            assert!(what.contains("non-linear continuous change"), "{what}")
+            assert!(what.contains("exponential continuous change"), "{what}")
         }
         other => panic!("not refused: {other:?}"),
     }

@@ -98,9 +98,22 @@ fn is_nonlinear_rate(a: &GroundAction, rate: &LinExpr) -> bool {
 /// (without the credit, a refuel that would overfill the tank alone, but
 /// not with the generator running, would look impossible). Shorter actions
 /// get no credit: the relaxation reaches their change through their ends.
+///
+/// A numeric condition of the end snap that reads a variable `a` changes
+/// non-linearly is dropped: only `a`'s own run gives the value it needs
+/// (a fall ends low enough), which the relaxation cannot order before the
+/// end; dropping a condition only loosens the relaxation.
 pub fn add_invariant_shifts(task: &Task, a: &GroundAction, cond: &mut Condition) {
     if a.continuous.is_empty() {
         return;
+    }
+    let wild: Vec<_> = (a.continuous.iter())
+        .filter(|c| is_nonlinear_rate(a, &c.rate))
+        .map(|c| c.var)
+        .collect();
+    if !wild.is_empty() {
+        cond.num
+            .retain(|n| !n.expr.terms.iter().any(|(v, _)| wild.contains(v)));
     }
     let own_max = max_duration(a);
     for inv in &a.inv.num {

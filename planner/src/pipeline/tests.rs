@@ -149,8 +149,8 @@ fn unsolvable_unsupported_and_bad_input_are_told_apart() {
         )
     };
     assert_eq!(run_dir("unsolvable").exit_kind(), ExitKind::Unsolvable);
-    // Linear continuous change is planned; a rate reading a continuously
-    // changing variable (non-linear change) is refused by name.
+    // Linear and polynomial continuous change is planned; a rate reading
+    // the variable it changes (exponential change) is refused by name.
     let cont = run(
         Input::Texts {
             domain: (
@@ -159,7 +159,7 @@ fn unsolvable_unsupported_and_bad_input_are_told_apart() {
                   (:predicates (landed)) (:functions (d) (v))
                   (:durative-action fall :parameters () :duration (<= ?duration 10)
                     :condition (over all (<= (d) 100))
-                    :effect (and (increase (v) (* #t 9.8)) (increase (d) (* #t (v))) (at end (landed)))))",
+                    :effect (and (increase (v) (* #t (v))) (increase (d) (* #t (v))) (at end (landed)))))",
             ),
             problem: (
                 "p.pddl",
@@ -170,7 +170,7 @@ fn unsolvable_unsupported_and_bad_input_are_told_apart() {
         &mut |_| {},
     );
     assert_eq!(cont.exit_kind(), ExitKind::Unsupported, "{:?}", cont.status);
-    assert!(summary(&cont, &quick()).contains("non-linear continuous change"));
+    assert!(summary(&cont, &quick()).contains("exponential continuous change"));
 
     let bad = run(
         Input::Texts {

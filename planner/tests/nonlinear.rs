@@ -1,0 +1,193 @@
+//! Non-linear (polynomial) continuous change through the library: small
+//! hand-built domains, planned (`planner::search`) with happening times
+//! pinned and change solved exactly, every plan checked by the independent
+//! validator (which integrates polynomial change itself).
+
+use planner::ground::{ground, GroundOptions};
+use planner::search::{print_ipc, solve, Outcome, SearchError, SearchOptions};
+
+fn parse(domain: &str, problem: &str) -> (pddl::ast::Domain, pddl::ast::Problem) {
+    let d = pddl::parse::parse_domain(domain, pddl::FileId(0)).expect("domain parses");
+    let p = pddl::parse::parse_problem(problem, pddl::FileId(1)).expect("problem parses");
+    (d, p)
+}
+
+fn plan_outcome(domain: &str, problem: &str) -> Result<Outcome, SearchError> {
+    let (d, p) = parse(domain, problem);
+    let g = ground(&d, &p, &GroundOptions::default()).expect("grounds");
+    let mut opts = SearchOptions::default();
+    opts.limits.deadline = Some(std::time::Instant::now() + std::time::Duration::from_secs(60));
+    solve(&g.task, &opts).map(|r| r.outcome)
+}
+
+/// Plans and validates; returns the plan text.
+fn solve_valid(domain: &str, problem: &str) -> String {
+    let outcome = plan_outcome(domain, problem).expect("supported");
+    let Outcome::Solved(plan) = outcome else {
+        panic!("no plan: {outcome:?}");
+    };
+    let text = print_ipc(&plan);
+    let (d, p) = parse(domain, problem);
+    let plans = pddl::parse::parse_plans(&text, pddl::FileId(2)).expect("plan parses");
+    let report = validator::validate_plan(&d, &p, &plans[0], &validator::Options::default())
+        .expect("validates");
+    assert!(report.is_valid(), "invalid plan\n{text}\n{report:?}");
+    text
+}
+
+/// `(start, duration)` of the first step named `name`.
+fn step(plan: &str, name: &str) -> (f64, f64) {
+    let line = plan
+        .lines()
+        .find(|l| l.contains(&format!("({name}")))
+        .unwrap_or_else(|| panic!("no {name} in\n{plan}"));
+    let start: f64 = line.split(':').next().unwrap().trim().parse().unwrap();
+    let duration = line
+        .split('[')
+        .nth(1)
+        .map(|d| d.trim_end_matches(']').trim().parse().unwrap())
+        .unwrap_or(0.0);
+    (start, duration)
+}
+
+/// Free fall: `d = 4.9 t²` must stay at most 100 and end at least 90, so
+/// the fall lasts between √(90/4.9) ≈ 4.286 and √(100/4.9) ≈ 4.518 s. The
+/// end is placed at the latest time the invariant allows.
+#[test]
+fn a_quadratic_fall_ends_inside_the_window() {
+    let domain = "
+(define (domain fall)
+  (:requirements :durative-actions :fluents :continuous-effects :duration-inequalities)
+  (:predicates (landed))
+  (:functions (d) (v))
+  (:durative-action fall
+    :parameters ()
+    :duration (<= ?duration 10)
+    :condition (and (over all (<= (d) 100)) (at end (>= (d) 90)))
+    :effect (and (increase (v) (* #t 9.8)) (increase (d) (* #t (v))) (at end (landed)))))";
+    let problem = "(define (problem p) (:domain fall)
+      (:init (= (d) 0) (= (v) 0)) (:goal (landed)))";
+    let plan = solve_valid(domain, problem);
+    let (_, duration) = step(&plan, "fall");
+    assert!(
+        (90.0f64 / 4.9).sqrt() <= duration && duration <= (100.0f64 / 4.9).sqrt(),
+        "{plan}"
+    );
+}
+
+/// Torricelli's tank (the DiNo formulation): `sqrtvol` falls linearly, so
+/// the tank's volume falls as a square and the generator it feeds gains
+/// quadratically. The generator needs 5 more than it holds; the tank of 9
+/// gives that only if the refuel runs long enough (and never while the
+/// tank is empty or the generator full).
+#[test]
+fn a_torricelli_tank_refuels_a_running_generator() {
+    let domain = "
+(define (domain tank)
+  (:requirements :fluents :durative-actions :duration-inequalities :negative-preconditions)
+  (:predicates (ran) (refueling))
+  (:functions (tank) (fuel) (flow) (sqrtvol) (rtime) (capacity))
+  (:durative-action generate
+    :parameters ()
+    :duration (= ?duration 100)
+    :condition (over all (> (fuel) 0))
+    :effect (and (decrease (fuel) (* #t 1)) (at end (ran))))
+  (:durative-action refuel
+    :parameters ()
+    :duration (<= ?duration (/ (sqrtvol) (flow)))
+    :condition (and (at start (not (refueling))) (over all (< (fuel) (capacity)))
+                    (over all (> (tank) 0)))
+    :effect (and (at start (refueling)) (at start (assign (rtime) 0))
+                 (increase (rtime) (* #t 1))
+                 (decrease (tank) (* #t (* (* 2 (flow)) (- (sqrtvol) (* (flow) (rtime))))))
+                 (increase (fuel) (* #t (* (* 2 (flow)) (- (sqrtvol) (* (flow) (rtime))))))
+                 (at end (assign (sqrtvol) 0)))))";
+    let problem = "(define (problem p) (:domain tank)
+      (:init (= (fuel) 95) (= (capacity) 100) (= (tank) 9) (= (sqrtvol) 3) (= (flow) 0.1)
+             (= (rtime) 0))
+      (:goal (ran)))";
+    let plan = solve_valid(domain, problem);
+    let (gs, _) = step(&plan, "generate");
+    let (rs, rd) = step(&plan, "refuel");
+    // Delivered 0.6 d - 0.01 d² must exceed 5: d > 10.
+    assert!(rs > gs && rd > 10.0 && rd <= 30.0, "{plan}");
+}
+
+/// A rate that reads `?duration` of a fixed-length action, and a cubic
+/// rate (`0.1 p²` with `p` rising at 1, as in SMTPlan's generator): the
+/// heater (once) adds `2 · 3 · 3 = 18`; the pump (once) adds `0.1 · 10³ / 3 ≈ 33.3`.
+#[test]
+fn rates_reading_duration_and_a_square_are_integrated_exactly() {
+    let domain = "
+(define (domain heat)
+  (:requirements :fluents :durative-actions :continuous-effects)
+  (:predicates (heated) (pumped) (dry) (cold))
+  (:functions (temp) (level) (p))
+  (:durative-action heat
+    :parameters ()
+    :duration (= ?duration 3)
+    :condition (at start (cold))
+    :effect (and (at start (not (cold))) (increase (temp) (* #t (* 2 ?duration))) (at end (heated))))
+  (:durative-action pump
+    :parameters ()
+    :duration (= ?duration 10)
+    :condition (at start (dry))
+    :effect (and (at start (not (dry))) (increase (p) (* #t 1)) (increase (level) (* #t (* 0.1 (* (p) (p)))))
+                 (at end (pumped)))))";
+    let problem = "(define (problem p) (:domain heat)
+      (:init (dry) (cold) (= (temp) 0) (= (level) 0) (= (p) 0))
+      (:goal (and (heated) (pumped) (>= (temp) 18) (>= (level) 33.3))))";
+    solve_valid(domain, problem);
+    // 33.4 is more than the pump gives: no plan.
+    let greedy = problem.replace("33.3", "33.4");
+    assert!(!matches!(
+        plan_outcome(domain, &greedy),
+        Ok(Outcome::Solved(_))
+    ));
+}
+
+/// `x = x0 - 2t + t²/2` over a fixed 4 s: back at `x0` at the end, lowest
+/// (`x0 - 2`) mid-way. With `x0 = 1.5` the invariant `x >= 0` fails only
+/// inside the interval, so there is no plan; with `x0 = 2.5` there is.
+#[test]
+fn an_invariant_broken_only_mid_interval_by_a_quadratic_is_caught() {
+    let domain = "
+(define (domain dip)
+  (:requirements :fluents :durative-actions :continuous-effects)
+  (:predicates (done))
+  (:functions (x) (y))
+  (:durative-action dip
+    :parameters ()
+    :duration (= ?duration 4)
+    :condition (over all (>= (x) 0))
+    :effect (and (increase (y) (* #t 1)) (increase (x) (* #t (- (y) 2))) (at end (done)))))";
+    let problem =
+        |x0: f64| format!("(define (problem p) (:domain dip) (:init (= (x) {x0}) (= (y) 0)) (:goal (done)))");
+    solve_valid(domain, &problem(2.5));
+    assert!(!matches!(
+        plan_outcome(domain, &problem(1.5)),
+        Ok(Outcome::Solved(_))
+    ));
+}
+
+/// Change that is not polynomial is refused by name: a rate divided by a
+/// changing value (rational, as the powered descent's thrust over a
+/// falling mass).
+#[test]
+fn rational_continuous_change_is_refused_by_name() {
+    let domain = "
+(define (domain burn)
+  (:requirements :fluents :durative-actions :continuous-effects)
+  (:predicates (done))
+  (:functions (v) (m))
+  (:durative-action burn
+    :parameters ()
+    :duration (= ?duration 2)
+    :effect (and (decrease (m) (* #t 1)) (increase (v) (* #t (/ 10 (m)))) (at end (done)))))";
+    let problem = "(define (problem p) (:domain burn)
+      (:init (= (v) 0) (= (m) 10)) (:goal (done)))";
+    match plan_outcome(domain, problem) {
+        Err(SearchError::Unsupported(what)) => assert!(what.contains("rational"), "{what}"),
+        other => panic!("not refused: {other:?}"),
+    }
+}
