@@ -21,7 +21,7 @@ pub const UNBOUNDED_DURATION: f64 = 1e6;
 /// `a`'s end effects with each continuous effect added as an increase by
 /// `rate * max duration` (the end effects unchanged without continuous effects).
 pub fn end_effects_with_rates(a: &GroundAction) -> Cow<'_, Effects> {
-    with_rates(a, &a.end_eff)
+    with_rates(a, &a.end_eff, -NONLINEAR_SPAN)
 }
 
 /// `a`'s start effects with the same increments: the change begins at the
@@ -30,10 +30,13 @@ pub fn end_effects_with_rates(a: &GroundAction) -> Cow<'_, Effects> {
 /// before the generator ends). In the interval relaxation an increment only
 /// widens a variable's interval, so counting it at both ends only loosens.
 pub fn start_effects_with_rates(a: &GroundAction) -> Cow<'_, Effects> {
-    with_rates(a, &a.start_eff)
+    with_rates(a, &a.start_eff, NONLINEAR_SPAN)
 }
 
-fn with_rates<'a>(a: &GroundAction, base: &'a Effects) -> Cow<'a, Effects> {
+/// `span`: how far a non-linear rate moves its variable here (up at the
+/// start, down at the end: two increases of one variable in one snap would
+/// cancel).
+fn with_rates<'a>(a: &GroundAction, base: &'a Effects, span: f64) -> Cow<'a, Effects> {
     if a.continuous.is_empty() {
         return Cow::Borrowed(base);
     }
@@ -42,14 +45,13 @@ fn with_rates<'a>(a: &GroundAction, base: &'a Effects) -> Cow<'a, Effects> {
     for c in &a.continuous {
         let rate = &c.rate;
         if is_nonlinear_rate(a, rate) {
-            // Non-linear change: the variable may move any amount either way.
-            for k in [NONLINEAR_SPAN, -NONLINEAR_SPAN] {
-                eff.num.push(NumEffect {
-                    var: c.var,
-                    op: AssignOp::Increase,
-                    expr: LinExpr::constant(k),
-                });
-            }
+            // Non-linear change the relaxation task could not average:
+            // the variable may move any amount either way.
+            eff.num.push(NumEffect {
+                var: c.var,
+                op: AssignOp::Increase,
+                expr: LinExpr::constant(span),
+            });
             continue;
         }
         eff.num.push(NumEffect {
@@ -66,8 +68,8 @@ fn with_rates<'a>(a: &GroundAction, base: &'a Effects) -> Cow<'a, Effects> {
     Cow::Owned(eff)
 }
 
-/// How far the relaxation lets a non-linear rate move its variable, either
-/// way, at either end of the action: far enough to reach any condition, so
+/// How far the relaxation lets a non-linear rate it cannot average move its
+/// variable (up at the action's start, down at its end): far enough to reach any condition, so
 /// the relaxation never calls a state a dead end for want of it (it gives
 /// no guidance on how much; the search checks the change exactly).
 pub const NONLINEAR_SPAN: f64 = 1e9;
@@ -83,6 +85,144 @@ fn is_nonlinear_rate(a: &GroundAction, rate: &LinExpr) -> bool {
             .terms
             .iter()
             .any(|&(v, _)| a.continuous.iter().any(|c| c.var == v))
+}
+
+/// A copy of `task` for the relaxation when some rate is non-linear (`None`
+/// otherwise): each action with non-linear rates is run alone from the
+/// initial state (its start effects applied) for its longest duration there
+/// (99 % of it when the duration is an interval, so a tank emptied exactly
+/// at the bound is not shown as empty), exactly as polynomials, and each
+/// non-linear rate replaced by its average over that run, with that
+/// duration added as a bound, and its invariants and end conditions on the
+/// averaged variables dropped; an action whose run cannot be solved keeps its
+/// rates (seen as moving their variables any amount). The search still
+/// plans with the real task; the copy only guides it (how many refuels a
+/// generator needs).
+pub fn relaxation_task(task: &Task) -> Option<Task> {
+    let nonlinear = |a: &GroundAction| a.continuous.iter().any(|c| is_nonlinear_rate(a, &c.rate));
+    if !task.actions.iter().any(nonlinear) {
+        return None;
+    }
+    let init: Vec<Option<f64>> = task.vars.iter().map(|v| v.init).collect();
+    let mut out = task.clone();
+    for a in out.actions.iter_mut().filter(|a| nonlinear(a)) {
+        let Some((duration, ends)) = solo_run(a, &init) else {
+            continue;
+        };
+        let rates: Vec<LinExpr> = a
+            .continuous
+            .iter()
+            .map(|c| match ends.iter().find(|(v, _)| *v == c.var) {
+                Some((_, change)) if is_nonlinear_rate(a, &c.rate) => {
+                    LinExpr::constant(change / duration)
+                }
+                _ => c.rate.clone(),
+            })
+            .collect();
+        for (c, r) in a.continuous.iter_mut().zip(rates) {
+            c.rate = r;
+        }
+        a.duration.max.push(LinExpr::constant(duration));
+        // An average rate is not the rate at every moment: invariants on
+        // averaged variables would be shifted by it (a fall averaging 48 per
+        // second "breaks" `d <= 100` long before it does); dropped.
+        // So are its end conditions on them: only its own run supplies
+        // them, which the relaxation of an open action cannot order first.
+        let averaged: Vec<_> = ends.iter().map(|(v, _)| *v).collect();
+        for cond in [&mut a.inv, &mut a.end_cond] {
+            cond.num
+                .retain(|n| !n.expr.terms.iter().any(|(v, _)| averaged.contains(v)));
+        }
+    }
+    Some(out)
+}
+
+/// The duration and the change of each variable `a` changes when it runs
+/// alone from `values`; `None` when a value is undefined, the duration
+/// unbounded or the rates not solvable in order.
+fn solo_run(a: &GroundAction, values: &[Option<f64>]) -> Option<(f64, Vec<(crate::task::VarId, f64)>)> {
+    use crate::schedule::poly::{expr_poly, Poly, Traj};
+    let at = |e: &LinExpr, vals: &[Option<f64>], d: f64| expr_poly(e, &Vec::new(), vals, d).map(|p| p.at(0.0));
+    let mut hi = f64::INFINITY;
+    for e in &a.duration.max {
+        hi = hi.min(at(e, values, 0.0)?);
+    }
+    let mut lo = 0.0f64;
+    for e in &a.duration.min {
+        lo = lo.max(at(e, values, 0.0)?);
+    }
+    if !hi.is_finite() || hi <= 0.0 {
+        return None;
+    }
+    let duration = if hi - lo < 1e-9 { hi } else { lo.max(0.99 * hi) };
+    let mut start = values.to_vec();
+    for ne in &a.start_eff.num {
+        let v = at(&ne.expr, values, duration)?;
+        let old = values.get(ne.var.index()).copied().flatten();
+        let new = match ne.op {
+            AssignOp::Assign => v,
+            AssignOp::Increase => old? + v,
+            AssignOp::Decrease => old? - v,
+            AssignOp::ScaleUp | AssignOp::ScaleDown => return None,
+        };
+        *start.get_mut(ne.var.index())? = Some(new);
+    }
+    let mut traj: Traj = Vec::new();
+    let targets: Vec<_> = a.continuous.iter().map(|c| c.var).collect();
+    while traj.len() < {
+        let mut t = targets.clone();
+        t.sort();
+        t.dedup();
+        t.len()
+    } {
+        let before = traj.len();
+        for &v in &targets {
+            if traj.iter().any(|(x, _)| *x == v) {
+                continue;
+            }
+            let mut rate = Poly::constant(0.0);
+            let mut ready = true;
+            for c in a.continuous.iter().filter(|c| c.var == v) {
+                let mut reads: Vec<_> = c.rate.terms.iter().map(|t| t.0).collect();
+                if let Some(tree) = &c.rate.nonlinear {
+                    tree_vars(tree, &mut reads);
+                }
+                if reads
+                    .iter()
+                    .any(|r| targets.contains(r) && !traj.iter().any(|(x, _)| x == r))
+                {
+                    ready = false;
+                    break;
+                }
+                rate = rate.add_scaled(&expr_poly(&c.rate, &traj, &start, duration)?, 1.0);
+            }
+            if ready {
+                let v0 = start.get(v.index()).copied().flatten()?;
+                traj.push((v, Poly::constant(v0).add_scaled(&rate.integral(), 1.0)));
+            }
+        }
+        if traj.len() == before {
+            return None;
+        }
+    }
+    let changes = traj
+        .iter()
+        .map(|(v, p)| (*v, p.at(duration) - p.at(0.0)))
+        .collect();
+    Some((duration, changes))
+}
+
+fn tree_vars(e: &crate::task::Expr, out: &mut Vec<crate::task::VarId>) {
+    use crate::task::Expr;
+    match e {
+        Expr::Var(v) => out.push(*v),
+        Expr::Neg(x) => tree_vars(x, out),
+        Expr::Bin(_, a, b) => {
+            tree_vars(a, out);
+            tree_vars(b, out);
+        }
+        Expr::Const(_) | Expr::Duration => {}
+    }
 }
 
 /// Adds to `cond` (the end snap's condition, invariants included) a copy of

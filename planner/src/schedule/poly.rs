@@ -8,6 +8,8 @@
 //! roots of `p'`, which are isolated by splitting at the roots of `p''` (and
 //! so on down) and bisecting each monotone piece.
 
+use crate::task::{BinOp, Expr, LinExpr, VarId};
+
 /// `coeffs[0] + coeffs[1] τ + coeffs[2] τ² + ...`; at least one coefficient.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Poly {
@@ -132,6 +134,57 @@ impl Poly {
         }
         (lo, hi)
     }
+}
+
+/// Trajectories over one interval: `(variable, τ ↦ value)`.
+pub type Traj = Vec<(VarId, Poly)>;
+
+/// `e` over the interval: variables with a trajectory are it, the others
+/// their value; `None` when a value is undefined or a divisor is not a
+/// non-zero constant.
+pub fn expr_poly(e: &LinExpr, traj: &Traj, values: &[Option<f64>], duration: f64) -> Option<Poly> {
+    let mut p = Poly::constant(e.constant + e.duration * duration);
+    for &(v, k) in &e.terms {
+        p = p.add_scaled(&var_poly(v, traj, values)?, k);
+    }
+    if let Some(t) = &e.nonlinear {
+        p = p.add_scaled(&tree_poly(t, traj, values, duration)?, 1.0);
+    }
+    Some(p)
+}
+
+fn var_poly(v: VarId, traj: &Traj, values: &[Option<f64>]) -> Option<Poly> {
+    match traj.iter().find(|(x, _)| *x == v) {
+        Some((_, p)) => Some(p.clone()),
+        None => values.get(v.index()).copied().flatten().map(Poly::constant),
+    }
+}
+
+fn tree_poly(e: &Expr, traj: &Traj, values: &[Option<f64>], duration: f64) -> Option<Poly> {
+    Some(match e {
+        Expr::Const(c) => Poly::constant(*c),
+        Expr::Var(v) => var_poly(*v, traj, values)?,
+        Expr::Duration => Poly::constant(duration),
+        Expr::Neg(x) => tree_poly(x, traj, values, duration)?.scale(-1.0),
+        Expr::Bin(op, a, b) => {
+            let (a, b) = (
+                tree_poly(a, traj, values, duration)?,
+                tree_poly(b, traj, values, duration)?,
+            );
+            match op {
+                BinOp::Add => a.add_scaled(&b, 1.0),
+                BinOp::Sub => a.add_scaled(&b, -1.0),
+                BinOp::Mul => a.mul(&b),
+                BinOp::Div => {
+                    let d = b.at(0.0);
+                    if !b.is_constant() || d == 0.0 {
+                        return None;
+                    }
+                    a.scale(1.0 / d)
+                }
+            }
+        }
+    })
 }
 
 /// The root of a monotone piece `[a, b]` whose ends have opposite signs.

@@ -216,7 +216,9 @@ fn solve_single(
         Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
     };
     let succ = Successors::new(table);
-    let mut trpg = match Trpg::new_watched(task, &watch) {
+    // Non-linear rates are shown to the relaxation as average rates.
+    let relaxed = crate::heuristic::continuous::relaxation_task(task);
+    let mut trpg = match Trpg::new_watched(relaxed.as_ref().unwrap_or(task), &watch) {
         Ok(trpg) => trpg,
         Err(hit) => {
             watch.discard(succ);
