@@ -161,8 +161,9 @@ fn an_invariant_broken_only_mid_interval_by_a_quadratic_is_caught() {
     :duration (= ?duration 4)
     :condition (over all (>= (x) 0))
     :effect (and (increase (y) (* #t 1)) (increase (x) (* #t (- (y) 2))) (at end (done)))))";
-    let problem =
-        |x0: f64| format!("(define (problem p) (:domain dip) (:init (= (x) {x0}) (= (y) 0)) (:goal (done)))");
+    let problem = |x0: f64| {
+        format!("(define (problem p) (:domain dip) (:init (= (x) {x0}) (= (y) 0)) (:goal (done)))")
+    };
     solve_valid(domain, &problem(2.5));
     assert!(!matches!(
         plan_outcome(domain, &problem(1.5)),

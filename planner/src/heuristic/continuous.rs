@@ -140,9 +140,14 @@ pub fn relaxation_task(task: &Task) -> Option<Task> {
 /// The duration and the change of each variable `a` changes when it runs
 /// alone from `values`; `None` when a value is undefined, the duration
 /// unbounded or the rates not solvable in order.
-fn solo_run(a: &GroundAction, values: &[Option<f64>]) -> Option<(f64, Vec<(crate::task::VarId, f64)>)> {
+fn solo_run(
+    a: &GroundAction,
+    values: &[Option<f64>],
+) -> Option<(f64, Vec<(crate::task::VarId, f64)>)> {
     use crate::schedule::poly::{expr_poly, Poly, Traj};
-    let at = |e: &LinExpr, vals: &[Option<f64>], d: f64| expr_poly(e, &Vec::new(), vals, d).map(|p| p.at(0.0));
+    let at = |e: &LinExpr, vals: &[Option<f64>], d: f64| {
+        expr_poly(e, &Vec::new(), vals, d).map(|p| p.at(0.0))
+    };
     let mut hi = f64::INFINITY;
     for e in &a.duration.max {
         hi = hi.min(at(e, values, 0.0)?);
@@ -154,7 +159,11 @@ fn solo_run(a: &GroundAction, values: &[Option<f64>]) -> Option<(f64, Vec<(crate
     if !hi.is_finite() || hi <= 0.0 {
         return None;
     }
-    let duration = if hi - lo < 1e-9 { hi } else { lo.max(0.99 * hi) };
+    let duration = if hi - lo < 1e-9 {
+        hi
+    } else {
+        lo.max(0.99 * hi)
+    };
     let mut start = values.to_vec();
     for ne in &a.start_eff.num {
         let v = at(&ne.expr, values, duration)?;

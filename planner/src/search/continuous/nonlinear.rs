@@ -64,7 +64,8 @@ pub fn check(task: &Task, continuous_vars: &[bool]) -> Result<Exact, &'static st
             return Err("duration bounds that read a continuously changing variable, with non-linear continuous change");
         }
         for c in &a.continuous {
-            if (c.rate.duration != 0.0 || c.rate.nonlinear.as_deref().is_some_and(tree_reads_duration))
+            if (c.rate.duration != 0.0
+                || c.rate.nonlinear.as_deref().is_some_and(tree_reads_duration))
                 && !pinned
             {
                 return Err("a continuous rate that reads ?duration of an action whose duration is not fixed");
@@ -74,7 +75,10 @@ pub fn check(task: &Task, continuous_vars: &[bool]) -> Result<Exact, &'static st
                     return Err("rational continuous change (a rate divided by a continuously changing expression)");
                 }
             }
-            let reads: Vec<VarId> = reads_vars(&c.rate).into_iter().filter(|&v| changing(v)).collect();
+            let reads: Vec<VarId> = reads_vars(&c.rate)
+                .into_iter()
+                .filter(|&v| changing(v))
+                .collect();
             match deps.iter_mut().find(|(v, _)| *v == c.var) {
                 Some((_, d)) => d.extend(reads),
                 None => deps.push((c.var, reads)),
@@ -85,7 +89,9 @@ pub fn check(task: &Task, continuous_vars: &[bool]) -> Result<Exact, &'static st
     let mut order: Vec<VarId> = Vec::with_capacity(deps.len());
     while order.len() < deps.len() {
         let next = deps.iter().find(|(v, d)| {
-            !order.contains(v) && d.iter().all(|r| order.contains(r) || !deps.iter().any(|(x, _)| x == r))
+            !order.contains(v)
+                && d.iter()
+                    .all(|r| order.contains(r) || !deps.iter().any(|(x, _)| x == r))
         });
         match next {
             Some((v, _)) => order.push(*v),
@@ -194,7 +200,13 @@ pub fn holds_over(
 }
 
 /// True when `n` holds at `τ = span` along `traj`.
-fn holds_at(n: &NumCond, traj: &Traj, values: &[Option<f64>], duration: f64, span: f64) -> Option<bool> {
+fn holds_at(
+    n: &NumCond,
+    traj: &Traj,
+    values: &[Option<f64>],
+    duration: f64,
+    span: f64,
+) -> Option<bool> {
     let v = expr_poly(&n.expr, traj, values, duration)?.at(span);
     Some(match n.op {
         CompOp::Ge => v >= -TOLERANCE,
@@ -228,7 +240,9 @@ impl ContinuousModel {
             for o in &prev.open {
                 let a = task.actions.get(o.action.index())?;
                 for n in &a.inv.num {
-                    if self.expr_is_symbolic(&n.expr, false) && !holds_over(n, &traj, values, o.value, span)? {
+                    if self.expr_is_symbolic(&n.expr, false)
+                        && !holds_over(n, &traj, values, o.value, span)?
+                    {
                         return Some(false);
                     }
                 }
@@ -236,17 +250,33 @@ impl ContinuousModel {
             Some(true)
         };
         let mut time = earliest;
-        if let Some(o) = ending.filter(|o| self.has_rates(o.action) && o.lo < o.hi && o.hi < NO_MAX) {
+        if let Some(o) = ending.filter(|o| self.has_rates(o.action) && o.lo < o.hi && o.hi < NO_MAX)
+        {
             let act = task.actions.get(o.action.index())?;
             let mut latest = next.stn.earliest(o.start_node).saturating_add(o.hi);
             for other in &prev.open {
-                if other.start_node != o.start_node && other.hi < NO_MAX && self.has_rates(other.action) {
-                    let bound = next.stn.earliest(other.start_node) + other.hi - crate::schedule::EPSILON;
+                if other.start_node != o.start_node
+                    && other.hi < NO_MAX
+                    && self.has_rates(other.action)
+                {
+                    let bound =
+                        next.stn.earliest(other.start_node) + other.hi - crate::schedule::EPSILON;
                     latest = latest.min(bound);
                 }
             }
             if latest > earliest {
-                time = latest_safe(self, task, prev, act, o, &traj, last_t, earliest, latest, &invariants_hold)?;
+                time = latest_safe(
+                    self,
+                    task,
+                    prev,
+                    act,
+                    o,
+                    &traj,
+                    last_t,
+                    earliest,
+                    latest,
+                    &invariants_hold,
+                )?;
             }
         }
         let span = to_units(time - last_t);
@@ -309,7 +339,8 @@ fn latest_safe(
         }
         let mut ends_ok = true;
         for n in &act.end_cond.num {
-            if model.expr_is_symbolic(&n.expr, false) && !holds_at(n, traj, values, o.value, span)? {
+            if model.expr_is_symbolic(&n.expr, false) && !holds_at(n, traj, values, o.value, span)?
+            {
                 ends_ok = false;
                 break;
             }
