@@ -465,13 +465,13 @@ impl ContinuousModel {
             let mut rows = Vec::new();
             // Values just before the step.
             let mut pre = cs.forms.clone();
-            if let Some(exact) = &self.exact {
+            if self.exact.is_some() {
                 let ending = match *step {
                     StepInfo::End(_, o) => Some(o),
                     _ => None,
                 };
                 let (time, span, traj) =
-                    self.exact_interval(exact, task, prev, next, node, cs.last_chain, ending)?;
+                    self.exact_interval(task, prev, next, node, cs.last_chain, ending)?;
                 next.stn.fix(node, time).ok()?;
                 for (v, p) in &traj {
                     let slot = self.slot.get(v.index()).copied().flatten()? as usize;

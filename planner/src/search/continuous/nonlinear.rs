@@ -224,7 +224,6 @@ impl ContinuousModel {
     /// ends this open action (its end may be chosen later than earliest).
     pub(super) fn exact_interval(
         &self,
-        exact: &Exact,
         task: &Task,
         prev: &State,
         next: &State,
@@ -232,6 +231,7 @@ impl ContinuousModel {
         last: u32,
         ending: Option<&OpenAction>,
     ) -> Option<(Ticks, f64, Traj)> {
+        let exact = self.exact.as_ref()?;
         let last_t = next.stn.earliest(last);
         let values = &prev.values;
         let traj = exact.trajectories(self, &prev.open, values)?;
