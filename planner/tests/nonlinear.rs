@@ -192,3 +192,26 @@ fn rational_continuous_change_is_refused_by_name() {
         other => panic!("not refused: {other:?}"),
     }
 }
+
+/// A tank drained at a rate rising 0.04 per second is empty exactly at
+/// 50 s (`50 - 0.02 t²`): the drain ends a tick before, not on the root,
+/// where VAL's root finding sees `>= 0` fail by rounding.
+#[test]
+fn an_end_is_never_placed_on_a_condition_boundary() {
+    let domain = "
+(define (domain drain)
+  (:requirements :fluents :durative-actions :continuous-effects :duration-inequalities)
+  (:predicates (drained))
+  (:functions (tank) (rate))
+  (:durative-action drain
+    :parameters ()
+    :duration (<= ?duration 100)
+    :condition (over all (>= (tank) 0))
+    :effect (and (increase (rate) (* #t 0.04)) (decrease (tank) (* #t (rate)))
+                 (at end (drained)))))";
+    let problem = "(define (problem p) (:domain drain)
+      (:init (= (tank) 50) (= (rate) 0)) (:goal (and (drained) (<= (tank) 0.01))))";
+    let plan = solve_valid(domain, problem);
+    let (_, duration) = step(&plan, "drain");
+    assert!(duration < 50.0 && duration > 49.99, "{plan}");
+}

@@ -28,6 +28,10 @@ use crate::task::{BinOp, CompOp, Expr, LinExpr, NumCond, Task, VarId};
 /// Absolute tolerance of a comparison over an interval (as the rows').
 const TOLERANCE: f64 = crate::schedule::linear::ROW_TOLERANCE;
 
+/// How far from its boundary a watched condition must be at a chosen end
+/// time (see [`latest_safe`]).
+const BOUNDARY_MARGIN: f64 = 1e-9;
+
 /// The static part: the order in which the changing variables are solved.
 #[derive(Clone, Debug)]
 pub struct Exact {
@@ -290,7 +294,9 @@ impl ContinuousModel {
 /// The latest time in `[earliest, latest]` at which `o` can end: the
 /// invariants hold over the interval up to it and its end conditions at it.
 /// Candidates are the bounds and a tick either side of every root and
-/// extreme point of the conditions' polynomials; `earliest` when none fits.
+/// extreme point of the conditions' polynomials, none where a watched
+/// condition is within [`BOUNDARY_MARGIN`] of its boundary; `earliest` when
+/// none fits.
 #[allow(clippy::too_many_arguments)]
 fn latest_safe(
     model: &ContinuousModel,
@@ -335,6 +341,21 @@ fn latest_safe(
     for c in candidates {
         let span = to_units(c - last_t);
         if !invariants_hold(span)? {
+            continue;
+        }
+        // Not on a boundary: a tank exactly empty at the end holds `>= 0`
+        // exactly, but VAL's root finding sees it fail by rounding.
+        let mut on_boundary = false;
+        for (n, d) in &watched {
+            if n.op != CompOp::Eq
+                && model.expr_is_symbolic(&n.expr, false)
+                && expr_poly(&n.expr, traj, values, *d)?.at(span).abs() <= BOUNDARY_MARGIN
+            {
+                on_boundary = true;
+                break;
+            }
+        }
+        if on_boundary {
             continue;
         }
         let mut ends_ok = true;
