@@ -223,7 +223,9 @@ fn solve_single(
         Err(hit) => return Ok(AnytimeResult::stopped_early(task, hit, t0)),
     };
     let succ = Successors::new(table);
-    let mut trpg = match Trpg::new_watched(task, &watch) {
+    // Non-linear rates are shown to the relaxation as average rates.
+    let relaxed = crate::heuristic::continuous::relaxation_task(task);
+    let mut trpg = match Trpg::new_watched(relaxed.as_ref().unwrap_or(task), &watch) {
         Ok(trpg) => trpg,
         Err(hit) => {
             watch.discard(succ);
@@ -262,7 +264,7 @@ fn check_supported(task: &Task, watch: &Watch) -> Result<Result<(), LimitHit>, S
         if watch.tick() || (snap::is_heavy(a) && watch.poll().is_some()) {
             return Ok(Err(watch.hit().unwrap_or(LimitHit::Time)));
         }
-        if crate::task::action_has_nonlinear(a) {
+        if crate::task::action_has_nonlinear_besides_rates(a) {
             return Err(nonlinear);
         }
     }
