@@ -18,7 +18,7 @@ use crate::exit::Code;
 use clap::Args;
 use planner::cancel::CancelToken;
 use planner::pipeline::{self, Input, Options, Outcome, PlanEvent, Status};
-use planner::search::{plan_json, print_numbered, LimitHit, SearchOptions};
+use planner::search::{plan_json, print_numbered, FirstSearch, LimitHit, SearchOptions};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -68,6 +68,14 @@ pub struct PlanArgs {
     /// about 3x slower per state).
     #[arg(long)]
     pub til_deadlines: bool,
+    /// The search for the first plan: `ehc` (enforced hill-climbing, then
+    /// weighted A*), `lazy` (lazy greedy best-first search with preferred
+    /// operators) or `compressed` (the lazy search with each durative
+    /// action as one step, deordered afterwards; the uncompressed lazy
+    /// search when that finds no plan). With several threads, this is the
+    /// first member's.
+    #[arg(long, value_enum, default_value_t = FirstSearchArg::Ehc, value_name = "SEARCH")]
+    pub first_search: FirstSearchArg,
     /// Search threads: a portfolio of differently configured searches, one
     /// per thread, merged deterministically (0: one per core).
     #[arg(long, default_value_t = 0, value_name = "N")]
@@ -82,6 +90,14 @@ pub struct PlanArgs {
     /// rounds (`planner::search::aspire`).
     #[arg(long)]
     pub no_aspiration: bool,
+}
+
+/// `--first-search` values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FirstSearchArg {
+    Ehc,
+    Lazy,
+    Compressed,
 }
 
 pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
@@ -102,6 +118,11 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
         search: SearchOptions {
             weight: args.weight,
             ehc: !args.no_ehc,
+            first_search: match args.first_search {
+                FirstSearchArg::Ehc => FirstSearch::EhcThenAstar,
+                FirstSearchArg::Lazy => FirstSearch::LazyGreedy,
+                FirstSearchArg::Compressed => FirstSearch::Compressed,
+            },
             til_deadlines: args.til_deadlines,
             threads: args.threads,
             post: !args.no_post,

@@ -6,6 +6,8 @@
 //!   partial-order lifting into the STN;
 //! - [`ehc`] then [`astar`]: enforced hill-climbing with helpful actions,
 //!   falling back to weighted A* (w = 5) when it fails;
+//! - [`lazy`]: lazy greedy best-first search with preferred operators, the
+//!   other way to a first plan ([`FirstSearch`]);
 //! - [`anytime`]: after the first plan, restarts bounded by the incumbent
 //!   until a limit or until no better plan exists ([`criterion`] says what
 //!   "better" means);
@@ -29,6 +31,7 @@ pub mod ehc;
 pub mod engine;
 pub mod eval;
 pub mod interference;
+pub mod lazy;
 pub use crate::limits;
 pub mod open_list;
 pub mod plan;
@@ -50,10 +53,30 @@ use snap::SnapTable;
 use std::time::{Duration, Instant};
 use successor::Successors;
 
+/// The search for a first plan.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FirstSearch {
+    /// Enforced hill-climbing (when [`SearchOptions::ehc`]), then weighted
+    /// A* with [`SearchOptions::weight`].
+    #[default]
+    EhcThenAstar,
+    /// Lazy greedy best-first search with preferred operators and a
+    /// boosted dual queue ([`lazy`]).
+    LazyGreedy,
+    /// The same search with every durative action compressed to one step
+    /// (its end right after its start; the plan is deordered afterwards),
+    /// then, when that space holds no plan (the task needs concurrency),
+    /// the uncompressed lazy search.
+    Compressed,
+}
+
 /// How to search.
 #[derive(Clone, Debug)]
 pub struct SearchOptions {
     pub limits: Limits,
+    /// The search for the first plan (the improvement rounds after it are
+    /// the same for both).
+    pub first_search: FirstSearch,
     /// Weight of the best-first fallback.
     pub weight: u64,
     /// Try enforced hill-climbing first.
@@ -101,6 +124,7 @@ impl Default for SearchOptions {
     fn default() -> Self {
         SearchOptions {
             limits: Limits::default(),
+            first_search: FirstSearch::EhcThenAstar,
             weight: 5,
             ehc: true,
             til_deadlines: false,
@@ -265,7 +289,8 @@ fn check_supported(task: &Task, watch: &Watch) -> Result<Result<(), LimitHit>, S
     Ok(Ok(()))
 }
 
-/// The search for a first plan: EHC, then weighted A*.
+/// The search for a first plan: EHC, then weighted A*, or lazy greedy
+/// best-first search ([`SearchOptions::first_search`]).
 fn first_plan(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
     let init = engine.succ.initial();
     if let Some(plan) = engine.goal(&init) {
@@ -284,6 +309,30 @@ fn first_plan(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
         }
         Err(hit) => return Outcome::Limit(hit),
     };
+    match opts.first_search {
+        FirstSearch::EhcThenAstar => {}
+        FirstSearch::LazyGreedy => {
+            let start = Node { state: init, est };
+            let found = lazy::lazy_greedy(engine, start, false);
+            return ended(engine, found);
+        }
+        FirstSearch::Compressed => {
+            let start = Node {
+                state: init.clone(),
+                est: est.clone(),
+            };
+            match lazy::lazy_greedy(engine, start, true) {
+                Ok(plan) => return Outcome::Solved(plan),
+                Err(NoPlan::Limit(hit)) => return Outcome::Limit(hit),
+                Err(NoPlan::Exhausted) => {}
+            }
+            // The compressed search set `lossy`; the full one decides anew.
+            engine.lossy = engine.succ.continuous.is_some();
+            let start = Node { state: init, est };
+            let found = lazy::lazy_greedy(engine, start, false);
+            return ended(engine, found);
+        }
+    }
     if opts.ehc {
         let start = Node {
             state: init.clone(),
@@ -296,7 +345,13 @@ fn first_plan(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
         }
     }
     let start = Node { state: init, est };
-    match astar::weighted_astar(engine, start, opts.weight) {
+    let found = astar::weighted_astar(engine, start, opts.weight);
+    ended(engine, found)
+}
+
+/// The outcome of a complete search for a first plan.
+fn ended(engine: &Engine<'_, '_>, found: Result<plan::Plan, NoPlan>) -> Outcome {
+    match found {
         Ok(plan) => Outcome::Solved(plan),
         Err(NoPlan::Limit(hit)) => Outcome::Limit(hit),
         Err(NoPlan::Exhausted) if !engine.lossy => {

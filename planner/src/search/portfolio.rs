@@ -1,11 +1,20 @@
 //! A parallel portfolio: several differently configured anytime searches,
 //! one per thread, on the same task.
 //!
-//! Member 0 runs the options as given; member 1 swaps enforced
-//! hill-climbing for weighted A* and switches on the TIL deadlines of the
-//! relaxation (the configuration that differs most in which tasks it
-//! solves); further members vary the weight (3, 10, 2, ...) on top of
-//! member 0's options.
+//! Member 0 runs the options as given. Member 1 is a different algorithm
+//! for the first plan: lazy greedy best-first search with preferred
+//! operators over durative actions compressed to single steps, falling
+//! back to the uncompressed lazy search when the task needs concurrency
+//! ([`super::lazy`], [`FirstSearch::Compressed`]); it also switches on the
+//! TIL deadlines of the relaxation, and its improvement rounds use
+//! weighted A* without hill-climbing. Member 2 is the previous second
+//! member (weighted A* with TIL deadlines); further members vary the
+//! weight (3, 10, 2, ...) on top of member 0's options.
+//!
+//! Measured (benchmarks/results/coverage.md, "Portfolio member"): the
+//! compressed lazy search solves depots problems that both eager
+//! searches miss (a step per action instead of per snap action, one
+//! evaluation per state entered instead of one per sibling).
 //!
 //! Determinism: the members share nothing (no incumbent bound), so each
 //! member's sequence of plans depends only on the task, its configuration
@@ -22,7 +31,7 @@
 use super::anytime::{AnytimeResult, Found, Stop};
 use super::criterion::Criterion;
 use super::limits::{LimitHit, Limits};
-use super::{Outcome, SearchError, SearchOptions};
+use super::{FirstSearch, Outcome, SearchError, SearchOptions};
 use crate::cancel::CancelToken;
 use crate::task::Task;
 use std::sync::mpsc;
@@ -35,12 +44,17 @@ pub fn member_options(opts: &SearchOptions, k: usize) -> SearchOptions {
     match k {
         0 => {}
         1 => {
+            o.first_search = FirstSearch::Compressed;
+            o.ehc = false;
+            o.til_deadlines = true;
+        }
+        2 => {
             o.ehc = false;
             o.til_deadlines = true;
         }
         _ => {
             const WEIGHTS: [u64; 4] = [3, 10, 2, 20];
-            o.weight = WEIGHTS[(k - 2) % WEIGHTS.len()];
+            o.weight = WEIGHTS[(k - 3) % WEIGHTS.len()];
         }
     }
     o

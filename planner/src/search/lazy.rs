@@ -1,0 +1,236 @@
+//! Lazy greedy best-first search with preferred operators and a boosted
+//! dual queue, as Fast Downward's lazy greedy search.
+//!
+//! A successor is not evaluated when its parent is expanded: the pair
+//! (parent, snap action) waits in the open lists under the parent's
+//! heuristic value, and the snap is applied and the state evaluated only
+//! when the pair is taken. Two queues hold the pairs: one all of them, one
+//! only the preferred ones (the parent's helpful actions, ends and timeline
+//! events). The queues take turns, and each time the search reaches a
+//! state with a new lowest `h` the preferred queue gets [`BOOST`] extra
+//! turns. So where enforced hill-climbing gets stuck on a plateau and
+//! weighted A* evaluates every sibling of every state, this search spends
+//! one evaluation per state it enters and follows helpful actions first,
+//! but, unlike hill-climbing, never commits: every pair stays queued.
+//!
+//! Duplicates are detected when a pair is taken ([`super::closed`]); ties
+//! in the queues go first in, first out, so the search is deterministic.
+//!
+//! Compressed ([`lazy_greedy`] with `compressed`): every durative action
+//! ends right after it starts, so a step is a whole action, as in a
+//! classical planner: a start's snap is applied with the end's at once,
+//! and no state has an action open. The space is far smaller where actions
+//! need not overlap; a plan found is a sequence the real successor function
+//! accepted step by step (start and end conditions, invariants, the
+//! schedule), and post-processing ([`crate::post`]) then deorders it into
+//! a concurrent schedule. Where the task requires concurrency the
+//! compressed space has no plan, and exhausting it proves nothing.
+
+use super::engine::{Engine, NoPlan, Node};
+use super::open_list::OpenList;
+use super::plan::Plan;
+use super::state::State;
+use crate::step::Snap;
+use std::rc::Rc;
+
+/// Extra turns for the preferred queue at each new lowest `h` (Fast
+/// Downward's default boost).
+pub const BOOST: i64 = 1000;
+
+/// A successor waiting to be generated: the snap applied to the parent.
+struct Pending {
+    parent: Rc<Expanded>,
+    snap: Snap,
+}
+
+/// An expanded state, shared by its pending successors.
+struct Expanded {
+    state: State,
+}
+
+/// The two queues and their turns.
+struct DualQueue<T> {
+    /// Slab of pending successors (an entry is taken once, from either queue).
+    pending: Vec<Option<T>>,
+    all: OpenList<usize>,
+    preferred: OpenList<usize>,
+    /// Lower goes next; each pop adds one; a boost lowers the preferred one.
+    turns: [i64; 2],
+}
+
+impl<T> DualQueue<T> {
+    fn new() -> DualQueue<T> {
+        DualQueue {
+            pending: Vec::new(),
+            all: OpenList::default(),
+            preferred: OpenList::default(),
+            turns: [0, 0],
+        }
+    }
+
+    fn push(&mut self, h: u32, preferred: bool, item: T) {
+        let id = self.pending.len();
+        self.pending.push(Some(item));
+        self.all.push(u64::from(h), 0, id);
+        if preferred {
+            self.preferred.push(u64::from(h), 0, id);
+        }
+    }
+
+    fn boost(&mut self) {
+        self.turns[1] -= BOOST;
+    }
+
+    /// The next pending successor not taken yet, by turns.
+    fn pop(&mut self) -> Option<T> {
+        loop {
+            let use_preferred = match (self.all.is_empty(), self.preferred.is_empty()) {
+                (true, true) => return None,
+                (true, false) => true,
+                (false, true) => false,
+                (false, false) => self.turns[1] < self.turns[0],
+            };
+            let (queue, turn) = if use_preferred {
+                (&mut self.preferred, 1)
+            } else {
+                (&mut self.all, 0)
+            };
+            let id = queue.pop()?;
+            self.turns[turn] += 1;
+            if let Some(item) = self.pending.get_mut(id).and_then(Option::take) {
+                return Some(item);
+            }
+        }
+    }
+}
+
+/// Bytes a pending entry takes in the queues.
+const PENDING_BYTES: usize = 64;
+
+/// The successor of `parent` by `snap`; compressed, a start is followed
+/// by its end at once.
+fn successor(
+    engine: &Engine<'_, '_>,
+    parent: &State,
+    snap: Snap,
+    compressed: bool,
+) -> Option<State> {
+    let next = engine.succ.apply(parent, snap)?;
+    match snap {
+        Snap::Start(a) if compressed => engine.succ.apply(&next, Snap::End(a)),
+        _ => Some(next),
+    }
+}
+
+/// Runs lazy greedy best-first search from `start` (with durative actions
+/// compressed to single steps when `compressed`: see the module docs).
+pub fn lazy_greedy(
+    engine: &mut Engine<'_, '_>,
+    start: Node,
+    compressed: bool,
+) -> Result<Plan, NoPlan> {
+    if compressed {
+        // Plans that need overlapping actions are outside the space.
+        engine.lossy = true;
+    }
+    let mut closed = engine.closed();
+    closed.insert(&start.state);
+    let mut queue = DualQueue::new();
+    let mut best_h = start.est.h;
+    let mut stored = 0usize;
+    let mut snaps = Vec::new();
+    let mut current = start;
+    loop {
+        // Expand `current`: queue its applicable snaps under its h.
+        engine.stats.expanded += 1;
+        snaps.clear();
+        engine
+            .succ
+            .applicable_watched(&current.state, &mut snaps, engine.watch())?;
+        stored += current.state.bytes() + snaps.len() * PENDING_BYTES;
+        let h = current.est.h;
+        let helpful = std::mem::take(&mut current.est.helpful);
+        let parent = Rc::new(Expanded {
+            state: current.state,
+        });
+        for &snap in &snaps {
+            let preferred =
+                matches!(snap, Snap::End(_) | Snap::Event) || helpful.binary_search(&snap).is_ok();
+            queue.push(
+                h,
+                preferred,
+                Pending {
+                    parent: Rc::clone(&parent),
+                    snap,
+                },
+            );
+        }
+        drop(parent);
+        // Take pending successors until one is new, consistent and alive.
+        current = loop {
+            if let Some(hit) = engine.limit(stored + closed.bytes()) {
+                return Err(NoPlan::Limit(hit));
+            }
+            let Some(item) = queue.pop() else {
+                return Err(NoPlan::Exhausted);
+            };
+            if let Some(hit) = engine.watch().poll() {
+                return Err(NoPlan::Limit(hit));
+            }
+            let Some(next) = successor(engine, &item.parent.state, item.snap, compressed) else {
+                engine.stats.inconsistent += 1;
+                continue;
+            };
+            drop(item);
+            engine.stats.generated += 1;
+            if !closed.insert(&next) {
+                engine.stats.duplicates += 1;
+                engine.note_duplicate();
+                continue;
+            }
+            if let Some(goal) = engine.goal(&next) {
+                return Ok(goal);
+            }
+            let Some(est) = engine.evaluate(&next)? else {
+                continue;
+            };
+            if est.h < best_h {
+                best_h = est.h;
+                queue.boost();
+            }
+            break Node { state: next, est };
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn turns_alternate_boosts_favour_preferred_and_entries_are_taken_once() {
+        let mut q = DualQueue::new();
+        q.push(5, false, "a");
+        q.push(7, true, "b");
+        q.push(6, true, "c");
+        q.push(4, false, "d");
+        // Unboosted: the plain queue first (lowest h), then turns alternate.
+        assert_eq!(q.pop(), Some("d"));
+        assert_eq!(q.pop(), Some("c"));
+        assert_eq!(q.pop(), Some("a"));
+        assert_eq!(q.pop(), Some("b"));
+        assert_eq!(q.pop(), None);
+
+        let mut q = DualQueue::new();
+        q.push(5, false, "a");
+        q.push(7, true, "b");
+        q.push(6, true, "c");
+        q.boost();
+        // Boosted: the preferred queue by h, then the rest; "b" and "c" are
+        // also in the plain queue but are not taken twice.
+        assert_eq!(q.pop(), Some("c"));
+        assert_eq!(q.pop(), Some("b"));
+        assert_eq!(q.pop(), Some("a"));
+        assert_eq!(q.pop(), None);
+    }
+}
