@@ -124,10 +124,13 @@ fn successor(
 
 /// Runs lazy greedy best-first search from `start` (with durative actions
 /// compressed to single steps when `compressed`: see the module docs).
+/// It gives up, as if exhausted but with `engine.lossy` set, once the
+/// engine has evaluated `max_evaluated` states in all.
 pub fn lazy_greedy(
     engine: &mut Engine<'_, '_>,
     start: Node,
     compressed: bool,
+    max_evaluated: u64,
 ) -> Result<Plan, NoPlan> {
     if compressed {
         // Plans that need overlapping actions are outside the space.
@@ -170,6 +173,10 @@ pub fn lazy_greedy(
         current = loop {
             if let Some(hit) = engine.limit(stored + closed.bytes()) {
                 return Err(NoPlan::Limit(hit));
+            }
+            if engine.stats.evaluated >= max_evaluated {
+                engine.lossy = true;
+                return Err(NoPlan::Exhausted);
             }
             let Some(item) = queue.pop() else {
                 return Err(NoPlan::Exhausted);

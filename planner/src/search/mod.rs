@@ -66,9 +66,16 @@ pub enum FirstSearch {
     /// The same search with every durative action compressed to one step
     /// (its end right after its start; the plan is deordered afterwards),
     /// then, when that space holds no plan (the task needs concurrency),
-    /// the uncompressed lazy search.
+    /// the uncompressed lazy search; both within [`COMPRESSED_BUDGET`]
+    /// evaluated states, after which EHC (when on) and weighted A* run as
+    /// for `EhcThenAstar`.
     Compressed,
 }
+
+/// Evaluated states the lazy searches of [`FirstSearch::Compressed`] may
+/// use before the eager searches take over (a count, not a time, so a run
+/// that ends before its limit is deterministic).
+pub const COMPRESSED_BUDGET: u64 = 10_000;
 
 /// How to search.
 #[derive(Clone, Debug)]
@@ -313,24 +320,26 @@ fn first_plan(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
         FirstSearch::EhcThenAstar => {}
         FirstSearch::LazyGreedy => {
             let start = Node { state: init, est };
-            let found = lazy::lazy_greedy(engine, start, false);
+            let found = lazy::lazy_greedy(engine, start, false, u64::MAX);
             return ended(engine, found);
         }
         FirstSearch::Compressed => {
-            let start = Node {
-                state: init.clone(),
-                est: est.clone(),
-            };
-            match lazy::lazy_greedy(engine, start, true) {
-                Ok(plan) => return Outcome::Solved(plan),
-                Err(NoPlan::Limit(hit)) => return Outcome::Limit(hit),
-                Err(NoPlan::Exhausted) => {}
+            // The lazy searches share a budget of evaluated states; then
+            // weighted A* (below, without EHC when `ehc` is off) takes over.
+            let budget = engine.stats.evaluated.saturating_add(COMPRESSED_BUDGET);
+            for compressed in [true, false] {
+                let start = Node {
+                    state: init.clone(),
+                    est: est.clone(),
+                };
+                match lazy::lazy_greedy(engine, start, compressed, budget) {
+                    Ok(plan) => return Outcome::Solved(plan),
+                    Err(NoPlan::Limit(hit)) => return Outcome::Limit(hit),
+                    Err(NoPlan::Exhausted) => {}
+                }
             }
-            // The compressed search set `lossy`; the full one decides anew.
+            // What the lazy searches pruned says nothing about the next one.
             engine.lossy = engine.succ.continuous.is_some();
-            let start = Node { state: init, est };
-            let found = lazy::lazy_greedy(engine, start, false);
-            return ended(engine, found);
         }
     }
     if opts.ehc {
