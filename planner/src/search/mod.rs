@@ -75,7 +75,7 @@ pub enum FirstSearch {
 /// Evaluated states the lazy searches of [`FirstSearch::Compressed`] may
 /// use before the eager searches take over (a count, not a time, so a run
 /// that ends before its limit is deterministic).
-pub const COMPRESSED_BUDGET: u64 = 10_000;
+pub const COMPRESSED_BUDGET: u64 = 3_000;
 
 /// How to search.
 #[derive(Clone, Debug)]

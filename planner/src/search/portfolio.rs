@@ -4,7 +4,8 @@
 //! Member 0 runs the options as given. Member 1 is a different algorithm
 //! for the first plan: lazy greedy best-first search with preferred
 //! operators over durative actions compressed to single steps, falling
-//! back to the uncompressed lazy search when the task needs concurrency
+//! back to the uncompressed lazy search when the task needs concurrency,
+//! and to weighted A* after [`super::COMPRESSED_BUDGET`] evaluated states
 //! ([`super::lazy`], [`FirstSearch::Compressed`]); it also switches on the
 //! TIL deadlines of the relaxation, and its improvement rounds use
 //! weighted A* without hill-climbing. Member 2 is the previous second
