@@ -13,6 +13,8 @@
 //! Helpful actions are the relaxed plan's actions applicable in the state.
 
 mod deadline;
+mod deadlock;
+mod resources;
 mod timed;
 
 use super::interval::{apply_op, eval_interval, Interval};
@@ -204,6 +206,17 @@ pub struct Trpg<'t> {
     fixed_duration: Vec<Option<Interval>>,
     /// The graph built per state (never `Auto`).
     relaxation: Relaxation,
+    /// Per relaxed action: its one-variable numeric bounds
+    /// ([`resources`]).
+    guards: Vec<Vec<resources::Guard>>,
+    /// Per variable: the relaxed actions with an effect on it.
+    producers: Vec<Vec<u32>>,
+    /// How many variables some relaxed action guards (0: no accounting).
+    guarded_vars: usize,
+    /// Which open actions' ends block each other ([`deadlock`]).
+    end_conflicts: deadlock::EndConflicts,
+    /// Resource accounting in the relaxed plan is on ([`Trpg::use_resource_accounting`]).
+    resource_accounting: bool,
     /// The buffers of the last evaluation, reused by the next: a large
     /// task's graph takes tens of megabytes, and fresh pages for each
     /// evaluation cost more than filling them.
@@ -347,6 +360,11 @@ impl<'t> Trpg<'t> {
             has_deadline: Vec::new(),
             fixed_duration: Vec::new(),
             relaxation: Relaxation::Auto.for_task(task),
+            guards: Vec::new(),
+            producers: Vec::new(),
+            guarded_vars: 0,
+            resource_accounting: true,
+            end_conflicts: deadlock::EndConflicts::new(task),
             spare: Default::default(),
         };
         let mut next_pseudo = n_facts as u32;
@@ -482,6 +500,9 @@ impl<'t> Trpg<'t> {
         t.adds = FlatLists::new(t.actions.iter().map(|a| a.add.as_slice()));
         t.dels = FlatLists::new(t.actions.iter().map(|a| a.del.as_slice()));
         t.has_num_effects = t.actions.iter().map(|a| !a.effects.is_empty()).collect();
+        t.guards = t.actions.iter().map(resources::guards_of).collect();
+        t.producers = t.producer_lists();
+        t.guarded_vars = resources::count_guarded(&t.guards, task.vars.len());
         t.has_deadline = (t.actions.iter())
             .map(|a| {
                 a.pos
@@ -576,6 +597,12 @@ impl<'t> Trpg<'t> {
         self.deadlines.enabled = on;
     }
 
+    /// Counts the relaxed plan's consumption of guarded resources and adds
+    /// producers for a shortfall ([`resources`]); on by default.
+    pub fn use_resource_accounting(&mut self, on: bool) {
+        self.resource_accounting = on;
+    }
+
     /// Chooses the graph ([`Relaxation::Auto`] resolves by the task).
     pub fn set_relaxation(&mut self, r: Relaxation) {
         self.relaxation = r.for_task(self.task);
@@ -619,6 +646,12 @@ impl<'t> Trpg<'t> {
             view,
         };
         let s = &now;
+        let open_actions: Vec<usize> = s.open.iter().map(|o| o.action.index()).collect();
+        if self.end_conflicts.deadlocked(&open_actions) {
+            spare.open = now.open;
+            *self.spare.lock().unwrap_or_else(|e| e.into_inner()) = spare;
+            return Ok(None);
+        }
         // The timed graph falls back to the counting one when capped;
         // a capped counting graph keeps the state with a weak estimate.
         let built = match self.relaxation {
@@ -1074,10 +1107,9 @@ impl<'t> Trpg<'t> {
                 ex.choose(e, 1);
             }
         }
-        for layer in (1..=top as usize + 1).rev() {
-            while let Some(goal) = ex.agenda.get_mut(layer).and_then(Vec::pop) {
-                ex.achieve(goal, layer as u32);
-            }
+        ex.run_agenda();
+        if self.resource_accounting {
+            ex.account_resources();
         }
         let mut h = 0u32;
         let mut helpful = Vec::new();
@@ -1150,6 +1182,15 @@ struct Extraction<'a, 't> {
 }
 
 impl Extraction<'_, '_> {
+    /// Achieves the goals on the agenda, from the top layer down.
+    fn run_agenda(&mut self) {
+        for layer in (1..self.agenda.len()).rev() {
+            while let Some(goal) = self.agenda.get_mut(layer).and_then(Vec::pop) {
+                self.achieve(goal, layer as u32);
+            }
+        }
+    }
+
     fn push(&mut self, goal: Goal, layer: u32) {
         if layer == 0 || layer == INF {
             return;
