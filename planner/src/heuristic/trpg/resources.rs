@@ -205,9 +205,9 @@ impl Extraction<'_, '_> {
                             b.floor = b.floor.min(g.k + delta);
                         }
                     } else {
-                        // Assignments produce once, whatever the count.
-                        let times = if e.op == AssignOp::Assign { 1 } else { count };
-                        b.produced += delta * f64::from(times);
+                        // An assignment repeated after spending refills
+                        // at least what it refills from the state.
+                        b.produced += delta * f64::from(count);
                     }
                 }
             }
