@@ -326,3 +326,143 @@ fn durative_gains_accumulate_once_per_duration() {
     counting.set_relaxation(Relaxation::Counting);
     assert!(counting.estimate(&s0).is_some(), "time ignored");
 }
+
+/// An instantaneous action: fact preconditions `pre`, numeric preconditions
+/// `num`, adds, deletes and numeric effects.
+fn step(
+    name: &str,
+    pre: &[u32],
+    num: Vec<NumCond>,
+    add: &[u32],
+    eff: Vec<NumEffect>,
+) -> GroundAction {
+    GroundAction {
+        schema: pddl::Symbol::intern(name),
+        args: vec![],
+        durative: false,
+        start_cond: Condition {
+            pos: facts(pre),
+            num,
+            ..Condition::default()
+        },
+        start_eff: Effects {
+            add: facts(add),
+            num: eff,
+            ..Effects::default()
+        },
+        inv: Condition::default(),
+        end_cond: Condition::default(),
+        end_eff: Effects::default(),
+        duration: DurationBounds::default(),
+        continuous: vec![],
+    }
+}
+
+/// `(energy) >= k`.
+fn energy_at_least(k: f64) -> NumCond {
+    NumCond {
+        expr: LinExpr {
+            constant: -k,
+            ..LinExpr::var(VarId(0))
+        },
+        op: CompOp::Ge,
+    }
+}
+
+fn energy_change(op: AssignOp, amount: f64) -> NumEffect {
+    NumEffect {
+        var: VarId(0),
+        op,
+        expr: LinExpr::constant(amount),
+    }
+}
+
+/// Facts 0 `at-a` (true), 1 `at-b`, 2 `at-c`; `(energy)` starts at 10.
+/// `move-ab` and `move-bc` each need 8 and spend 8; `recharge` (at `a`)
+/// adds 20.
+fn energy_task() -> Task {
+    let mv = |name, from, to| {
+        let spend = energy_change(AssignOp::Decrease, 8.0);
+        step(
+            name,
+            &[from],
+            vec![energy_at_least(8.0)],
+            &[to],
+            vec![spend],
+        )
+    };
+    let recharge = step(
+        "recharge",
+        &[0],
+        vec![],
+        &[],
+        vec![energy_change(AssignOp::Increase, 20.0)],
+    );
+    Task {
+        facts: vec![fact("at-a"), fact("at-b"), fact("at-c")],
+        init: facts(&[0]),
+        actions: vec![mv("move-ab", 0, 1), mv("move-bc", 1, 2), recharge],
+        goal: needs(&[2]),
+        vars: vec![NumVar {
+            name: "(energy)".into(),
+            init: Some(10.0),
+        }],
+        ..Task::default()
+    }
+}
+
+#[test]
+fn the_relaxed_plan_pays_for_the_energy_it_spends() {
+    let task = energy_task();
+    let s0 = Snapshot::initial(&task);
+    let mut trpg = Trpg::new(&task);
+    trpg.use_resource_accounting(false);
+    let plain = trpg.estimate(&s0).unwrap();
+    assert_eq!(plain.h, 2, "the interval relaxation ignores the spending");
+    trpg.use_resource_accounting(true);
+    let e = trpg.estimate(&s0).unwrap();
+    assert_eq!(e.h, 3, "two moves spend 16 of 10 units: one recharge");
+    let recharge = Snap::Instant(ActionId(2));
+    assert!(e.helpful.contains(&recharge), "{:?}", e.helpful);
+    // With enough energy nothing is added.
+    let mut rich = Snapshot::initial(&task);
+    rich.values = vec![Some(16.0)];
+    assert_eq!(trpg.estimate(&rich).unwrap().h, 2);
+}
+
+/// Two durative actions each needing `calibrated` (fact 0) over all and
+/// deleting it at their end; fact 1 `done` is the goal.
+fn shared_calibration() -> Task {
+    let mut shoot = job("shoot", 5.0, &[0], &[], &[1], 0.0);
+    shoot.inv = needs(&[0]);
+    shoot.end_eff.del = facts(&[0]);
+    let mut other = shoot.clone();
+    other.schema = pddl::Symbol::intern("shoot-other");
+    Task {
+        facts: vec![fact("calibrated"), fact("done")],
+        init: facts(&[0]),
+        actions: vec![shoot, other],
+        goal: needs(&[1]),
+        ..Task::default()
+    }
+}
+
+#[test]
+fn open_actions_whose_ends_break_each_others_invariants_are_a_dead_end() {
+    let task = shared_calibration();
+    let open = |a: u32| OpenStep {
+        action: ActionId(a),
+        start: 0,
+        min_duration: 5,
+        duration: 5.0,
+    };
+    let trpg = Trpg::new(&task);
+    let mut s = Snapshot::initial(&task);
+    s.open = vec![open(0)];
+    assert!(trpg.estimate(&s).is_some(), "one open action can end");
+    s.open = vec![open(0), open(1)];
+    assert!(
+        trpg.estimate(&s).is_none(),
+        "either end breaks the other's over-all condition"
+    );
+}

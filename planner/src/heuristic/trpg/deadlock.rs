@@ -54,8 +54,14 @@ impl EndConflicts {
         for a in &task.actions {
             let del = sorted(a.end_eff.del.clone());
             let add = sorted(a.end_eff.add.clone());
-            let net_del = del.iter().filter(|f| add.binary_search(f).is_err()).copied();
-            let net_add = add.iter().filter(|f| del.binary_search(f).is_err()).copied();
+            let net_del = del
+                .iter()
+                .filter(|f| add.binary_search(f).is_err())
+                .copied();
+            let net_add = add
+                .iter()
+                .filter(|f| del.binary_search(f).is_err())
+                .copied();
             out.breaks_pos.push(net_del.collect());
             out.breaks_neg.push(net_add.collect());
             out.inv_pos.push(sorted(a.inv.pos.clone()));
@@ -65,8 +71,8 @@ impl EndConflicts {
             let needed: Vec<FactId> = sorted(inv.iter().flatten().copied().collect());
             breaks.iter().any(|b| meet(b, &needed))
         };
-        out.any = breaks_any(&out.breaks_pos, &out.inv_pos)
-            || breaks_any(&out.breaks_neg, &out.inv_neg);
+        out.any =
+            breaks_any(&out.breaks_pos, &out.inv_pos) || breaks_any(&out.breaks_neg, &out.inv_neg);
         out
     }
 
@@ -88,9 +94,8 @@ impl EndConflicts {
         }
         let mut left: Vec<usize> = open.to_vec();
         loop {
-            let free = (0..left.len()).find(|&i| {
-                (0..left.len()).all(|j| j == i || !self.blocks(left[i], left[j]))
-            });
+            let free = (0..left.len())
+                .find(|&i| (0..left.len()).all(|j| j == i || !self.blocks(left[i], left[j])));
             match free {
                 Some(i) => {
                     left.swap_remove(i);

@@ -122,7 +122,12 @@ impl Extraction<'_, '_> {
         if self.t.guarded_vars == 0 {
             return;
         }
-        let vars0: Vec<Option<Interval>> = self.s.values.iter().map(|v| v.map(Interval::point)).collect();
+        let vars0: Vec<Option<Interval>> = self
+            .s
+            .values
+            .iter()
+            .map(|v| v.map(Interval::point))
+            .collect();
         for _ in 0..ROUNDS {
             let balances = self.balances(&vars0);
             let mut added = false;
@@ -198,9 +203,11 @@ impl Extraction<'_, '_> {
                         b.consumed += -delta * f64::from(count);
                         // A guarded consumer leaves at least its threshold
                         // less its consumption.
-                        let guard = self.t.guards.get(i).and_then(|gs| {
-                            gs.iter().find(|g| g.var == var && g.dir == b.dir)
-                        });
+                        let guard = self
+                            .t
+                            .guards
+                            .get(i)
+                            .and_then(|gs| gs.iter().find(|g| g.var == var && g.dir == b.dir));
                         if let Some(g) = guard {
                             b.floor = b.floor.min(g.k + delta);
                         }
@@ -218,9 +225,20 @@ impl Extraction<'_, '_> {
 
     /// The reached relaxed action adding most to `dir * var` in one
     /// application (ties: the earliest layer, then the lowest index).
-    fn best_producer(&self, var: u32, dir: f64, vars0: &[Option<Interval>]) -> Option<(f64, usize)> {
+    fn best_producer(
+        &self,
+        var: u32,
+        dir: f64,
+        vars0: &[Option<Interval>],
+    ) -> Option<(f64, usize)> {
         let mut best: Option<(f64, u32, usize)> = None;
-        for &i in self.t.producers.get(var as usize).map(Vec::as_slice).unwrap_or(&[]) {
+        for &i in self
+            .t
+            .producers
+            .get(var as usize)
+            .map(Vec::as_slice)
+            .unwrap_or(&[])
+        {
             let i = i as usize;
             let l = self.g.action_layer.get(i).copied().unwrap_or(INF);
             if l == INF {
