@@ -63,7 +63,7 @@ pub(super) fn guard_of(c: &NumCond) -> Option<Guard> {
 /// The guards of a relaxed action's conditions.
 pub(super) fn guards_of(a: &RelaxedAction) -> Vec<Guard> {
     let mut out: Vec<Guard> = a.num.iter().filter_map(guard_of).collect();
-    out.sort_by(|x, y| (x.var, x.dir > 0.0).cmp(&(y.var, y.dir > 0.0)));
+    out.sort_by_key(|g| (g.var, g.dir > 0.0));
     out
 }
 
