@@ -502,7 +502,15 @@ impl<'t> Trpg<'t> {
         t.has_num_effects = t.actions.iter().map(|a| !a.effects.is_empty()).collect();
         t.guards = t.actions.iter().map(resources::guards_of).collect();
         t.producers = t.producer_lists();
-        t.guarded_vars = resources::count_guarded(&t.guards, task.vars.len());
+        // Continuous change is accounted by its own relaxation
+        // ([`super::continuous`]): concurrent rates on one variable sum,
+        // which an order-free balance of amounts cannot see.
+        let continuous = task.actions.iter().any(|a| !a.continuous.is_empty());
+        t.guarded_vars = if continuous {
+            0
+        } else {
+            resources::count_guarded(&t.guards, task.vars.len())
+        };
         t.has_deadline = (t.actions.iter())
             .map(|a| {
                 a.pos
