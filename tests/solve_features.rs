@@ -181,14 +181,17 @@ fn til_window_holds_the_observation() {
 
 #[test]
 fn tif_reward_needs_a_well_timed_end() {
+    // Only an end inside (10, 20] earns 5; post-processing extends the first
+    // plan with every search that still fits there: four, back to back.
     let (plan, value) = solve("tif-reward");
-    assert_eq!(value, Some(5.0));
-    assert_eq!(metric_line(&plan), Some(5.0));
-    let end = steps(&plan)
-        .iter()
-        .map(|x| x.0 + x.2.unwrap())
-        .fold(0.0, f64::max);
-    assert!(end > 10.0 && end < 20.0, "{plan}");
+    assert_eq!(value, Some(20.0), "{plan}");
+    assert_eq!(metric_line(&plan), Some(20.0));
+    let searches = steps(&plan);
+    assert_eq!(searches.len(), 4, "{plan}");
+    for x in &searches {
+        let end = x.0 + x.2.unwrap();
+        assert!(end > 10.0 && end < 20.0, "{plan}");
+    }
 }
 
 #[test]
@@ -500,10 +503,11 @@ fn generated_uav_mission_reward_improves() {
     for w in values.windows(2) {
         assert!(w[1] > w[0], "reward does not increase: {values:?}");
     }
-    // The first plan flies one pattern at its base reward (spiral2: half of
-    // its 0.3592 peak, the paper's base/peak profile); later ones fly more.
+    // The first plan flies at least one pattern at its base reward (spiral2:
+    // half of its 0.3592 peak, the paper's base/peak profile); post-processing
+    // extends it with patterns that still fit, and later plans fly more.
     assert!(
-        values[0].is_some_and(|v| (v - 0.1796).abs() < 1e-6),
+        values[0].is_some_and(|v| v >= 0.1796 - 1e-6),
         "{values:?}"
     );
     let file = r.plan.expect("plan file written");
