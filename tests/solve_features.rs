@@ -506,10 +506,7 @@ fn generated_uav_mission_reward_improves() {
     // The first plan flies at least one pattern at its base reward (spiral2:
     // half of its 0.3592 peak, the paper's base/peak profile); post-processing
     // extends it with patterns that still fit, and later plans fly more.
-    assert!(
-        values[0].is_some_and(|v| v >= 0.1796 - 1e-6),
-        "{values:?}"
-    );
+    assert!(values[0].is_some_and(|v| v >= 0.1796 - 1e-6), "{values:?}");
     let file = r.plan.expect("plan file written");
     assert_eq!(
         file.trim_end(),
