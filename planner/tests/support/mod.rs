@@ -1,1 +1,2 @@
+pub mod continuous;
 pub mod uav_optimum;
