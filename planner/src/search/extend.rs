@@ -45,7 +45,7 @@ pub fn extend_at_end(
     limits: &Limits,
     plan: Plan,
 ) -> Plan {
-    let Some(mut best_cost) = criterion.cost(&plan) else {
+    let Some(best_cost) = criterion.cost(&plan) else {
         return plan;
     };
     let task = succ.task();
@@ -93,41 +93,43 @@ pub fn extend_at_end(
             Some((ActionId(a as u32), duration(a)?, take))
         })
         .collect();
-    let mut best = plan;
-    let mut replays = 0usize;
-    'grow: while let Some(final_fact) = final_member(succ, &best, sequence) {
+    // The transition from member `from` to member `to`: `Some(None)` when
+    // none is needed, `None` when no action makes it.
+    let link = |from: u32, to: u32| -> Option<Option<(ActionId, Ticks)>> {
+        if from == to {
+            Some(None)
+        } else {
+            transitions.get(&(from, to)).map(|&t| Some(t))
+        }
+    };
+    let mut trials = Trials {
+        succ,
+        criterion,
+        limits,
+        best: plan,
+        best_cost,
+        replays: 0,
+    };
+    'grow: while let Some(final_fact) = final_member(succ, &trials.best, sequence) {
         let at = index[final_fact.index()];
         for &(gain, d, take) in &gains {
-            let transition = if take == at {
-                None
-            } else {
-                match transitions.get(&(at, take)) {
-                    Some(&t) => Some(t),
-                    None => continue,
-                }
+            let Some(transition) = link(at, take) else {
+                continue;
             };
-            if replays >= MAX_REPLAYS || limits.check(0).is_some() {
-                break 'grow;
-            }
-            replays += 1;
             let ext = Extension {
                 transition,
                 gain: (gain, d),
             };
-            let Some(p) = replay::replay(succ, &appended(succ, &best, &ext)) else {
-                continue;
-            };
-            if let Some(cost) = criterion.cost(&p) {
-                if criterion.improves(cost, best_cost) {
-                    best_cost = cost;
-                    best = p;
-                    continue 'grow;
-                }
+            match trials.attempt(|best| appended(succ, best, &ext)) {
+                Trial::Better => continue 'grow,
+                Trial::NotBetter => {}
+                Trial::OutOfBudget => break 'grow,
             }
         }
         // Repeat a gain in place: back to its start, once more, then on as
         // before (it gives the same fact again, so the rest still applies).
-        let seq = full_sequence(succ, &best);
+        let seq = full_sequence(succ, &trials.best);
+        let steps = trials.best.steps.len();
         for (i, h) in seq.iter().enumerate() {
             let Kind::End(action) = h.kind else { continue };
             let Some(&(gain, d, take)) = gains.iter().find(|g| g.0 == action) else {
@@ -136,36 +138,61 @@ pub fn extend_at_end(
             let Some(give) = take_give(&task.actions[gain.index()], &index).1 else {
                 continue;
             };
-            let transition = if give == take {
-                None
-            } else {
-                match transitions.get(&(give, take)) {
-                    Some(&t) => Some(t),
-                    None => continue,
-                }
+            let Some(transition) = link(give, take) else {
+                continue;
             };
-            if replays >= MAX_REPLAYS || limits.check(0).is_some() {
-                break 'grow;
-            }
-            replays += 1;
             let ext = Extension {
                 transition,
                 gain: (gain, d),
             };
-            let Some(p) = replay::replay(succ, &inserted(&seq, i, &ext, best.steps.len())) else {
-                continue;
-            };
-            if let Some(cost) = criterion.cost(&p) {
-                if criterion.improves(cost, best_cost) {
-                    best_cost = cost;
-                    best = p;
-                    continue 'grow;
-                }
+            match trials.attempt(|_| inserted(&seq, i, &ext, steps)) {
+                Trial::Better => continue 'grow,
+                Trial::NotBetter => {}
+                Trial::OutOfBudget => break 'grow,
             }
         }
         break;
     }
-    best
+    trials.best
+}
+
+/// The best plan so far and the replays spent on candidates.
+struct Trials<'a, 's> {
+    succ: &'a Successors<'s>,
+    criterion: &'a Criterion,
+    limits: &'a Limits,
+    best: Plan,
+    best_cost: f64,
+    replays: usize,
+}
+
+enum Trial {
+    Better,
+    NotBetter,
+    OutOfBudget,
+}
+
+impl Trials<'_, '_> {
+    /// Replays the candidate `build` makes from the best plan and keeps it
+    /// when its cost is strictly better; nothing is built once the replay
+    /// budget or the search's limits are spent.
+    fn attempt(&mut self, build: impl FnOnce(&Plan) -> Vec<Happening>) -> Trial {
+        if self.replays >= MAX_REPLAYS || self.limits.check(0).is_some() {
+            return Trial::OutOfBudget;
+        }
+        self.replays += 1;
+        let Some(plan) = replay::replay(self.succ, &build(&self.best)) else {
+            return Trial::NotBetter;
+        };
+        match self.criterion.cost(&plan) {
+            Some(cost) if self.criterion.improves(cost, self.best_cost) => {
+                self.best_cost = cost;
+                self.best = plan;
+                Trial::Better
+            }
+            _ => Trial::NotBetter,
+        }
+    }
 }
 
 /// `seq` with `ext` inserted after happening `i`, every later action
