@@ -103,9 +103,32 @@ impl Expr {
             }
         }
     }
+
+    /// Appends every variable the expression reads (with repeats).
+    pub fn push_vars(&self, out: &mut Vec<VarId>) {
+        match self {
+            Expr::Var(v) => out.push(*v),
+            Expr::Neg(x) => x.push_vars(out),
+            Expr::Bin(_, a, b) => {
+                a.push_vars(out);
+                b.push_vars(out);
+            }
+            Expr::Const(_) | Expr::Duration => {}
+        }
+    }
 }
 
 impl LinExpr {
+    /// The variables the expression reads: its linear terms, then its
+    /// non-linear remainder's (with repeats).
+    pub fn vars(&self) -> Vec<VarId> {
+        let mut out: Vec<VarId> = self.terms.iter().map(|t| t.0).collect();
+        if let Some(tree) = &self.nonlinear {
+            tree.push_vars(&mut out);
+        }
+        out
+    }
+
     pub fn constant(c: f64) -> LinExpr {
         LinExpr {
             constant: c,

@@ -192,10 +192,7 @@ fn solo_run(
             let mut rate = Poly::constant(0.0);
             let mut ready = true;
             for c in a.continuous.iter().filter(|c| c.var == v) {
-                let mut reads: Vec<_> = c.rate.terms.iter().map(|t| t.0).collect();
-                if let Some(tree) = &c.rate.nonlinear {
-                    tree_vars(tree, &mut reads);
-                }
+                let reads = c.rate.vars();
                 if reads
                     .iter()
                     .any(|r| targets.contains(r) && !traj.iter().any(|(x, _)| x == r))
@@ -219,19 +216,6 @@ fn solo_run(
         .map(|(v, p)| (*v, p.at(duration) - p.at(0.0)))
         .collect();
     Some((duration, changes))
-}
-
-fn tree_vars(e: &crate::task::Expr, out: &mut Vec<crate::task::VarId>) {
-    use crate::task::Expr;
-    match e {
-        Expr::Var(v) => out.push(*v),
-        Expr::Neg(x) => tree_vars(x, out),
-        Expr::Bin(_, a, b) => {
-            tree_vars(a, out);
-            tree_vars(b, out);
-        }
-        Expr::Const(_) | Expr::Duration => {}
-    }
 }
 
 /// Adds to `cond` (the end snap's condition, invariants included) a copy of

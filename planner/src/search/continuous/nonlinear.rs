@@ -23,7 +23,7 @@ use super::ContinuousModel;
 use crate::schedule::poly::{expr_poly, Poly, Traj, MAX_DEGREE};
 use crate::schedule::{to_units, Ticks, TICKS_PER_UNIT};
 use crate::search::state::{OpenAction, State, NO_MAX};
-use crate::task::{BinOp, CompOp, Expr, LinExpr, NumCond, Task, VarId};
+use crate::task::{BinOp, CompOp, Expr, NumCond, Task, VarId};
 
 /// Absolute tolerance of a comparison over an interval (as the rows').
 const TOLERANCE: f64 = crate::schedule::linear::ROW_TOLERANCE;
@@ -63,7 +63,7 @@ pub fn check(task: &Task, continuous_vars: &[bool]) -> Result<Exact, &'static st
                 .min
                 .iter()
                 .chain(&a.duration.max)
-                .any(|e| reads_vars(e).into_iter().any(changing))
+                .any(|e| e.vars().into_iter().any(changing))
         {
             return Err("duration bounds that read a continuously changing variable, with non-linear continuous change");
         }
@@ -79,10 +79,7 @@ pub fn check(task: &Task, continuous_vars: &[bool]) -> Result<Exact, &'static st
                     return Err("rational continuous change (a rate divided by a continuously changing expression)");
                 }
             }
-            let reads: Vec<VarId> = reads_vars(&c.rate)
-                .into_iter()
-                .filter(|&v| changing(v))
-                .collect();
+            let reads: Vec<VarId> = c.rate.vars().into_iter().filter(|&v| changing(v)).collect();
             match deps.iter_mut().find(|(v, _)| *v == c.var) {
                 Some((_, d)) => d.extend(reads),
                 None => deps.push((c.var, reads)),
@@ -105,26 +102,6 @@ pub fn check(task: &Task, continuous_vars: &[bool]) -> Result<Exact, &'static st
     Ok(Exact { order })
 }
 
-fn reads_vars(e: &LinExpr) -> Vec<VarId> {
-    let mut out: Vec<VarId> = e.terms.iter().map(|t| t.0).collect();
-    if let Some(t) = &e.nonlinear {
-        tree_vars(t, &mut out);
-    }
-    out
-}
-
-fn tree_vars(e: &Expr, out: &mut Vec<VarId>) {
-    match e {
-        Expr::Var(v) => out.push(*v),
-        Expr::Neg(x) => tree_vars(x, out),
-        Expr::Bin(_, a, b) => {
-            tree_vars(a, out);
-            tree_vars(b, out);
-        }
-        Expr::Const(_) | Expr::Duration => {}
-    }
-}
-
 fn tree_reads_duration(e: &Expr) -> bool {
     match e {
         Expr::Duration => true,
@@ -138,7 +115,7 @@ fn divides_by_changing(e: &Expr, changing: &dyn Fn(VarId) -> bool) -> bool {
     match e {
         Expr::Bin(op, a, b) => {
             let mut below = Vec::new();
-            tree_vars(b, &mut below);
+            b.push_vars(&mut below);
             (*op == BinOp::Div && below.into_iter().any(changing))
                 || divides_by_changing(a, changing)
                 || divides_by_changing(b, changing)
