@@ -654,8 +654,11 @@ impl<'t> Trpg<'t> {
             view,
         };
         let s = &now;
-        let open_actions: Vec<usize> = s.open.iter().map(|o| o.action.index()).collect();
-        if self.end_conflicts.deadlocked(&open_actions) {
+        if self.end_conflicts.may_deadlock(s.open.len())
+            && self
+                .end_conflicts
+                .deadlocked(&s.open.iter().map(|o| o.action.index()).collect::<Vec<_>>())
+        {
             spare.open = now.open;
             *self.spare.lock().unwrap_or_else(|e| e.into_inner()) = spare;
             return Ok(None);

@@ -88,8 +88,14 @@ impl EndConflicts {
     /// True when the open actions (task action indices, one entry per open
     /// instance) cannot all end: repeatedly ending one whose end blocks no
     /// other open action leaves some open.
+    /// Whether `open_count` open actions can deadlock at all (cheap: lets the
+    /// caller skip collecting them).
+    pub(super) fn may_deadlock(&self, open_count: usize) -> bool {
+        self.any && open_count >= 2
+    }
+
     pub(super) fn deadlocked(&self, open: &[usize]) -> bool {
-        if !self.any || open.len() < 2 {
+        if !self.may_deadlock(open.len()) {
             return false;
         }
         let mut left: Vec<usize> = open.to_vec();
