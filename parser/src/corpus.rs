@@ -76,3 +76,12 @@ pub fn pairs(folder: &Path) -> std::io::Result<Vec<Pair>> {
         })
         .collect())
 }
+
+/// The row of `folder/pairs.tsv` whose problem file is named `problem`
+/// (`None` when the folder or the row is absent).
+pub fn find(folder: &Path, problem: &str) -> Option<Pair> {
+    pairs(folder)
+        .ok()?
+        .into_iter()
+        .find(|p| p.problem.ends_with(problem))
+}

@@ -115,9 +115,7 @@ fn corpus_sample_is_planned_validly_by_both() {
         ("ipc2002-time/driverlog-automatic", "p04.pddl"),
         ("ipc2011-temporal-satisficing/floor-tile", "p01.pddl"),
     ] {
-        let dir = root.join(folder);
-        let pairs = pddl::corpus::pairs(&dir).unwrap_or_default();
-        let Some(pair) = pairs.iter().find(|p| p.problem.ends_with(problem)) else {
+        let Some(pair) = pddl::corpus::find(&root.join(folder), problem) else {
             continue;
         };
         for first_search in [FirstSearch::LazyGreedy, FirstSearch::Compressed] {

@@ -130,9 +130,7 @@ fn corpus_sample_first_plans_are_valid_and_no_worse() {
         ("ipc2002-time/zenotravel-automatic", "p04.pddl"),
         ("ipc2008-temporal-satisficing/elevator-strips", "p01.pddl"),
     ] {
-        let dir = root.join(folder);
-        let pairs = pddl::corpus::pairs(&dir).unwrap_or_default();
-        let Some(pair) = pairs.iter().find(|p| p.problem.ends_with(problem)) else {
+        let Some(pair) = pddl::corpus::find(&root.join(folder), problem) else {
             continue;
         };
         first_plan_no_worse(&pair.domain, &pair.problem);
