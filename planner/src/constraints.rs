@@ -524,8 +524,8 @@ fn compile_into(
         if let Some(v) = violated {
             ev.effects.conditional.push(ConditionalEffect {
                 cond: as_condition(negate(&check)),
-                add: thin_vec![v],
-                del: ThinVec::new(),
+                add: FactList::from([v]),
+                del: FactList::new(),
                 num: ThinVec::new(),
             });
         }
@@ -571,8 +571,8 @@ fn soft_monitor(
             holds.push(Formula::NotFact(v));
             Some(ConditionalEffect {
                 cond: as_condition(negate(&check)),
-                add: thin_vec![v],
-                del: ThinVec::new(),
+                add: FactList::from([v]),
+                del: FactList::new(),
                 num: ThinVec::new(),
             })
         }

@@ -17,6 +17,13 @@ pub use pddl::Symbol;
 /// (benchmarks/results/grounder.md).
 pub use thin_vec::{thin_vec, ThinVec};
 
+mod compact;
+pub use compact::{CompactList, Word32};
+use std::sync::Arc;
+
+/// A list of facts of a condition or effect (one word; one fact inline).
+pub type FactList = CompactList<FactId>;
+
 /// A ground atom (propositional fact).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct FactId(pub u32);
@@ -232,8 +239,8 @@ impl Formula {
 /// condition, and every complex formula must hold.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Condition {
-    pub pos: ThinVec<FactId>,
-    pub neg: ThinVec<FactId>,
+    pub pos: FactList,
+    pub neg: FactList,
     pub num: ThinVec<NumCond>,
     pub complex: ThinVec<Formula>,
 }
@@ -265,8 +272,8 @@ pub struct NumEffect {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct ConditionalEffect {
     pub cond: Condition,
-    pub add: ThinVec<FactId>,
-    pub del: ThinVec<FactId>,
+    pub add: FactList,
+    pub del: FactList,
     pub num: ThinVec<NumEffect>,
 }
 
@@ -274,8 +281,8 @@ pub struct ConditionalEffect {
 /// adds (a fact both deleted and added ends true), as in PDDL 2.1.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Effects {
-    pub add: ThinVec<FactId>,
-    pub del: ThinVec<FactId>,
+    pub add: FactList,
+    pub del: FactList,
     pub num: ThinVec<NumEffect>,
     pub conditional: ThinVec<ConditionalEffect>,
 }
@@ -316,112 +323,107 @@ pub struct ContinuousEffect {
 /// `<=` and `>=`, as VAL reads them).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct DurationBounds {
-    pub min: OneOrMany<LinExpr>,
-    pub max: OneOrMany<LinExpr>,
+    pub min: SharedList<LinExpr>,
+    pub max: SharedList<LinExpr>,
 }
 
-/// A list that keeps a single element inline and more on the heap: a
-/// duration bound is almost always one expression, and a heap block for it
-/// cost more than the expression itself on tasks of millions of actions.
-/// Derefs to a slice, as [`ThinVec`] does.
-#[derive(Clone)]
-pub struct OneOrMany<T>(Items<T>);
+/// A list shared between its clones: the duration bounds of a ground
+/// action. Millions of actions have a handful of distinct constant
+/// durations; the grounder builds each of those once and every action that
+/// has it points to the same block (two words, no heap block of its own;
+/// `min` and `max` of an equality share one too). Derefs to a slice, as
+/// [`CompactList`] does; writing through it (`DerefMut`, `push`) copies a
+/// shared block first, so a clone never sees another's change.
+pub struct SharedList<T>(Option<Arc<[T]>>);
 
-#[derive(Clone)]
-enum Items<T> {
-    Empty,
-    One(T),
-    Many(ThinVec<T>),
-}
-
-impl<T> OneOrMany<T> {
+impl<T> SharedList<T> {
     pub const fn new() -> Self {
-        OneOrMany(Items::Empty)
+        SharedList(None)
     }
 
-    pub fn push(&mut self, item: T) {
-        self.0 = match std::mem::replace(&mut self.0, Items::Empty) {
-            Items::Empty => Items::One(item),
-            Items::One(first) => Items::Many(thin_vec![first, item]),
-            Items::Many(mut items) => {
-                items.push(item);
-                Items::Many(items)
-            }
-        };
-    }
-
-    /// Frees spare heap capacity; one element or none moves inline.
-    pub fn shrink_to_fit(&mut self) {
-        if let Items::Many(items) = &mut self.0 {
-            if items.len() > 1 {
-                items.shrink_to_fit();
-                return;
-            }
-            self.0 = match items.pop() {
-                Some(item) => Items::One(item),
-                None => Items::Empty,
-            };
+    /// The list of `items`, sharing their block.
+    pub fn shared(items: Arc<[T]>) -> Self {
+        if items.is_empty() {
+            SharedList(None)
+        } else {
+            SharedList(Some(items))
         }
     }
+
+    /// True when both lists point to the same block (or both are empty).
+    pub fn shares_with(&self, other: &Self) -> bool {
+        match (&self.0, &other.0) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        }
+    }
+
+    /// Kept for the grounder's last pass: a shared list has no spare capacity.
+    pub fn shrink_to_fit(&mut self) {}
 }
 
-impl<T> Default for OneOrMany<T> {
-    fn default() -> Self {
-        OneOrMany::new()
+impl<T: Clone> SharedList<T> {
+    pub fn push(&mut self, item: T) {
+        let mut items: Vec<T> = self.0.take().map_or_else(Vec::new, |b| b.to_vec());
+        items.push(item);
+        self.0 = Some(items.into());
     }
 }
 
-impl<T> std::ops::Deref for OneOrMany<T> {
+impl<T> Clone for SharedList<T> {
+    fn clone(&self) -> Self {
+        SharedList(self.0.clone())
+    }
+}
+
+impl<T> Default for SharedList<T> {
+    fn default() -> Self {
+        SharedList::new()
+    }
+}
+
+impl<T> std::ops::Deref for SharedList<T> {
     type Target = [T];
     fn deref(&self) -> &[T] {
-        match &self.0 {
-            Items::Empty => &[],
-            Items::One(item) => std::slice::from_ref(item),
-            Items::Many(items) => items,
-        }
+        self.0.as_deref().unwrap_or(&[])
     }
 }
 
-impl<T> std::ops::DerefMut for OneOrMany<T> {
+impl<T: Clone> std::ops::DerefMut for SharedList<T> {
     fn deref_mut(&mut self) -> &mut [T] {
         match &mut self.0 {
-            Items::Empty => &mut [],
-            Items::One(item) => std::slice::from_mut(item),
-            Items::Many(items) => items,
+            Some(items) => Arc::make_mut(items),
+            None => &mut [],
         }
     }
 }
 
-impl<T: std::fmt::Debug> std::fmt::Debug for OneOrMany<T> {
+impl<T: std::fmt::Debug> std::fmt::Debug for SharedList<T> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_list().entries(self.iter()).finish()
     }
 }
 
-impl<T: PartialEq> PartialEq for OneOrMany<T> {
+impl<T: PartialEq> PartialEq for SharedList<T> {
     fn eq(&self, other: &Self) -> bool {
         **self == **other
     }
 }
 
-impl<T> From<Vec<T>> for OneOrMany<T> {
+impl<T> From<Vec<T>> for SharedList<T> {
     fn from(items: Vec<T>) -> Self {
-        items.into_iter().collect()
+        SharedList::shared(items.into())
     }
 }
 
-impl<T> FromIterator<T> for OneOrMany<T> {
+impl<T> FromIterator<T> for SharedList<T> {
     fn from_iter<I: IntoIterator<Item = T>>(iter: I) -> Self {
-        let mut out = OneOrMany::new();
-        for item in iter {
-            out.push(item);
-        }
-        out.shrink_to_fit();
-        out
+        iter.into_iter().collect::<Vec<T>>().into()
     }
 }
 
-impl<'a, T> IntoIterator for &'a OneOrMany<T> {
+impl<'a, T> IntoIterator for &'a SharedList<T> {
     type Item = &'a T;
     type IntoIter = std::slice::Iter<'a, T>;
     fn into_iter(self) -> Self::IntoIter {
@@ -429,7 +431,7 @@ impl<'a, T> IntoIterator for &'a OneOrMany<T> {
     }
 }
 
-impl<'a, T> IntoIterator for &'a mut OneOrMany<T> {
+impl<'a, T: Clone> IntoIterator for &'a mut SharedList<T> {
     type Item = &'a mut T;
     type IntoIter = std::slice::IterMut<'a, T>;
     fn into_iter(self) -> Self::IntoIter {
@@ -442,7 +444,7 @@ pub struct GroundAction {
     /// Schema name as written in the domain (interned exactly, not lowercased).
     pub schema: Symbol,
     /// Argument object names as written in the problem/domain (interned exactly).
-    pub args: ThinVec<Symbol>,
+    pub args: CompactList<Symbol>,
     pub durative: bool,
     /// Precondition (instantaneous) or `at start` condition (durative).
     pub start_cond: Condition,
@@ -738,17 +740,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn one_or_many_keeps_order_and_compares_as_a_slice() {
-        let mut list = OneOrMany::new();
+    fn a_shared_list_keeps_order_and_compares_as_a_slice() {
+        let mut list = SharedList::new();
         assert!(list.is_empty());
         list.push(LinExpr::constant(1.0));
         assert_eq!(list.len(), 1);
         list.push(LinExpr::constant(2.0));
         list.push(LinExpr::constant(3.0));
-        list.shrink_to_fit();
         let values: Vec<f64> = list.iter().map(|e| e.constant).collect();
         assert_eq!(values, [1.0, 2.0, 3.0]);
-        let same: OneOrMany<LinExpr> = vec![
+        let same: SharedList<LinExpr> = vec![
             LinExpr::constant(1.0),
             LinExpr::constant(2.0),
             LinExpr::constant(3.0),
@@ -762,26 +763,34 @@ mod tests {
         assert_ne!(list, same);
     }
 
+    /// Clones share one block until one of them is written; the write
+    /// copies it, so no other clone changes.
     #[test]
-    fn a_shrunk_list_of_one_moves_inline() {
-        let mut list: OneOrMany<u32> = vec![4, 5].into();
-        list.push(6);
-        let mut one: OneOrMany<u32> = OneOrMany::new();
-        one.push(7);
-        one.shrink_to_fit();
-        assert!(matches!(one.0, Items::One(7)));
-        let from_vec: OneOrMany<u32> = vec![9].into();
-        assert!(matches!(from_vec.0, Items::One(9)));
-        assert_eq!(&list[..], &[4, 5, 6]);
+    fn writing_a_shared_list_leaves_its_clones_alone() {
+        let bounds: Arc<[LinExpr]> = vec![LinExpr::constant(2.0)].into();
+        let min = SharedList::shared(bounds.clone());
+        let mut max = SharedList::shared(bounds);
+        assert!(min.shares_with(&max));
+        let copy = max.clone();
+        max[0].constant = 5.0;
+        assert!(!min.shares_with(&max));
+        assert_eq!(
+            (min[0].constant, copy[0].constant, max[0].constant),
+            (2.0, 2.0, 5.0)
+        );
+        max.push(LinExpr::constant(7.0));
+        assert_eq!(max.len(), 2);
+        assert_eq!(copy.len(), 1);
     }
 
     /// The layout that lets the largest corpus tasks fit in memory
-    /// (benchmarks/results/grounder.md): every list one pointer wide,
-    /// duration bounds inline.
+    /// (benchmarks/results/grounder.md): every list one word wide (one
+    /// fact or argument inline), duration bounds two words each.
     #[test]
     fn a_ground_action_stays_small() {
         assert_eq!(std::mem::size_of::<Condition>(), 32);
         assert_eq!(std::mem::size_of::<Effects>(), 32);
-        assert!(std::mem::size_of::<GroundAction>() <= 280);
+        assert_eq!(std::mem::size_of::<DurationBounds>(), 32);
+        assert!(std::mem::size_of::<GroundAction>() <= 216);
     }
 }

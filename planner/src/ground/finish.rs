@@ -106,7 +106,7 @@ impl Map {
             .filter(|&x| x != NONE)
             .map(FactId)
     }
-    fn facts(&self, v: &mut ThinVec<FactId>) {
+    fn facts(&self, v: &mut FactList) {
         let kept = self.remap_facts(v);
         v.truncate(kept);
         v.shrink_to_fit();
@@ -440,11 +440,15 @@ pub fn finish(
         map.cond(&mut a.end_cond);
         map.effects(&mut a.start_eff);
         map.effects(&mut a.end_eff);
-        a.duration
-            .min
-            .iter_mut()
-            .chain(a.duration.max.iter_mut())
-            .for_each(|e| map.lin(e));
+        // Only bounds that read variables are written: the others stay
+        // shared with every action that has the same constant bound.
+        let reads = |e: &LinExpr| !e.terms.is_empty() || e.nonlinear.is_some();
+        if a.duration.min.iter().any(reads) {
+            a.duration.min.iter_mut().for_each(|e| map.lin(e));
+        }
+        if a.duration.max.iter().any(reads) {
+            a.duration.max.iter_mut().for_each(|e| map.lin(e));
+        }
         for c in &mut a.continuous {
             c.var = map.var(c.var);
             map.lin(&mut c.rate);

@@ -125,14 +125,15 @@ pub struct Inst<'a> {
     obj_syms: Vec<pddl::Symbol>,
     /// A reused binding buffer for [`Inst::action`].
     binding: Vec<ObjId>,
+    /// The duration bound lists built so far that are one plain constant,
+    /// by the constant's bits: every action with that bound shares the block.
+    constant_bounds: FxHashMap<u64, std::sync::Arc<[LinExpr]>>,
     /// Checked while quantifiers expand (see [`Inst::with_deadline`]).
     deadline: Deadline,
     pub facts: Interner,
     pub vars: Interner,
     pub var_init: FxHashMap<Box<[u32]>, f64>,
     key: Vec<u32>,
-    /// Atoms the lifted fixpoint reached.
-    reached: &'a Reached,
     /// Per schema: the top-level positive atoms of its conditions that the
     /// lifted fixpoint did not join (the others hold for every candidate).
     schema_atoms: Vec<Vec<LAtom>>,
@@ -146,25 +147,56 @@ pub struct Inst<'a> {
     pub last_mentions: Option<[Mentioned; 3]>,
 }
 
+/// True when the two lists hold the same linear expressions bit for bit
+/// (`==` on `f64` would merge `0.0` and `-0.0`, and the dump tells them apart).
+fn same_bits(a: &[LinExpr], b: &[LinExpr]) -> bool {
+    let same = |x: &LinExpr, y: &LinExpr| {
+        x.constant.to_bits() == y.constant.to_bits()
+            && x.duration.to_bits() == y.duration.to_bits()
+            && x.nonlinear.is_none()
+            && y.nonlinear.is_none()
+            && x.terms.len() == y.terms.len()
+            && x.terms
+                .iter()
+                .zip(&y.terms)
+                .all(|(s, t)| s.0 == t.0 && s.1.to_bits() == t.1.to_bits())
+    };
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| same(x, y))
+}
+
 /// Splits a formula's top-level conjunction into a [`Condition`]; `None` when false.
 pub fn to_condition(f: Formula) -> Option<Condition> {
     let mut c = Condition::default();
-    let parts = match f {
-        Formula::True => Vec::new(),
-        Formula::False => return None,
-        Formula::And(v) => v,
-        f => vec![f],
-    };
-    for p in parts {
-        match p {
-            Formula::Fact(x) => c.pos.push(x),
-            Formula::NotFact(x) => c.neg.push(x),
-            Formula::Num(n) => c.num.push(n),
-            Formula::True => {}
-            Formula::False => return None,
-            other => c.complex.push(other),
-        }
+    if !add_conjunct(&mut c, f) {
+        return None;
     }
+    settle(c)
+}
+
+/// Adds one conjunct (a flat conjunction adds each part) to `c`; false when
+/// it is `False`.
+fn add_conjunct(c: &mut Condition, f: Formula) -> bool {
+    match f {
+        Formula::Fact(x) => c.pos.push(x),
+        Formula::NotFact(x) => c.neg.push(x),
+        Formula::Num(n) => c.num.push(n),
+        Formula::True => {}
+        Formula::False => return false,
+        Formula::And(parts) => {
+            for p in parts {
+                if !add_conjunct(c, p) {
+                    return false;
+                }
+            }
+        }
+        other => c.complex.push(other),
+    }
+    true
+}
+
+/// Sorts and deduplicates the facts of `c`; `None` when a fact is both
+/// required and excluded.
+fn settle(mut c: Condition) -> Option<Condition> {
     c.pos.sort_unstable();
     c.pos.dedup();
     c.neg.sort_unstable();
@@ -176,7 +208,9 @@ pub fn to_condition(f: Formula) -> Option<Condition> {
 }
 
 impl<'a> Inst<'a> {
-    pub fn new(l: &'a Lifted, u: &'a Universe, reached: &'a Reached) -> Inst<'a> {
+    /// `reached` is read here and by [`Inst::action`] only: the caller frees
+    /// it once the actions are built (millions of keys).
+    pub fn new(l: &'a Lifted, u: &'a Universe, reached: &Reached) -> Inst<'a> {
         let mut statics = KeySet::default();
         let mut k = Vec::new();
         for (p, args) in &l.init_atoms {
@@ -224,6 +258,7 @@ impl<'a> Inst<'a> {
                 .map(|o| pddl::Symbol::intern(u.name(o)))
                 .collect(),
             binding: Vec::new(),
+            constant_bounds: FxHashMap::default(),
             deadline: Deadline::default(),
             facts: Interner::with_arities(
                 // Static predicates and functions are folded, never interned.
@@ -241,7 +276,6 @@ impl<'a> Inst<'a> {
             ),
             var_init,
             key: Vec::new(),
-            reached,
             schema_atoms: reached.unjoined.clone(),
             dead_ends: 0,
             needs_mentions: l
@@ -434,6 +468,33 @@ impl<'a> Inst<'a> {
         })
     }
 
+    /// `to_condition(self.cond(c, b))` without building the top-level
+    /// conjunction: each conjunct goes straight into the condition (the
+    /// grounding of millions of actions allocated three vectors per
+    /// condition for it). Stops at the first false conjunct, as `cond` does.
+    pub fn condition(
+        &mut self,
+        c: &LCond,
+        b: &mut Vec<ObjId>,
+    ) -> Result<Option<Condition>, GroundError> {
+        let mut out = Condition::default();
+        match c {
+            LCond::And(parts) => {
+                for p in parts {
+                    if !add_conjunct(&mut out, self.cond(p, b)?) {
+                        return Ok(None);
+                    }
+                }
+            }
+            other => {
+                if !add_conjunct(&mut out, self.cond(other, b)?) {
+                    return Ok(None);
+                }
+            }
+        }
+        Ok(settle(out))
+    }
+
     /// Calls `f` for every assignment of `vars` (in `b`); `f` returns false to stop.
     pub fn expand(
         &mut self,
@@ -478,6 +539,19 @@ impl<'a> Inst<'a> {
         let mut eff = Effects::default();
         let mut ok = true;
         for g in groups {
+            if g.vars.is_empty() && matches!(g.cond, LCond::True) && g.nums.is_empty() {
+                // Plain literals (most groups): what the general path below
+                // does for them, without a conditional effect to fold back.
+                for a in &g.adds {
+                    let f = self.fact(a, b);
+                    eff.add.push(f);
+                }
+                for a in &g.dels {
+                    let f = self.fact(a, b);
+                    eff.del.push(f);
+                }
+                continue;
+            }
             let mut budget = MAX_EXPANSION;
             self.expand(&g.vars, 0, b, &mut budget, &mut |me, b| {
                 let cond = me.cond(&g.cond, b)?;
@@ -532,11 +606,43 @@ impl<'a> Inst<'a> {
         Ok(Some(eff))
     }
 
+    /// The duration bounds of one action, sharing blocks where they are the
+    /// same: `min` and `max` of an equality share one, and a bound that is
+    /// one plain constant shares the block of every other action with it.
+    fn duration_bounds(&mut self, min: Vec<LinExpr>, max: Vec<LinExpr>) -> DurationBounds {
+        let min = self.shared_bound(min);
+        let max = if same_bits(&max, &min) {
+            min.clone()
+        } else {
+            self.shared_bound(max)
+        };
+        DurationBounds { min, max }
+    }
+
+    fn shared_bound(&mut self, exprs: Vec<LinExpr>) -> SharedList<LinExpr> {
+        let plain = match exprs.as_slice() {
+            [e] if e.terms.is_empty() && e.nonlinear.is_none() && e.duration.to_bits() == 0 => {
+                Some(e.constant.to_bits())
+            }
+            _ => None,
+        };
+        let Some(bits) = plain else {
+            return exprs.into();
+        };
+        let block = self
+            .constant_bounds
+            .entry(bits)
+            .or_insert_with(|| exprs.into())
+            .clone();
+        SharedList::shared(block)
+    }
+
     /// Grounds schema `si` with parameters `args`; `None` when statically impossible.
     pub fn action(
         &mut self,
         si: usize,
         args: &[ObjId],
+        reached: &Reached,
     ) -> Result<Option<GroundAction>, GroundError> {
         let Some(s) = self.l.schemas.get(si) else {
             return Ok(None);
@@ -546,7 +652,7 @@ impl<'a> Inst<'a> {
         b.clear();
         b.resize(s.n_slots.max(args.len()), 0);
         b[..args.len()].copy_from_slice(args);
-        let out = self.action_in(si, s, args, &mut b);
+        let out = self.action_in(si, s, args, &mut b, reached);
         self.binding = b;
         out
     }
@@ -558,12 +664,13 @@ impl<'a> Inst<'a> {
         s: &'a Schema,
         args: &[ObjId],
         b: &mut Vec<ObjId>,
+        reached: &Reached,
     ) -> Result<Option<GroundAction>, GroundError> {
         let atoms = std::mem::take(&mut self.schema_atoms[si]);
         let mut dead = false;
         for a in &atoms {
             self.atom_key(a, b);
-            if !self.reached.contains(self.key.as_slice()) {
+            if !reached.contains(self.key.as_slice()) {
                 dead = true;
                 break;
             }
@@ -573,28 +680,30 @@ impl<'a> Inst<'a> {
             self.dead_ends += 1;
             return Ok(None);
         }
-        let mut conds = Vec::with_capacity(3);
-        for c in [&s.start, &s.inv, &s.end] {
-            let f = self.cond(c, b)?;
-            match to_condition(f) {
-                Some(c) => conds.push(c),
-                None => return Ok(None),
-            }
-        }
-        let mut duration = DurationBounds::default();
+        let Some(start_cond) = self.condition(&s.start, b)? else {
+            return Ok(None);
+        };
+        let Some(inv) = self.condition(&s.inv, b)? else {
+            return Ok(None);
+        };
+        let Some(end_cond) = self.condition(&s.end, b)? else {
+            return Ok(None);
+        };
+        let (mut min, mut max) = (Vec::new(), Vec::new());
         for d in &s.duration {
             let Value::Lin(v) = self.num(&d.expr, b, d.span)? else {
                 return Ok(None);
             };
             match d.op {
                 CompOp::Eq => {
-                    duration.min.push(v.expr.clone());
-                    duration.max.push(v.expr);
+                    min.push(v.expr.clone());
+                    max.push(v.expr);
                 }
-                CompOp::Le | CompOp::Lt => duration.max.push(v.expr),
-                CompOp::Ge | CompOp::Gt => duration.min.push(v.expr),
+                CompOp::Le | CompOp::Lt => max.push(v.expr),
+                CompOp::Ge | CompOp::Gt => min.push(v.expr),
             }
         }
+        let duration = self.duration_bounds(min, max);
         let lo = duration
             .min
             .iter()
@@ -646,12 +755,6 @@ impl<'a> Inst<'a> {
             m.iter_mut().for_each(mentions::normalise);
             self.last_mentions = Some(m);
         }
-        let mut it = conds.into_iter();
-        let (start_cond, inv, end_cond) = (
-            it.next().unwrap_or_default(),
-            it.next().unwrap_or_default(),
-            it.next().unwrap_or_default(),
-        );
         Ok(Some(GroundAction {
             schema: s.name.orig,
             args: args

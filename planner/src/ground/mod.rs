@@ -68,10 +68,11 @@ pub struct GroundOptions {
 
 /// Resident bytes per ground action while grounding (peak RSS over actions),
 /// measured on the largest corpus tasks with the compact action layout of
-/// `task.rs` (2026-12-17: 628 B on driverlog hand-coded p16 and p17, 701 B
-/// on depots hand-coded p06; it was ~1.27 KiB with a `Vec` per list),
-/// rounded up.
-pub const BYTES_PER_ACTION: usize = 750;
+/// `task.rs` (2026-12-18, `CompactList` fact lists and shared duration
+/// bounds: 347-360 B on driverlog hand-coded p17 and p18, 542 B on depots
+/// hand-coded p22, whose fact lists are longer; it was 628-710 B with a
+/// `ThinVec` per list and ~1.27 KiB with a `Vec`), rounded up.
+pub const BYTES_PER_ACTION: usize = 600;
 
 /// The memory the system can give without swapping (`MemAvailable` of
 /// `/proc/meminfo`), when known: the default for [`GroundOptions::max_bytes`].
@@ -214,10 +215,12 @@ pub fn ground(
     stats.reach_s = secs(t2 - t1);
 
     let mut inst = instantiate::Inst::new(&l, &u, &reached).with_deadline(deadline.clone());
-    // Reserved up front (growing a vector of ~600-byte actions copies it),
-    // but not beyond a million: candidates may be dropped, and a capped
-    // address space would fail on the reservation alone.
-    let mut actions = Vec::with_capacity(reached.n_actions().min(1 << 20));
+    // Reserved up front for every candidate: growing by doubling would
+    // reserve up to twice that (address space, which `ulimit -v` counts)
+    // and copy. Pages of candidates that instantiation drops are never
+    // touched, so they cost no resident memory; the estimate above
+    // (`BYTES_PER_ACTION`, over the inline size) has admitted the whole.
+    let mut actions = Vec::with_capacity(reached.n_actions());
     let mut args = Vec::new();
     let mut mentions = Vec::new();
     for i in 0..reached.n_actions() {
@@ -227,7 +230,7 @@ pub fn ground(
             return Err(e);
         }
         let si = reached.action(i, &mut args);
-        if let Some(a) = inst.action(si, &args)? {
+        if let Some(a) = inst.action(si, &args, &reached)? {
             if let Some(m) = inst.last_mentions.take() {
                 mentions.push((actions.len(), m));
             }
@@ -252,6 +255,9 @@ pub fn ground(
             axioms.push((pred, ax));
         }
     }
+    // The lifted fixpoint's keys are not read again: freed before the
+    // ground reachability builds its triggers over the actions.
+    drop(reached);
     let goal = match inst.goal()? {
         Some(g) => g,
         None => {
