@@ -69,9 +69,10 @@ pub struct GroundOptions {
 /// Resident bytes per ground action while grounding (peak RSS over actions),
 /// measured on the largest corpus tasks with the compact action layout of
 /// `task.rs` (2026-12-18, `CompactList` fact lists and shared duration
-/// bounds: 347-360 B on driverlog hand-coded p17 and p18, 542 B on depots
-/// hand-coded p22, whose fact lists are longer; it was 628-710 B with a
-/// `ThinVec` per list and ~1.27 KiB with a `Vec`), rounded up.
+/// bounds: 316-326 B on driverlog hand-coded p16-p20, 465-484 B on depots
+/// hand-coded p06 and p20-p22, whose fact lists are longer; it was 628-710 B
+/// with a `ThinVec` per list and ~1.27 KiB with a `Vec`), rounded up
+/// (benchmarks/results/grounder.md).
 pub const BYTES_PER_ACTION: usize = 600;
 
 /// The memory the system can give without swapping (`MemAvailable` of
