@@ -396,3 +396,45 @@ fn uav_example_folds_durations_and_keeps_rewards() {
     }
     assert!(g.stats.timed_fluents > 0 && g.stats.timed_literals > 0);
 }
+
+/// Actions with the same constant duration share one bound block (the
+/// memory of the largest corpus tasks), `min` and `max` of an equality
+/// share one, and changing a cloned task's bound leaves the original alone.
+#[test]
+fn constant_durations_are_shared_and_clones_stay_independent() {
+    let g = run(
+        "ground-tests/trucks-lite/domain.pddl",
+        "ground-tests/trucks-lite/problem.pddl",
+    )
+    .unwrap();
+    let t = &g.task;
+    let unit: Vec<_> = t
+        .actions
+        .iter()
+        .filter(|a| a.schema.as_str() != "drive")
+        .collect();
+    assert!(unit.len() >= 2, "{}", t.dump());
+    for a in &unit {
+        assert_eq!(constant(&a.duration.min[0]), 1.0);
+        assert!(a.duration.min.shares_with(&unit[0].duration.min));
+        assert!(a.duration.min.shares_with(&a.duration.max));
+    }
+    let mut copy = t.clone();
+    let i = t
+        .actions
+        .iter()
+        .position(|a| a.schema.as_str() != "drive")
+        .unwrap();
+    copy.actions[i].duration.max[0].constant = 3.0;
+    assert_eq!(constant(&t.actions[i].duration.max[0]), 1.0);
+    assert_eq!(constant(&copy.actions[i].duration.min[0]), 1.0);
+    assert_eq!(constant(&copy.actions[i].duration.max[0]), 3.0);
+    let same: Vec<String> = t.actions.iter().map(|a| format!("{a:?}")).collect();
+    let copied: Vec<String> = copy.actions.iter().map(|a| format!("{a:?}")).collect();
+    assert_eq!(same.len(), copied.len());
+    assert_eq!(
+        same.iter().zip(&copied).filter(|(a, b)| a != b).count(),
+        1,
+        "only the changed action differs"
+    );
+}
