@@ -173,3 +173,43 @@ fn an_end_is_never_placed_on_a_condition_boundary() {
     let (_, duration) = step(&plan, "drain");
     assert!(duration < 50.0 && duration > 49.99, "{plan}");
 }
+
+/// A refuel pouring `0.02 t²` (rate rising 0.04 per second) into a
+/// generator that starts full and drains 1 per second: started at once,
+/// the generator's capacity stops it after 50 s with 50 of the 100 the
+/// generator needs. It pours the whole tank only when started at least
+/// about 29.3 s after the generator (and at most 87.5 s, or the generator
+/// runs dry first): the start is placed late.
+#[test]
+fn a_refuel_starts_late_enough_to_pour_the_whole_tank() {
+    let domain = "
+(define (domain late)
+  (:requirements :fluents :durative-actions :continuous-effects :duration-inequalities
+                 :negative-preconditions)
+  (:predicates (generating) (ran) (used))
+  (:functions (fuel) (capacity) (tank) (rate))
+  (:durative-action generate
+    :parameters ()
+    :duration (= ?duration 200)
+    :condition (and (at start (not (generating))) (over all (>= (fuel) 0)))
+    :effect (and (at start (generating)) (decrease (fuel) (* #t 1))
+                 (at end (not (generating))) (at end (ran))))
+  (:durative-action refuel
+    :parameters ()
+    :duration (<= ?duration 100)
+    :condition (and (at start (generating)) (at start (not (used)))
+                    (over all (<= (fuel) (capacity))) (over all (>= (tank) 0))
+                    (at end (not (ran))))
+    :effect (and (at start (used)) (at start (assign (rate) 0))
+                 (increase (rate) (* #t 0.04))
+                 (increase (fuel) (* #t (rate))) (decrease (tank) (* #t (rate))))))";
+    let problem = "(define (problem p) (:domain late)
+      (:init (= (fuel) 100) (= (capacity) 100) (= (tank) 100.1) (= (rate) 0))
+      (:goal (ran)))";
+    let plan = solve_valid(domain, problem);
+    let (gs, _) = step(&plan, "generate");
+    let (rs, rd) = step(&plan, "refuel");
+    assert!(rs - gs >= 29.2 && rs - gs <= 87.5, "{plan}");
+    // 0.02 d² ≥ 100 and ≤ 100.1.
+    assert!((70.71..=70.75).contains(&rd), "{plan}");
+}

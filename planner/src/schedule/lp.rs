@@ -86,18 +86,32 @@ pub fn lp_stats() -> LpStats {
 /// schedule, e.g. the parent state's) raised just enough to meet every STN
 /// constraint (a few passes, no LP) when every row holds there. Exact: the
 /// rows and constraints are checked on the tick grid.
-pub fn fits_without_lp(stn: &Stn, rows: &[&Row], base: Option<&[Ticks]>) -> Option<Vec<Ticks>> {
+///
+/// With `prefer_base`, the raised `base` is tried first (it keeps what an
+/// earlier schedule chose on purpose, e.g. long durations).
+pub fn fits_without_lp(
+    stn: &Stn,
+    rows: &[&Row],
+    base: Option<&[Ticks]>,
+    prefer_base: bool,
+) -> Option<Vec<Ticks>> {
+    let raised = |base: &[Ticks]| {
+        raise_to_fit(stn, base).filter(|times| rows.iter().all(|r| r.holds_at(times)))
+    };
+    if prefer_base {
+        if let Some(times) = base.and_then(raised) {
+            AVOIDED.fetch_add(1, Ordering::Relaxed);
+            return Some(times);
+        }
+    }
     let earliest = stn.earliest_all();
     if rows.iter().all(|r| r.holds_at(earliest)) {
         AVOIDED.fetch_add(1, Ordering::Relaxed);
         return Some(earliest.to_vec());
     }
-    let times = raise_to_fit(stn, base?)?;
-    if rows.iter().all(|r| r.holds_at(&times)) {
-        AVOIDED.fetch_add(1, Ordering::Relaxed);
-        return Some(times);
-    }
-    None
+    let times = raised(base?)?;
+    AVOIDED.fetch_add(1, Ordering::Relaxed);
+    Some(times)
 }
 
 /// Most passes over the constraints [`raise_to_fit`] makes.
@@ -322,18 +336,38 @@ mod tests {
             form: late,
             op: RowOp::Ge,
         };
-        assert_eq!(fits_without_lp(&stn, &[], None), Some(vec![0, 0, 1000]));
-        assert_eq!(fits_without_lp(&stn, &[&row], None), None);
+        assert_eq!(
+            fits_without_lp(&stn, &[], None, false),
+            Some(vec![0, 0, 1000])
+        );
+        assert_eq!(fits_without_lp(&stn, &[&row], None, false), None);
         // A base with b at 2.5 meets it; a with a later constraint is raised.
         let base = vec![0, 0, 2500];
         let c = stn.add_node();
         stn.add(b, c, 1).unwrap();
-        let times = fits_without_lp(&stn, &[&row], Some(&base)).unwrap();
+        let times = fits_without_lp(&stn, &[&row], Some(&base), false).unwrap();
         assert_eq!(times, vec![0, 0, 2500, 2501]);
         let refs = [&row];
         assert!(schedule_holds(&times, &stn.edges(), &refs));
         // A base too early for the row is not accepted.
-        assert_eq!(fits_without_lp(&stn, &[&row], Some(&[0, 0, 1500])), None);
+        assert_eq!(
+            fits_without_lp(&stn, &[&row], Some(&[0, 0, 1500]), false),
+            None
+        );
+        // Preferred, a base that meets every row wins over the earliest times.
+        let loose = Row {
+            form: Form::time(b),
+            op: RowOp::Ge,
+        };
+        let later = vec![0, 0, 3000, 3001];
+        assert_eq!(
+            fits_without_lp(&stn, &[&loose], Some(&later), true),
+            Some(later.clone())
+        );
+        assert_eq!(
+            fits_without_lp(&stn, &[&loose], Some(&later), false),
+            Some(vec![0, 0, 1000, 1001])
+        );
     }
 
     proptest::proptest! {

@@ -40,6 +40,7 @@ use crate::task::{
 };
 use std::rc::Rc;
 
+mod late_start;
 mod nonlinear;
 
 /// Per task: tracked variables, rates and LP-chosen durations.
@@ -55,6 +56,10 @@ pub struct ContinuousModel {
     /// Non-linear change: happening times are pinned and change is solved
     /// exactly as polynomials ([`nonlinear`]); `None` for linear change.
     exact: Option<nonlinear::Exact>,
+    /// Linear change with an action that has continuous effects and an
+    /// LP-chosen duration: the search's schedules make such actions long
+    /// ([`ContinuousModel::stretch`]).
+    stretches: bool,
 }
 
 /// Per state: the tracked values and the LP rows so far.
@@ -80,6 +85,10 @@ pub struct ContState {
     /// `?duration` (its change so far is in the values already; see
     /// [`crate::heuristic::continuous::add_invariant_shifts`]).
     pub remaining: Rc<Vec<(u32, f64)>>,
+    /// (start, end) STN nodes of the ended actions with continuous effects
+    /// and LP-chosen durations, which the search's schedules make long
+    /// ([`ContinuousModel::stretch`]).
+    stretched: Rc<Vec<(u32, u32)>>,
 }
 
 #[derive(Debug)]
@@ -269,12 +278,15 @@ impl ContinuousModel {
             // Durations are fixed by the pinned times, never by the LP.
             lp_duration.iter_mut().for_each(|d| *d = false);
         }
+        let stretches = exact.is_none()
+            && (0..task.actions.len()).any(|i| lp_duration[i] && !rates[i].is_empty());
         Ok(Some(ContinuousModel {
             slot,
             tracked: list,
             rates,
             lp_duration,
             exact,
+            stretches,
         }))
     }
 
@@ -329,6 +341,7 @@ impl ContinuousModel {
             schedule: None,
             relaxed_values: None,
             remaining: Rc::new(Vec::new()),
+            stretched: Rc::new(Vec::new()),
         }
     }
 
@@ -470,8 +483,12 @@ impl ContinuousModel {
                     StepInfo::End(_, o) => Some(o),
                     _ => None,
                 };
+                let starting = match *step {
+                    StepInfo::Start(a) => Some(a),
+                    _ => None,
+                };
                 let (time, span, traj) =
-                    self.exact_interval(task, prev, next, node, cs.last_chain, ending)?;
+                    self.exact_interval(task, prev, next, node, cs.last_chain, ending, starting)?;
                 next.stn.fix(node, time).ok()?;
                 for (v, p) in &traj {
                     let slot = self.slot.get(v.index()).copied().flatten()? as usize;
@@ -570,6 +587,9 @@ impl ContinuousModel {
         if next.cont.as_ref()?.row_count > 0 {
             self.reschedule_step(next, base.as_deref().map(Vec::as_slice))
                 .ok()?;
+            if let StepInfo::End(a, open) = *step {
+                self.stretch(next, a, open, node);
+            }
         } else {
             self.refresh_values(next, None);
         }
@@ -649,7 +669,7 @@ impl ContinuousModel {
     fn reschedule_step(&self, s: &mut State, base: Option<&[Ticks]>) -> Result<(), LpFailure> {
         let cs = s.cont.as_ref().ok_or(LpFailure::Infeasible)?;
         let rows = cs.rows();
-        if let Some(times) = fits_without_lp(&s.stn, &rows, base) {
+        if let Some(times) = fits_without_lp(&s.stn, &rows, base, self.stretches) {
             let times = Rc::new(times);
             self.refresh_values(s, Some(&times));
             if let Some(cs) = s.cont.as_mut() {
@@ -657,7 +677,56 @@ impl ContinuousModel {
             }
             return Ok(());
         }
-        self.reschedule(s, &[], &Objective::Earliest)
+        let objective = self.search_objective(s);
+        self.reschedule(s, &[], &objective)
+    }
+
+    /// At the end (STN node `end`) of an action with continuous effects
+    /// whose duration the LP chooses, the state's schedule is made to give
+    /// every such ended action as long a duration as the rows allow (a
+    /// refuel pours its whole tank when it can), so the relaxation sees
+    /// what they could give, not the shortest runs of the earliest times;
+    /// the schedule found first stays when that LP fails. Later states start
+    /// from this schedule ([`fits_without_lp`] prefers it to the earliest
+    /// times in such tasks) and their LPs keep the objective
+    /// ([`ContinuousModel::search_objective`]). The final LP at a goal
+    /// still chooses the plan's times.
+    fn stretch(&self, s: &mut State, action: ActionId, open: &OpenAction, end: u32) {
+        if !self.stretches || !self.lp_duration(action) || !self.has_rates(action) {
+            return;
+        }
+        let Some(cs) = s.cont.as_mut() else {
+            return;
+        };
+        let mut list = cs.stretched.as_ref().clone();
+        list.push((open.start_node, end));
+        cs.stretched = Rc::new(list);
+        let objective = self.search_objective(s);
+        // A failure leaves the schedule and values as they were.
+        let _ = self.reschedule(s, &[], &objective);
+    }
+
+    /// The objective of a search state's LP: the earliest times, or, with
+    /// stretched actions, their durations as long as possible (ties to
+    /// earlier times).
+    fn search_objective(&self, s: &State) -> Objective {
+        let Some(list) = s
+            .cont
+            .as_ref()
+            .map(|c| &c.stretched)
+            .filter(|l| !l.is_empty())
+        else {
+            return Objective::Earliest;
+        };
+        let mut form = Form::constant(0.0);
+        for &(start, end) in list.iter() {
+            form.add_scaled(&Form::time(start), 1.0);
+            form.add_scaled(&Form::time(end), -1.0);
+        }
+        Objective::Minimise {
+            form,
+            total_time: 0.0,
+        }
     }
 
     /// Solves the state's LP (its rows plus `extra`) and stores the schedule

@@ -181,7 +181,7 @@ pub fn holds_over(
 }
 
 /// True when `n` holds at `τ = span` along `traj`.
-fn holds_at(
+pub(super) fn holds_at(
     n: &NumCond,
     traj: &Traj,
     values: &[Option<f64>],
@@ -211,6 +211,7 @@ impl ContinuousModel {
         node: u32,
         last: u32,
         ending: Option<&OpenAction>,
+        starting: Option<crate::task::ActionId>,
     ) -> Option<(Ticks, f64, Traj)> {
         let exact = self.exact.as_ref()?;
         let last_t = next.stn.earliest(last);
@@ -249,7 +250,8 @@ impl ContinuousModel {
                 time = latest_safe(
                     self,
                     task,
-                    prev,
+                    &prev.open,
+                    values,
                     act,
                     o,
                     &traj,
@@ -257,8 +259,22 @@ impl ContinuousModel {
                     earliest,
                     latest,
                     &invariants_hold,
-                )?;
+                )?
+                .unwrap_or(earliest);
             }
+        }
+        if let Some(action) = starting.filter(|&a| self.has_rates(a)) {
+            let late = super::late_start::LateStart {
+                model: self,
+                task,
+                prev,
+                next,
+                action,
+                traj: &traj,
+                last_t,
+                invariants_hold: &invariants_hold,
+            };
+            time = late.choose(earliest)?;
         }
         let span = to_units(time - last_t);
         if !invariants_hold(span)? {
@@ -272,13 +288,15 @@ impl ContinuousModel {
 /// invariants hold over the interval up to it and its end conditions at it.
 /// Candidates are the bounds and a tick either side of every root and
 /// extreme point of the conditions' polynomials, none where a watched
-/// condition is within [`BOUNDARY_MARGIN`] of its boundary; `earliest` when
-/// none fits.
+/// condition is within [`BOUNDARY_MARGIN`] of its boundary; `Some(None)`
+/// when none fits. `open`: the actions open over the interval (`o` among
+/// them), `values`: the values at its start (`last_t`).
 #[allow(clippy::too_many_arguments)]
-fn latest_safe(
+pub(super) fn latest_safe(
     model: &ContinuousModel,
     task: &Task,
-    prev: &State,
+    open: &[OpenAction],
+    values: &[Option<f64>],
     act: &crate::task::GroundAction,
     o: &OpenAction,
     traj: &Traj,
@@ -286,11 +304,10 @@ fn latest_safe(
     earliest: Ticks,
     latest: Ticks,
     invariants_hold: &dyn Fn(f64) -> Option<bool>,
-) -> Option<Ticks> {
-    let values = &prev.values;
+) -> Option<Option<Ticks>> {
     let max_span = to_units(latest - last_t);
     let mut watched: Vec<(&NumCond, f64)> = Vec::new();
-    for other in &prev.open {
+    for other in open {
         let a = task.actions.get(other.action.index())?;
         watched.extend(a.inv.num.iter().map(|n| (n, other.value)));
     }
@@ -344,8 +361,8 @@ fn latest_safe(
             }
         }
         if ends_ok {
-            return Some(c);
+            return Some(Some(c));
         }
     }
-    Some(earliest)
+    Some(None)
 }
