@@ -257,3 +257,45 @@ fn exponential_continuous_change_is_refused_by_name() {
         other => panic!("not refused: {other:?}"),
     }
 }
+
+/// icaps19-lin-lin-gen in small: a generator burning 1 per second for 100 s
+/// starts with 0.09 more fuel than its capacity and needs all three tanks
+/// of 10.01 (poured at 1.4 per second, so 7.15 s each, one after the other)
+/// but 0.7 of them. With every refuel as short as the rows allow in the
+/// search's schedules, the relaxation saw the fuel of refuels of one tick
+/// and pruned every state as a dead end (exhausted); with long runs the
+/// plan is found.
+#[test]
+fn finished_refuels_show_the_relaxation_what_they_could_give() {
+    let domain = "
+(define (domain gen)
+  (:requirements :fluents :durative-actions :continuous-effects :duration-inequalities
+                 :negative-preconditions)
+  (:predicates (generating) (ran) (poured ?t))
+  (:functions (fuel) (capacity) (tank ?t) (last) (num ?t))
+  (:durative-action generate
+    :parameters ()
+    :duration (= ?duration 100)
+    :condition (and (at start (not (generating))) (over all (>= (fuel) 0)))
+    :effect (and (at start (generating)) (decrease (fuel) (* #t 1))
+                 (at end (not (generating))) (at end (ran))))
+  (:durative-action refuel
+    :parameters (?t)
+    :duration (<= ?duration 10)
+    :condition (and (at start (= (last) (- (num ?t) 1))) (at end (not (ran)))
+                    (over all (<= (fuel) (capacity))) (over all (>= (tank ?t) 0)))
+    :effect (and (increase (fuel) (* #t 1.4)) (decrease (tank ?t) (* #t 1.4))
+                 (at end (assign (last) (num ?t))))))";
+    let problem = "(define (problem p) (:domain gen) (:objects t1 t2 t3)
+      (:init (= (fuel) 70.67) (= (capacity) 70.58) (= (last) 0)
+             (= (tank t1) 10.01) (= (tank t2) 10.01) (= (tank t3) 10.01)
+             (= (num t1) 1) (= (num t2) 2) (= (num t3) 3))
+      (:goal (ran)))";
+    let plan = solve_valid(domain, problem);
+    let total: f64 = ["t1", "t2", "t3"]
+        .iter()
+        .map(|t| step(&plan, &format!("refuel {t}")).1)
+        .sum();
+    // 70.67 + 1.4 Σd ≥ 100 and each d ≤ 7.15.
+    assert!((20.9..=21.45).contains(&total), "{plan}");
+}

@@ -58,7 +58,7 @@ pub struct ContinuousModel {
     exact: Option<nonlinear::Exact>,
     /// Linear change with an action that has continuous effects and an
     /// LP-chosen duration: the search's schedules make such actions long
-    /// ([`ContinuousModel::stretch`]).
+    /// ([`ContinuousModel::stretch_mark`]).
     stretches: bool,
 }
 
@@ -87,7 +87,7 @@ pub struct ContState {
     pub remaining: Rc<Vec<(u32, f64)>>,
     /// (start, end) STN nodes of the ended actions with continuous effects
     /// and LP-chosen durations, which the search's schedules make long
-    /// ([`ContinuousModel::stretch`]).
+    /// ([`ContinuousModel::stretch_mark`]).
     stretched: Rc<Vec<(u32, u32)>>,
 }
 
@@ -583,12 +583,20 @@ impl ContinuousModel {
             cs.push_rows(timed);
         }
         let base = cs.schedule.take();
+        let stretched = match *step {
+            StepInfo::End(a, open) => self.stretch_mark(&mut cs, a, open, node),
+            _ => false,
+        };
         next.cont = Some(cs);
         if next.cont.as_ref()?.row_count > 0 {
-            self.reschedule_step(next, base.as_deref().map(Vec::as_slice))
+            let solved = self
+                .reschedule_step(next, base.as_deref().map(Vec::as_slice))
                 .ok()?;
-            if let StepInfo::End(a, open) = *step {
-                self.stretch(next, a, open, node);
+            if stretched && !solved {
+                // The schedule that fitted without an LP may keep the run
+                // short; a failure leaves it as it was.
+                let objective = self.search_objective(next);
+                let _ = self.reschedule(next, &[], &objective);
             }
         } else {
             self.refresh_values(next, None);
@@ -666,7 +674,8 @@ impl ContinuousModel {
     /// earliest times, or the parent's schedule `base` raised to meet the
     /// new constraints), else the LP's earliest schedule. Only feasibility
     /// matters here; the final LP at a goal chooses the plan's times.
-    fn reschedule_step(&self, s: &mut State, base: Option<&[Ticks]>) -> Result<(), LpFailure> {
+    /// True when an LP was solved.
+    fn reschedule_step(&self, s: &mut State, base: Option<&[Ticks]>) -> Result<bool, LpFailure> {
         let cs = s.cont.as_ref().ok_or(LpFailure::Infeasible)?;
         let rows = cs.rows();
         if let Some(times) = fits_without_lp(&s.stn, &rows, base, self.stretches) {
@@ -675,14 +684,15 @@ impl ContinuousModel {
             if let Some(cs) = s.cont.as_mut() {
                 cs.schedule = Some(times);
             }
-            return Ok(());
+            return Ok(false);
         }
         let objective = self.search_objective(s);
-        self.reschedule(s, &[], &objective)
+        self.reschedule(s, &[], &objective).map(|()| true)
     }
 
     /// At the end (STN node `end`) of an action with continuous effects
-    /// whose duration the LP chooses, the state's schedule is made to give
+    /// whose duration the LP chooses (marked here; true when marked), the
+    /// state's schedule is made to give
     /// every such ended action as long a duration as the rows allow (a
     /// refuel pours its whole tank when it can), so the relaxation sees
     /// what they could give, not the shortest runs of the earliest times;
@@ -691,19 +701,20 @@ impl ContinuousModel {
     /// times in such tasks) and their LPs keep the objective
     /// ([`ContinuousModel::search_objective`]). The final LP at a goal
     /// still chooses the plan's times.
-    fn stretch(&self, s: &mut State, action: ActionId, open: &OpenAction, end: u32) {
+    fn stretch_mark(
+        &self,
+        cs: &mut ContState,
+        action: ActionId,
+        open: &OpenAction,
+        end: u32,
+    ) -> bool {
         if !self.stretches || !self.lp_duration(action) || !self.has_rates(action) {
-            return;
+            return false;
         }
-        let Some(cs) = s.cont.as_mut() else {
-            return;
-        };
         let mut list = cs.stretched.as_ref().clone();
         list.push((open.start_node, end));
         cs.stretched = Rc::new(list);
-        let objective = self.search_objective(s);
-        // A failure leaves the schedule and values as they were.
-        let _ = self.reschedule(s, &[], &objective);
+        true
     }
 
     /// The objective of a search state's LP: the earliest times, or, with

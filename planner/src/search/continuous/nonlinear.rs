@@ -202,7 +202,10 @@ impl ContinuousModel {
     /// The time of the chain step at `node` (pinned by the caller) and the
     /// trajectories from the last chain step to it, with every invariant of
     /// `prev`'s open actions checked over the interval. `ending`: the step
-    /// ends this open action (its end may be chosen later than earliest).
+    /// ends this open action (its end may be chosen later than earliest);
+    /// `starting`: the step starts this action (its start may be chosen
+    /// later than earliest, [`super::late_start`]).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn exact_interval(
         &self,
         task: &Task,
