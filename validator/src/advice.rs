@@ -86,12 +86,11 @@ fn achiever(
     from: usize,
     skip: usize,
 ) -> Option<Event> {
-    let events: Vec<Event> = ex
+    let first = ex
         .haps
-        .iter()
-        .skip(from)
-        .flat_map(|h| h.events.iter().copied())
-        .collect();
+        .get(from)
+        .map_or(ex.hap_events.len(), |h| h.events.start);
+    let events: Vec<Event> = ex.hap_events.get(first..).unwrap_or(&[]).to_vec();
     for e in events {
         if e.kind != EventKind::Timed && e.index == skip {
             continue;
@@ -175,11 +174,10 @@ pub fn for_culprits(
                 if let Some(e) = achiever(ex, *id, *wanted, cur, step) {
                     let verb = if *wanted { "adds" } else { "deletes" };
                     let who = ex.event_text(&e);
-                    let in_same = ex.haps.get(cur).is_some_and(|h| {
-                        h.events
-                            .iter()
-                            .any(|x| x.kind == e.kind && x.index == e.index)
-                    });
+                    let in_same = ex
+                        .events_at(cur)
+                        .iter()
+                        .any(|x| x.kind == e.kind && x.index == e.index);
                     if kind == FailureKind::Invariant {
                         advice.push(format!(
                             "{who} {verb} {text} only at {}: start step {n} at {} or later so that its invariant holds throughout",
@@ -189,25 +187,17 @@ pub fn for_culprits(
                         continue;
                     }
                     let own_time = ex
-                        .haps
-                        .get(cur)
-                        .and_then(|h| {
-                            h.events
-                                .iter()
-                                .find(|x| x.index == step && x.kind != EventKind::Timed)
-                        })
+                        .events_at(cur)
+                        .iter()
+                        .find(|x| x.index == step && x.kind != EventKind::Timed)
                         .map(|x| x.time)
                         .unwrap_or(t);
                     let target = e.time + tol;
                     let shift = target - own_time;
                     let what = match ex
-                        .haps
-                        .get(cur)
-                        .and_then(|h| {
-                            h.events
-                                .iter()
-                                .find(|x| x.index == step && x.kind != EventKind::Timed)
-                        })
+                        .events_at(cur)
+                        .iter()
+                        .find(|x| x.index == step && x.kind != EventKind::Timed)
                         .map(|x| x.kind)
                     {
                         Some(EventKind::End) => format!(

@@ -82,6 +82,8 @@ pub struct Exec<'a, 'o> {
     pub fluent_change: Vec<Option<Change>>,
     pub trace: Vec<TraceHappening>,
     pub haps: Vec<Happening>,
+    /// Every event in time order; `haps[i].events` is a range of it.
+    pub hap_events: Vec<Event>,
     /// Index of the happening being executed.
     pub current: usize,
     pub prev_time: f64,
@@ -138,14 +140,15 @@ impl<'a, 'o> Exec<'a, 'o> {
             splits.insert(a.name.sym, Rc::new(DurSplit::new(a)?));
         }
         let events = happening::events(&steps, &timed);
-        let haps = happening::group(events, opts.tolerance);
+        let (haps, hap_events) = happening::group(events, opts.tolerance);
+        let state = State::with_capacity(w.atoms.expected_len(), w.fluents.expected_len());
         let mut ex = Exec {
             w,
             opts,
             steps,
             timed,
             splits,
-            state: State::default(),
+            state,
             cache: DerivedCache::default(),
             extra: Extra {
                 cmp_tol: opts.tolerance,
@@ -156,6 +159,7 @@ impl<'a, 'o> Exec<'a, 'o> {
             fluent_change: Vec::new(),
             trace: Vec::new(),
             haps,
+            hap_events,
             current: 0,
             prev_time: 0.0,
             pref_violations: FxHashMap::default(),
@@ -260,6 +264,7 @@ impl<'a, 'o> Exec<'a, 'o> {
     pub fn run(&mut self, after: &mut dyn FnMut(&mut Self, usize) -> R<()>) -> R<()> {
         let mut bufs: Vec<EffBuf> = Vec::new();
         let mut reads: Vec<Reads> = Vec::new();
+        let mut events: Vec<Event> = Vec::new();
         if self.plus.is_some() {
             self.plus_initial()?;
             self.refresh_rates(0.0)?;
@@ -270,7 +275,8 @@ impl<'a, 'o> Exec<'a, 'o> {
             self.changed_fluents.clear();
             let t = self.haps[hi].time;
             self.advance(t)?;
-            let events = self.haps[hi].events.clone();
+            events.clear();
+            events.extend_from_slice(self.events_at(hi));
             let many = events.len() > 1;
             bufs.resize_with(events.len(), EffBuf::default);
             reads.resize_with(events.len(), Reads::default);
@@ -995,11 +1001,16 @@ impl<'a, 'o> Exec<'a, 'o> {
         }))
     }
 
+    /// The events of happening `hi` (none past the last).
+    pub fn events_at(&self, hi: usize) -> &[Event] {
+        self.haps
+            .get(hi)
+            .and_then(|h| self.hap_events.get(h.events.clone()))
+            .unwrap_or(&[])
+    }
+
     fn current_event_kind(&self, step: usize) -> &'static str {
-        let Some(h) = self.haps.get(self.current) else {
-            return "";
-        };
-        for e in &h.events {
+        for e in self.events_at(self.current) {
             if e.index == step {
                 return match e.kind {
                     EventKind::Start => " (at start)",

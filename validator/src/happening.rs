@@ -47,11 +47,13 @@ pub struct Event {
     pub index: usize,
 }
 
-/// Events grouped by time.
+/// Events grouped by time: `events` indexes the list of all events in
+/// time order ([`group`]'s second result), one allocation for the plan
+/// instead of one per happening.
 #[derive(Clone, Debug)]
 pub struct Happening {
     pub time: f64,
-    pub events: Vec<Event>,
+    pub events: std::ops::Range<usize>,
 }
 
 /// Resolves plan steps: action names, arities, object names and types.
@@ -62,7 +64,16 @@ pub fn resolve_steps<'a>(w: &World<'a>, plan: &Plan) -> Result<Vec<Step<'a>>, Fa
     for (i, ps) in plan.steps.iter().enumerate() {
         let number = i + 1;
         let text = {
-            let mut s = format!("({}", ps.action.orig);
+            // Sized up front: one allocation per step (kept in the report).
+            let len = 2
+                + ps.action.orig.as_str().len()
+                + ps.args
+                    .iter()
+                    .map(|a| 1 + a.orig.as_str().len())
+                    .sum::<usize>();
+            let mut s = String::with_capacity(len);
+            s.push('(');
+            s.push_str(ps.action.orig.as_str());
             for a in &ps.args {
                 s.push(' ');
                 s.push_str(a.orig.as_str());
@@ -235,7 +246,7 @@ fn atom_text(head: &pddl::ast::Name, args: &[Term]) -> String {
 }
 
 /// Sorts events by time and groups them into happenings (ε/10 window).
-pub fn group(mut events: Vec<Event>, tolerance: f64) -> Vec<Happening> {
+pub fn group(mut events: Vec<Event>, tolerance: f64) -> (Vec<Happening>, Vec<Event>) {
     events.sort_by(|a, b| a.time.total_cmp(&b.time));
     let mut out: Vec<Happening> = Vec::new();
     let mut i = 0;
@@ -247,11 +258,11 @@ pub fn group(mut events: Vec<Event>, tolerance: f64) -> Vec<Happening> {
         }
         out.push(Happening {
             time: t0,
-            events: events[i..j].to_vec(),
+            events: i..j,
         });
         i = j;
     }
-    out
+    (out, events)
 }
 
 /// Builds all events of the plan and the timed elements.
@@ -311,12 +322,14 @@ mod tests {
             (0.0, false),
         ] {
             let base = 41.8308;
-            let hs = group(vec![ev(base), ev(base + gap)], 0.001);
+            let (hs, _) = group(vec![ev(base), ev(base + gap)], 0.001);
             assert_eq!(hs.len() == 2, separate, "gap {gap}");
         }
         // The window is anchored at the first event of the group.
-        let hs = group(vec![ev(1.0), ev(1.00008), ev(1.00016)], 0.001);
+        let (hs, all) = group(vec![ev(1.0), ev(1.00008), ev(1.00016)], 0.001);
         assert_eq!(hs.len(), 2);
         assert_eq!(hs[0].events.len(), 2);
+        assert_eq!(hs[1].events, 2..3);
+        assert_eq!(all.len(), 3);
     }
 }

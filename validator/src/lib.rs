@@ -40,7 +40,7 @@ pub use report::{
 use crate::eval::{Env, Eval, Extra};
 use crate::exec::{Exec, Stop};
 use crate::world::World;
-use pddl::ast::{Domain, Optimization, Plan, Problem};
+use pddl::ast::{Domain, FluentTerm, NumExpr, NumExprKind, Optimization, Plan, Problem};
 
 /// Validation settings.
 #[derive(Clone, Debug, PartialEq)]
@@ -155,6 +155,38 @@ pub fn validate_plan(
     Ok(report)
 }
 
+/// What the metric is valued on: the values it reads, or (when its fluents
+/// could not be named before the run) a copy of the whole state.
+enum Snapshot {
+    Values(Vec<(world::FluentId, Option<f64>)>),
+    Whole(state::State),
+}
+
+/// The ids of the fluents a metric reads (`None` when one cannot be named:
+/// the metric's own evaluation reports why).
+fn metric_fluents(ex: &mut Exec<'_, '_>, expr: &NumExpr) -> Option<Vec<world::FluentId>> {
+    let mut terms = Vec::new();
+    fluent_terms(expr, &mut terms);
+    let mut ev = Eval::new(&mut ex.w, &ex.state, &mut ex.cache, &ex.extra);
+    terms
+        .into_iter()
+        .map(|f| ev.fluent_id(f, &Env::default()).ok())
+        .collect()
+}
+
+fn fluent_terms<'e>(expr: &'e NumExpr, out: &mut Vec<&'e FluentTerm>) {
+    match &expr.kind {
+        NumExprKind::Fluent(f) => out.push(f),
+        NumExprKind::Op(_, args) => args.iter().for_each(|a| fluent_terms(a, out)),
+        NumExprKind::Neg(a) => fluent_terms(a, out),
+        NumExprKind::Number(_)
+        | NumExprKind::Duration
+        | NumExprKind::ContinuousTime
+        | NumExprKind::TotalTime
+        | NumExprKind::IsViolated(_) => {}
+    }
+}
+
 fn warnings(steps: &[StepInfo]) -> Vec<String> {
     // Self-overlap: two instances of the same ground durative action running at once.
     let mut by_action: Vec<(&str, f64, f64, usize)> = steps
@@ -185,13 +217,22 @@ fn warnings(steps: &[StepInfo]) -> Vec<String> {
 fn run(ex: &mut Exec<'_, '_>, report: &mut PlanReport, last_plan_time: f64) -> Result<(), Stop> {
     let mut mon = constraints::Monitor::new(ex)?;
     mon.observe(ex, 0.0)?;
-    let mut snapshot: Option<state::State> = None;
+    // The metric is valued in the state after the plan's last step (before
+    // the timed literals that fall later); only the values it reads are kept
+    // from there.
+    let metric_reads = ex.w.problem.metric().map(|m| metric_fluents(ex, &m.expr));
+    let mut snapshot: Option<Snapshot> = None;
     let times: Vec<f64> = ex.haps.iter().map(|h| h.time).collect();
     ex.run(&mut |ex, hi| {
         let t = times.get(hi).copied().unwrap_or(0.0);
         mon.observe(ex, t)?;
         if snapshot.is_none() && times.get(hi + 1).is_some_and(|&next| next > last_plan_time) {
-            snapshot = Some(ex.state.clone());
+            snapshot = metric_reads.as_ref().map(|reads| match reads {
+                Some(ids) => {
+                    Snapshot::Values(ids.iter().map(|&f| (f, ex.state.value(f))).collect())
+                }
+                None => Snapshot::Whole(ex.state.clone()),
+            });
         }
         Ok(())
     })?;
@@ -270,11 +311,28 @@ fn run(ex: &mut Exec<'_, '_>, report: &mut PlanReport, last_plan_time: f64) -> R
                 total_time: Some(total_time),
                 ..extra
             };
-            let st = snapshot.as_ref().unwrap_or(&ex.state);
+            // The snapshot's values put in the final state for the
+            // evaluation, the final ones put back after it.
+            let mut swapped = Vec::new();
+            if let Some(Snapshot::Values(values)) = &snapshot {
+                for &(f, v) in values {
+                    swapped.push((f, ex.state.value(f)));
+                    ex.state.set_value(f, v);
+                }
+            }
+            let st = match &snapshot {
+                Some(Snapshot::Whole(s)) => s,
+                _ => &ex.state,
+            };
             ex.cache.clear();
             let mut ev = Eval::new(&mut ex.w, st, &mut ex.cache, &extra);
-            ev.num(&m.expr, &Env::default())
-                .map_err(|e| exec::eval_stop(e, Some(end_time), vec![], "computing the metric"))?
+            let value = ev
+                .num(&m.expr, &Env::default())
+                .map_err(|e| exec::eval_stop(e, Some(end_time), vec![], "computing the metric"));
+            for (f, v) in swapped.into_iter().rev() {
+                ex.state.set_value(f, v);
+            }
+            value?
         }
         // No metric: VAL's default value is the length of the plan it
         // executes, which holds one step per timed initial literal or fluent

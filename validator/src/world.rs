@@ -51,9 +51,10 @@ impl<'a> Schema<'a> {
 #[derive(Default, Debug, Clone)]
 pub struct Interner {
     table: HashTable<u32>,
-    /// All keys back to back; `spans[id]` is `(start, len)` in it.
+    /// All keys back to back; key `id` is `arena[ends[id - 1]..ends[id]]`
+    /// (from 0 for the first).
     arena: Vec<u32>,
-    spans: Vec<(u32, u32)>,
+    ends: Vec<u32>,
 }
 
 fn key_hash(key: &[u32]) -> u64 {
@@ -62,42 +63,53 @@ fn key_hash(key: &[u32]) -> u64 {
     h.finish()
 }
 
-fn key_in<'k>(arena: &'k [u32], spans: &[(u32, u32)], id: u32) -> &'k [u32] {
-    spans
-        .get(id as usize)
-        .and_then(|&(s, l)| arena.get(s as usize..(s + l) as usize))
-        .unwrap_or(&[])
+fn key_in<'k>(arena: &'k [u32], ends: &[u32], id: u32) -> &'k [u32] {
+    let id = id as usize;
+    let start = match id.checked_sub(1) {
+        Some(prev) => ends.get(prev).copied(),
+        None => Some(0),
+    };
+    match (start, ends.get(id)) {
+        (Some(s), Some(&e)) => arena.get(s as usize..e as usize).unwrap_or(&[]),
+        _ => &[],
+    }
 }
 
 impl Interner {
-    /// An interner with room for `n` keys of `arity` arguments each.
-    pub fn with_capacity(n: usize, arity: usize) -> Interner {
+    /// An interner with room for `n` keys of `key_words` words in all.
+    pub fn with_capacity(n: usize, key_words: usize) -> Interner {
         Interner {
             table: HashTable::with_capacity(n),
-            arena: Vec::with_capacity(n * (arity + 1)),
-            spans: Vec::with_capacity(n),
+            arena: Vec::with_capacity(key_words),
+            ends: Vec::with_capacity(n),
         }
     }
 
     /// The id of `key`, creating it when new.
     pub fn intern(&mut self, key: &[u32]) -> u32 {
         let hash = key_hash(key);
-        let (arena, spans) = (&self.arena, &self.spans);
-        if let Some(&id) = self.table.find(hash, |&id| key_in(arena, spans, id) == key) {
+        let (arena, ends) = (&self.arena, &self.ends);
+        if let Some(&id) = self.table.find(hash, |&id| key_in(arena, ends, id) == key) {
             return id;
         }
-        let id = self.spans.len() as u32;
-        self.spans.push((self.arena.len() as u32, key.len() as u32));
+        let id = self.ends.len() as u32;
         self.arena.extend_from_slice(key);
-        let (arena, spans) = (&self.arena, &self.spans);
+        self.ends.push(self.arena.len() as u32);
+        let (arena, ends) = (&self.arena, &self.ends);
         self.table
-            .insert_unique(hash, id, |&other| key_hash(key_in(arena, spans, other)));
+            .insert_unique(hash, id, |&other| key_hash(key_in(arena, ends, other)));
         id
     }
 
     /// The key of an id: `[head, args...]`.
     pub fn key(&self, id: u32) -> &[u32] {
-        key_in(&self.arena, &self.spans, id)
+        key_in(&self.arena, &self.ends, id)
+    }
+
+    /// How many keys it was sized for, or holds if more (to size the
+    /// tables indexed by its ids).
+    pub fn expected_len(&self) -> usize {
+        self.ends.capacity()
     }
 }
 
@@ -173,12 +185,18 @@ impl<'a> World<'a> {
             }
             seen
         };
-        let (mut init_atoms, mut init_fluents) = (0, 0);
+        // Keys and key words (`[head, args...]`) the initial state names.
+        let (mut init_atoms, mut init_fluents) = ((0, 0), (0, 0));
         for e in &problem.init {
-            match &e.kind {
-                InitKind::NumAssign(..) | InitKind::ObjAssign(..) => init_fluents += 1,
-                _ => init_atoms += 1,
-            }
+            let (count, words) = match &e.kind {
+                InitKind::NumAssign(f, _) | InitKind::ObjAssign(f, _) => {
+                    (&mut init_fluents, f.args.len() + 1)
+                }
+                InitKind::Atom(a) | InitKind::NotAtom(a) => (&mut init_atoms, a.args.len() + 1),
+                InitKind::At(..) => (&mut init_atoms, 3),
+            };
+            count.0 += 1;
+            count.1 += words;
         }
         let mut w = World {
             domain,
@@ -193,8 +211,8 @@ impl<'a> World<'a> {
             head_ids: FxHashMap::default(),
             // The initial state names most atoms and fluents a plan reads:
             // sizing the tables for it saves their growth steps.
-            atoms: Interner::with_capacity(init_atoms, 2),
-            fluents: Interner::with_capacity(init_fluents, 2),
+            atoms: Interner::with_capacity(init_atoms.0, init_atoms.1),
+            fluents: Interner::with_capacity(init_fluents.0, init_fluents.1),
             object: object_sym(),
             declares_durative: domain.requirements.iter().any(|r| {
                 matches!(
@@ -347,5 +365,12 @@ mod tests {
         assert_ne!(a, b);
         assert_eq!(i.intern(&[0, 1, 2]), a);
         assert_eq!(i.key(b), &[0, 3, 4]);
+        assert_eq!(i.key(a), &[0, 1, 2]);
+        let empty = i.intern(&[]);
+        assert_eq!(i.key(empty), &[] as &[u32]);
+        let c = i.intern(&[7]);
+        assert_eq!(i.key(c), &[7]);
+        assert_eq!(i.intern(&[]), empty);
+        assert_eq!(i.key(99), &[] as &[u32]);
     }
 }
