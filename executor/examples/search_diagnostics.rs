@@ -2,7 +2,7 @@
 //! the true target and against a common Monte Carlo reference, and a
 //! re-plan of some searches' missions at a longer budget.
 //!
-//! `cargo run --release -p executor --example search_diagnostics -- ROUTES RUNS PLAN_S REPLANS LONG_S OUT`
+//! `cargo run --release -p executor --example search_diagnostics -- ROUTES RUNS PLAN_S REPLANS LONG_S OUT [CONFIG]`
 //!
 //! For each search (all three strategies, the same seeds as `tplan sim
 //! --seed 1`): when each leg was flown, what it was (a transit or a
@@ -13,12 +13,16 @@
 //! other two the same simulation at the same LKP) that lay under the leg's
 //! footprint at the checkpoint nearest the leg's middle. Writes
 //! `OUT/legs.tsv`, `OUT/searches.tsv`, `OUT/deviations.tsv`, `OUT/replans.tsv`
-//! and prints a summary.
+//! and prints a summary. Every failed search is also classified by
+//! `executor::diagnose` (placement, window, transit, plan ended, planning,
+//! sensor) against the true journey: `OUT/causes.tsv` and a table of shares.
 
 use executor::config::SimConfig;
+use executor::diagnose::{self, Cause, Diagnosis};
 use executor::mission::{self, run_seed, RunOutput, RunSpec, SearchRecord, Strategy};
 use executor::observer::{self, Belief};
 use executor::planning::{self, Budget};
+use executor::target::Journey;
 use executor::world::{RouteSpec, World};
 use generators::geom::{dist_to_segment, Point};
 use rayon::prelude::*;
@@ -97,7 +101,14 @@ fn main() {
     let long_s: f64 = arg(5, 10.0);
     let out: String = arg(6, "target/exp/diagnostics".to_string());
     std::fs::create_dir_all(&out).expect("output directory");
-    let cfg = SimConfig::builtin();
+    // An optional seventh argument: a settings file replacing executor/sim.toml.
+    let cfg = match std::env::args().nth(7) {
+        Some(path) => {
+            let text = std::fs::read_to_string(&path).expect("settings file");
+            SimConfig::parse(&text).expect("settings")
+        }
+        None => SimConfig::builtin(),
+    };
     let map = generators::map::scotland().expect("built-in map");
     let specs: Vec<RouteSpec> = RouteSpec::defaults().into_iter().take(routes_n).collect();
     let (world, routes) = World::build(&map, &specs, &cfg.world).expect("world");
@@ -132,6 +143,28 @@ fn main() {
         outputs.len(),
         t0.elapsed().as_secs_f64()
     );
+
+    // Every failed search, classified against the true journey.
+    let horizon = cfg.mission.checkpoints as f64 * cfg.mission.spacing;
+    let failed: Vec<(usize, usize, Diagnosis)> = outputs
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(i, o)| {
+            let route = &routes[o.result.route_index];
+            let journey = Journey::of_run(route, cfg.world.segment, o.result.seed);
+            let diagnosed: Vec<_> = o
+                .trace
+                .iter()
+                .flat_map(|t| t.searches.iter().enumerate())
+                .filter_map(|(k, s)| {
+                    diagnose::diagnose(&world, route, &journey, &cfg, s, s.lkp_time + horizon)
+                        .map(|d| (i, k, d))
+                })
+                .collect();
+            diagnosed
+        })
+        .collect();
+    print_causes(&outputs, &failed, &out);
 
     // The reference Monte Carlo of every search, in parallel.
     let searches: Vec<(usize, usize, &SearchRecord)> = outputs
@@ -401,5 +434,103 @@ fn main() {
     }
     if replans > 0 {
         print!("\nre-plans ({long_s} s):\n{replan_tsv}");
+    }
+}
+
+/// The shares of the failed searches' causes per strategy, and `causes.tsv`.
+fn print_causes(outputs: &[RunOutput], failed: &[(usize, usize, Diagnosis)], out: &str) {
+    let mut tsv = String::from(
+        "strategy\troute\trun\tsearch\tcause\tpattern_in_view_s\tpattern_p\tbest_any\tbest_window\tbest_reachable\tfirst_opportunity_s\tplan_end_s\tto_arrival_s\tbest_candidate\tbest_start_s\tflown_at_s\n",
+    );
+    let mut by: BTreeMap<&str, BTreeMap<Cause, (usize, f64, f64)>> = BTreeMap::new();
+    // Per strategy: failed searches during which the target arrived, and
+    // those whose target arrived within 10 minutes of the search's start.
+    let mut arrivals: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
+    for (i, k, d) in failed {
+        let r = &outputs[*i].result;
+        let e = by
+            .entry(r.strategy.name())
+            .or_default()
+            .entry(d.cause)
+            .or_default();
+        e.0 += 1;
+        e.1 += d.best_reachable;
+        e.2 += d.pattern_p;
+        let a = arrivals.entry(r.strategy.name()).or_default();
+        a.0 += d.arrived as usize;
+        a.1 += (d.to_arrival < 600.0) as usize;
+        let _ = writeln!(
+            tsv,
+            "{}\t{}\t{}\t{k}\t{}\t{:.0}\t{:.4}\t{:.4}\t{:.4}\t{:.4}\t{}\t{:.0}\t{:.0}\t{}",
+            r.strategy.name(),
+            r.route_index,
+            r.run,
+            d.cause.name(),
+            d.pattern_in_view,
+            d.pattern_p,
+            d.best_any,
+            d.best_window,
+            d.best_reachable,
+            d.first_opportunity.map_or("-".into(), |o| format!("{o:.0}")),
+            d.plan_end,
+            d.to_arrival,
+            d.best_candidate.as_ref().map_or("-\t-\t-".into(), |(n, s, f)| format!(
+                "{n}\t{s:.0}\t{}",
+                if f.is_empty() { "-".to_string() } else { f.iter().map(|x| format!("{x:.0}")).collect::<Vec<_>>().join(",") }
+            ))
+        );
+    }
+    std::fs::write(format!("{out}/causes.tsv"), tsv).expect("write");
+    println!("\nfailed searches by cause (share; mean best reachable single-candidate P(detect) in hindsight; mean P(detect) of the flown patterns):");
+    let head: Vec<&str> = Cause::ALL.iter().map(|c| c.name()).collect();
+    println!("| strategy | failed | {} |", head.join(" | "));
+    println!("|---|---:|{}", "---:|".repeat(head.len()));
+    for (name, causes) in &by {
+        let total: usize = causes.values().map(|e| e.0).sum();
+        let cells: Vec<String> = Cause::ALL
+            .iter()
+            .map(|c| {
+                let (n, best, flown) = causes.get(c).copied().unwrap_or_default();
+                if n == 0 {
+                    "0".to_string()
+                } else {
+                    format!(
+                        "{n} ({:.0} %; {:.2}; {:.2})",
+                        100.0 * n as f64 / total.max(1) as f64,
+                        best / n as f64,
+                        flown / n as f64
+                    )
+                }
+            })
+            .collect();
+        println!("| {name} | {total} | {} |", cells.join(" | "));
+    }
+    // The planning class: was the hindsight-best candidate worth less to
+    // the planner than what it flew?
+    let mut planning: BTreeMap<&str, (usize, usize, usize, f64, usize)> = BTreeMap::new();
+    for (i, _, d) in failed {
+        if d.cause != Cause::Planning {
+            continue;
+        }
+        let e = planning.entry(outputs[*i].result.strategy.name()).or_default();
+        e.0 += 1;
+        if let Some((r, rank)) = d.best_reward {
+            e.1 += (r < d.flown_reward) as usize;
+            e.3 += rank as f64;
+            e.4 += 1;
+        }
+        e.2 += d
+            .best_candidate
+            .as_ref()
+            .is_some_and(|(_, _, flown)| !flown.is_empty()) as usize;
+    }
+    for (name, (n, lower, flown, rank, ranked)) in &planning {
+        println!(
+            "{name}: (c) {n} searches: the hindsight-best candidate had a lower peak reward than the best flown in {lower}, was flown (at another time) in {flown}, mean rank by reward {:.1}",
+            rank / (*ranked).max(1) as f64
+        );
+    }
+    for (name, (during, soon)) in &arrivals {
+        println!("{name}: the target arrived during {during} of the failed searches, within 10 min of the search's start in {soon}");
     }
 }

@@ -11,11 +11,13 @@
 //! - [`planning`]: the in-process planner call and the validator gate;
 //! - [`dispatch`]: plan execution in simulated time, with deviations;
 //! - [`mission`]: one closed-loop run with the three strategies;
+//! - [`diagnose`]: why a failed search failed, against the true journey;
 //! - [`experiment`], [`stats`], [`figures`]: routes x runs x strategies, `results.csv`,
 //!   `summary.md`, Figs. 11 and 12 and the picture of one run;
 //! - [`quadcopter`]: a quadcopter search mission dispatched end to end.
 
 pub mod config;
+pub mod diagnose;
 pub mod dispatch;
 pub mod experiment;
 pub mod figures;

@@ -152,6 +152,13 @@ pub struct SearchRecord {
     /// Patterns flown, in order.
     pub flown: Vec<Vec<Point>>,
     pub plan_text: Option<String>,
+    /// Where the vehicle was when the search began (the plan's `origin`).
+    pub vehicle_start: Point,
+    /// The candidate patterns the plan chose from, with their windows in
+    /// plan time (time 0 = [`SearchRecord::start`]), for diagnostics.
+    pub patterns: Vec<(String, observer::PatternInfo)>,
+    /// The dispatcher aborted the plan (its fatal deviation's message).
+    pub aborted: Option<String>,
 }
 
 /// Everything `--replay` draws.
@@ -469,8 +476,7 @@ impl Run<'_> {
 pub fn run(world: &World, routes: &[Route], cfg: &SimConfig, spec: &RunSpec) -> RunOutput {
     let t_start = Instant::now();
     let route = &routes[spec.route_index];
-    let mut target_rng = ChaCha8Rng::seed_from_u64(spec.seed);
-    let journey = Journey::draw(route, cfg.world.segment, &mut target_rng);
+    let journey = Journey::of_run(route, cfg.world.segment, spec.seed);
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     rng.set_stream(1);
     let mut r = Run {
@@ -575,6 +581,7 @@ fn search(
         start: r.t,
         lkp_time,
         lkp,
+        vehicle_start: vehicle_pos,
         ..SearchRecord::default()
     };
     // The observer's request; the fixed policy plans nothing, but its
@@ -660,6 +667,11 @@ fn search(
         record.request = Some(request.clone());
         record.particles = observer::particles(&belief, &r.world.projection);
         record.candidates = belief.patterns.values().map(|p| p.path.clone()).collect();
+        record.patterns = belief
+            .patterns
+            .iter()
+            .map(|(name, p)| (name.clone(), p.clone()))
+            .collect();
     }
     let t_plan = Instant::now();
     let planned = planning::plan(&belief, spec.budget);
@@ -700,7 +712,13 @@ fn search(
                 }
                 complete(&mut vehicle, &m, 100.0);
             }
-            Next::Finished | Next::Abort(_) => break Phase::Exhausted,
+            Next::Finished => break Phase::Exhausted,
+            Next::Abort(d) => {
+                if r.trace.is_some() {
+                    record.aborted = Some(d.message.clone());
+                }
+                break Phase::Exhausted;
+            }
         }
     };
     result.deviations += dispatcher.deviations.len();

@@ -67,6 +67,8 @@ pub struct PatternInfo {
     pub exit: String,
     /// When it may end, in plan time: `(open, close)`.
     pub window: (f64, f64),
+    /// Its peak reward `p_d · p_a` (diagnostics).
+    pub reward: f64,
     /// Quadcopter: the planned battery use and confusion.
     pub battery: f64,
     pub confusion: f64,
@@ -261,6 +263,7 @@ pub fn believe(
                     entry: mission.waypoints[c.entry].name.to_ascii_lowercase(),
                     exit: mission.waypoints[c.exit].name.to_ascii_lowercase(),
                     window: c.active,
+                    reward: c.reward,
                     battery: c.battery,
                     confusion: c.confusion,
                 },

@@ -53,6 +53,13 @@ impl Journey {
         Journey { enter, speed }
     }
 
+    /// The journey of the run with seed `seed` (ChaCha8 stream 0 of the
+    /// run seed, as [`crate::mission::run`] draws it).
+    pub fn of_run(route: &Route, segment: f64, seed: u64) -> Journey {
+        use rand::SeedableRng;
+        Journey::draw(route, segment, &mut ChaCha8Rng::seed_from_u64(seed))
+    }
+
     /// Arrival time at the destination.
     pub fn arrival(&self) -> f64 {
         self.enter.last().copied().unwrap_or(0.0)
