@@ -100,6 +100,21 @@ pub struct LoopConfig {
     pub destinations: usize,
     pub destination_pool: DestinationPool,
     pub half_angle: f64,
+    pub mission_start: MissionStart,
+}
+
+/// When the observer's mission (its time 0, the first Monte Carlo
+/// checkpoint) begins.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum MissionStart {
+    /// When the plan starts, after the predicted-position tracking (the
+    /// paper: the checkpoints span the mission interval `[0, T]` of the
+    /// search, Sect. 5.3; the generators' `since_loss`).
+    Plan,
+    /// At the LKP's time, then shifted to the plan's start (the simulator
+    /// before 2026-12-18: the first checkpoints fell before the search).
+    Lkp,
 }
 
 /// Where the Monte Carlo simulation's destinations come from.
@@ -265,6 +280,7 @@ mod tests {
         assert_eq!(c.world.target_path, TargetPath::Roads);
         assert_eq!(c.sensor.track_view, TrackView::Predicted);
         assert_eq!(c.mission.destination_pool, DestinationPool::Map);
+        assert_eq!(c.mission.mission_start, MissionStart::Plan);
     }
 
     #[test]

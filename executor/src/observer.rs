@@ -4,14 +4,16 @@
 //! the fixed policy's pattern geometry), so a change of that API is adapted
 //! here only.
 //!
-//! A mission is generated at the last known position (LKP), with the LKP's
-//! time as time 0. The plan is dispatched `delay` seconds later (after the
-//! tracking of the predicted position), from wherever the vehicle then is,
-//! so the mission is shifted before it becomes PDDL: windows and reward
-//! steps move `delay` earlier (patterns whose window has closed are
-//! dropped) and the `origin` waypoint moves to the vehicle.
+//! A mission is generated at the last known position (LKP); the plan is
+//! dispatched `delay` seconds later (after the tracking of the predicted
+//! position), from wherever the vehicle then is. With `mission.mission_start
+//! = "plan"` (the paper) the mission's time 0 and first checkpoint are that
+//! moment (the generators' `since_loss = delay`); with `"lkp"` it is the
+//! LKP's time and the mission is shifted: windows and reward steps move
+//! `delay` earlier. Either way patterns whose window has closed are dropped
+//! and the `origin` waypoint moves to the vehicle.
 
-use crate::config::{DestinationPool, SimConfig};
+use crate::config::{DestinationPool, MissionStart, SimConfig};
 use generators::geom::{Point, Projection};
 use generators::map::{LatLon, Map};
 use generators::sat::emit;
@@ -134,6 +136,9 @@ pub fn mission_config(req: &Request, cfg: &SimConfig) -> MissionConfig {
     m.bearing_deg = req.bearing_deg;
     m.half_angle_deg = cfg.mission.half_angle;
     m.seed = req.seed;
+    if cfg.mission.mission_start == MissionStart::Plan {
+        m.since_loss = req.delay.max(0.0);
+    }
     m.particles = cfg.mission.particles;
     m.destinations = cfg.mission.destinations;
     m.spacing = cfg.mission.spacing;
@@ -224,7 +229,9 @@ pub fn believe(
     let mut mission = generate(map, &mcfg)?;
     let plane = mission.map.projection;
     let start = plane.forward(req.start.lat, req.start.lon);
-    if !shift(&mut mission, req.delay, start) {
+    // A mission begun at the plan's start needs no shift in time.
+    let delay = req.delay - mcfg.since_loss;
+    if !shift(&mut mission, delay, start) {
         return Err(ObserverError::NothingActive);
     }
     // The mission as trees, no text round trip; checked before planning.
@@ -407,4 +414,56 @@ pub fn fixed_patterns(lkp: Point, bearing_deg: f64, cfg: &SimConfig) -> Vec<Vec<
         spiral.exit(),
     );
     vec![spiral.path, mower.path]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::MissionStart;
+
+    fn request(delay: f64) -> Request {
+        let lkp = MissionConfig::new(Vehicle::Uav).lkp;
+        Request {
+            platform: Platform::Uav,
+            distribution: Distribution::MonteCarlo,
+            lkp,
+            bearing_deg: 70.0,
+            seed: 3,
+            delay,
+            start: lkp,
+            strong_wind: false,
+        }
+    }
+
+    #[test]
+    fn the_first_checkpoint_is_the_plans_start() {
+        let map = generators::map::scotland().expect("map");
+        let mut cfg = SimConfig::builtin();
+        cfg.mission.particles = 300;
+        let to_world = Projection::new(55.9, -3.9);
+        let req = request(210.0);
+        assert_eq!(cfg.mission.mission_start, MissionStart::Plan);
+        let plan = believe(&map, &req, &cfg, &to_world).expect("belief");
+        let times = &plan.mission.marginals.as_ref().expect("mcs").times;
+        // The checkpoints after the LKP: the plan's start, then every 150 s.
+        assert_eq!(times[0], 210.0);
+        assert_eq!(times[1], 360.0);
+        assert!(plan.patterns.values().all(|p| p.window.0 >= 0.0));
+        cfg.mission.mission_start = MissionStart::Lkp;
+        let lkp = believe(&map, &req, &cfg, &to_world).expect("belief");
+        let times = &lkp.mission.marginals.as_ref().expect("mcs").times;
+        assert_eq!(times[0], 0.0);
+        // Both are dispatched in plan time: every window opens at 0 or later.
+        assert!(lkp.patterns.values().all(|p| p.window.0 >= 0.0));
+        // The checkpoint-0 pattern: at the LKP for "lkp", ahead of it for "plan".
+        let first = |b: &Belief| {
+            b.mission
+                .candidates
+                .iter()
+                .find(|c| c.checkpoint == Some(0))
+                .map(|c| c.shape.centre.dist(b.mission.lkp))
+        };
+        assert!(first(&lkp).unwrap_or(0.0) < 1000.0, "{:?}", first(&lkp));
+        assert!(first(&plan).is_some_and(|d| d > first(&lkp).unwrap_or(0.0)));
+    }
 }
