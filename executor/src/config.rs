@@ -101,6 +101,20 @@ pub struct LoopConfig {
     pub destination_pool: DestinationPool,
     pub half_angle: f64,
     pub mission_start: MissionStart,
+    pub reward: RewardSource,
+}
+
+/// Where a pattern's `p_a` (the chance the target enters it) comes from.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum RewardSource {
+    /// The paper's Sect. 7.4: `Σ rw(g)` over the covered cells, `rw = (1 +
+    /// roads) / (1 + km from the LKP)`, normalised by the largest.
+    Paper,
+    /// An experiment, not the paper: the belief's own probability under the
+    /// pattern (the Monte Carlo share of particles at the checkpoint where it
+    /// is largest; the hand-built map's weight), normalised by the largest.
+    Belief,
 }
 
 /// When the observer's mission (its time 0, the first Monte Carlo
@@ -281,6 +295,7 @@ mod tests {
         assert_eq!(c.sensor.track_view, TrackView::Predicted);
         assert_eq!(c.mission.destination_pool, DestinationPool::Map);
         assert_eq!(c.mission.mission_start, MissionStart::Plan);
+        assert_eq!(c.mission.reward, RewardSource::Paper);
     }
 
     #[test]

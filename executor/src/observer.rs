@@ -13,7 +13,7 @@
 //! `delay` earlier. Either way patterns whose window has closed are dropped
 //! and the `origin` waypoint moves to the vehicle.
 
-use crate::config::{DestinationPool, MissionStart, SimConfig};
+use crate::config::{DestinationPool, MissionStart, RewardSource, SimConfig};
 use generators::geom::{Point, Projection};
 use generators::map::{LatLon, Map};
 use generators::sat::emit;
@@ -198,6 +198,55 @@ fn shift(m: &mut Mission, delay: f64, start: Point) -> bool {
     true
 }
 
+/// Replaces each candidate's `p_a` by the belief's own probability under it
+/// (`mission.reward = "belief"`, an experiment): the largest share of the
+/// Monte Carlo particles on its covered cells over the checkpoints, or the
+/// hand-built map's weight on them; normalised by the largest, the reward
+/// steps rescaled to the new peak `p_d · p_a`.
+fn reward_from_belief(m: &mut Mission) {
+    let under = |covered: &[usize]| -> f64 {
+        if let Some(marg) = &m.marginals {
+            let nodes: std::collections::HashSet<u32> = covered
+                .iter()
+                .map(|&c| m.graph.cell_node[c])
+                .filter(|&n| n != u32::MAX)
+                .collect();
+            marg.counts
+                .iter()
+                .map(|counts| {
+                    counts
+                        .iter()
+                        .filter(|(n, _)| nodes.contains(n))
+                        .map(|&(_, k)| k as f64)
+                        .sum::<f64>()
+                })
+                .fold(0.0, f64::max)
+        } else if let Some(w) = &m.heuristic {
+            covered
+                .iter()
+                .map(|&c| w.get(c).copied().unwrap_or(0.0))
+                .sum()
+        } else {
+            0.0
+        }
+    };
+    let mass: Vec<f64> = m.candidates.iter().map(|c| under(&c.covered)).collect();
+    let top = mass.iter().copied().fold(0.0, f64::max);
+    if top <= 0.0 {
+        return;
+    }
+    for (c, mass) in m.candidates.iter_mut().zip(mass) {
+        let p_a = mass / top;
+        let peak = ((c.p_d * p_a) * 1e4).round() / 1e4;
+        let scale = if c.reward > 0.0 { peak / c.reward } else { 0.0 };
+        for step in &mut c.steps {
+            step.1 = ((step.1 * scale) * 1e4).round() / 1e4;
+        }
+        c.p_a = p_a;
+        c.reward = peak;
+    }
+}
+
 /// `map` with only its `n` most populous places: the generators take the
 /// destinations from the places in the sector, so this makes them the
 /// paper's fixed set (`mission.destination_pool = "map"`).
@@ -227,6 +276,9 @@ pub fn believe(
         }
     };
     let mut mission = generate(map, &mcfg)?;
+    if cfg.mission.reward == RewardSource::Belief {
+        reward_from_belief(&mut mission);
+    }
     let plane = mission.map.projection;
     let start = plane.forward(req.start.lat, req.start.lon);
     // A mission begun at the plan's start needs no shift in time.
@@ -465,5 +517,30 @@ mod tests {
         };
         assert!(first(&lkp).unwrap_or(0.0) < 1000.0, "{:?}", first(&lkp));
         assert!(first(&plan).is_some_and(|d| d > first(&lkp).unwrap_or(0.0)));
+    }
+
+    #[test]
+    fn a_belief_reward_is_the_particle_share_under_the_pattern() {
+        let map = generators::map::scotland().expect("map");
+        let mut cfg = SimConfig::builtin();
+        cfg.mission.particles = 300;
+        cfg.mission.reward = RewardSource::Belief;
+        let to_world = Projection::new(55.9, -3.9);
+        let b = believe(&map, &request(210.0), &cfg, &to_world).expect("belief");
+        let c = &b.mission.candidates;
+        let top = c.iter().map(|c| c.p_a).fold(0.0, f64::max);
+        assert!((top - 1.0).abs() < 1e-12, "{top}");
+        for c in c {
+            assert!((0.0..=1.0).contains(&c.p_a));
+            let highest = c.steps.iter().map(|s| s.1).fold(0.0, f64::max);
+            assert!(
+                (highest - c.reward).abs() < 2e-4,
+                "{}: {:?} {}",
+                c.name,
+                c.steps,
+                c.reward
+            );
+            assert!((c.reward - c.p_d * c.p_a).abs() < 1e-4);
+        }
     }
 }
