@@ -471,13 +471,23 @@ fn print_causes(outputs: &[RunOutput], failed: &[(usize, usize, Diagnosis)], out
             d.best_any,
             d.best_window,
             d.best_reachable,
-            d.first_opportunity.map_or("-".into(), |o| format!("{o:.0}")),
+            d.first_opportunity
+                .map_or("-".into(), |o| format!("{o:.0}")),
             d.plan_end,
             d.to_arrival,
-            d.best_candidate.as_ref().map_or("-\t-\t-".into(), |(n, s, f)| format!(
-                "{n}\t{s:.0}\t{}",
-                if f.is_empty() { "-".to_string() } else { f.iter().map(|x| format!("{x:.0}")).collect::<Vec<_>>().join(",") }
-            ))
+            d.best_candidate
+                .as_ref()
+                .map_or("-\t-\t-".into(), |(n, s, f)| format!(
+                    "{n}\t{s:.0}\t{}",
+                    if f.is_empty() {
+                        "-".to_string()
+                    } else {
+                        f.iter()
+                            .map(|x| format!("{x:.0}"))
+                            .collect::<Vec<_>>()
+                            .join(",")
+                    }
+                ))
         );
     }
     std::fs::write(format!("{out}/causes.tsv"), tsv).expect("write");
@@ -512,7 +522,9 @@ fn print_causes(outputs: &[RunOutput], failed: &[(usize, usize, Diagnosis)], out
         if d.cause != Cause::Planning {
             continue;
         }
-        let e = planning.entry(outputs[*i].result.strategy.name()).or_default();
+        let e = planning
+            .entry(outputs[*i].result.strategy.name())
+            .or_default();
         e.0 += 1;
         if let Some((r, rank)) = d.best_reward {
             e.1 += (r < d.flown_reward) as usize;

@@ -267,8 +267,7 @@ pub fn diagnose(
         Cause::Window
     } else if !reachable {
         Cause::Transit
-    } else if search.aborted.is_some()
-        || d.first_opportunity.is_some_and(|o| o >= plan_end - 1e-6)
+    } else if search.aborted.is_some() || d.first_opportunity.is_some_and(|o| o >= plan_end - 1e-6)
     {
         Cause::PlanEnded
     } else {
