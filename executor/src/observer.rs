@@ -4,14 +4,16 @@
 //! the fixed policy's pattern geometry), so a change of that API is adapted
 //! here only.
 //!
-//! A mission is generated at the last known position (LKP), with the LKP's
-//! time as time 0. The plan is dispatched `delay` seconds later (after the
-//! tracking of the predicted position), from wherever the vehicle then is,
-//! so the mission is shifted before it becomes PDDL: windows and reward
-//! steps move `delay` earlier (patterns whose window has closed are
-//! dropped) and the `origin` waypoint moves to the vehicle.
+//! A mission is generated at the last known position (LKP); the plan is
+//! dispatched `delay` seconds later (after the tracking of the predicted
+//! position), from wherever the vehicle then is. With `mission.mission_start
+//! = "plan"` (the paper) the mission's time 0 and first checkpoint are that
+//! moment (the generators' `since_loss = delay`); with `"lkp"` it is the
+//! LKP's time and the mission is shifted: windows and reward steps move
+//! `delay` earlier. Either way patterns whose window has closed are dropped
+//! and the `origin` waypoint moves to the vehicle.
 
-use crate::config::{DestinationPool, SimConfig};
+use crate::config::{DestinationPool, MissionStart, RewardSource, SimConfig};
 use generators::geom::{Point, Projection};
 use generators::map::{LatLon, Map};
 use generators::sat::emit;
@@ -67,6 +69,8 @@ pub struct PatternInfo {
     pub exit: String,
     /// When it may end, in plan time: `(open, close)`.
     pub window: (f64, f64),
+    /// Its peak reward `p_d · p_a` (diagnostics).
+    pub reward: f64,
     /// Quadcopter: the planned battery use and confusion.
     pub battery: f64,
     pub confusion: f64,
@@ -132,6 +136,9 @@ pub fn mission_config(req: &Request, cfg: &SimConfig) -> MissionConfig {
     m.bearing_deg = req.bearing_deg;
     m.half_angle_deg = cfg.mission.half_angle;
     m.seed = req.seed;
+    if cfg.mission.mission_start == MissionStart::Plan {
+        m.since_loss = req.delay.max(0.0);
+    }
     m.particles = cfg.mission.particles;
     m.destinations = cfg.mission.destinations;
     m.spacing = cfg.mission.spacing;
@@ -191,6 +198,55 @@ fn shift(m: &mut Mission, delay: f64, start: Point) -> bool {
     true
 }
 
+/// Replaces each candidate's `p_a` by the belief's own probability under it
+/// (`mission.reward = "belief"`, an experiment): the largest share of the
+/// Monte Carlo particles on its covered cells over the checkpoints, or the
+/// hand-built map's weight on them; normalised by the largest, the reward
+/// steps rescaled to the new peak `p_d · p_a`.
+fn reward_from_belief(m: &mut Mission) {
+    let under = |covered: &[usize]| -> f64 {
+        if let Some(marg) = &m.marginals {
+            let nodes: std::collections::HashSet<u32> = covered
+                .iter()
+                .map(|&c| m.graph.cell_node[c])
+                .filter(|&n| n != u32::MAX)
+                .collect();
+            marg.counts
+                .iter()
+                .map(|counts| {
+                    counts
+                        .iter()
+                        .filter(|(n, _)| nodes.contains(n))
+                        .map(|&(_, k)| k as f64)
+                        .sum::<f64>()
+                })
+                .fold(0.0, f64::max)
+        } else if let Some(w) = &m.heuristic {
+            covered
+                .iter()
+                .map(|&c| w.get(c).copied().unwrap_or(0.0))
+                .sum()
+        } else {
+            0.0
+        }
+    };
+    let mass: Vec<f64> = m.candidates.iter().map(|c| under(&c.covered)).collect();
+    let top = mass.iter().copied().fold(0.0, f64::max);
+    if top <= 0.0 {
+        return;
+    }
+    for (c, mass) in m.candidates.iter_mut().zip(mass) {
+        let p_a = mass / top;
+        let peak = ((c.p_d * p_a) * 1e4).round() / 1e4;
+        let scale = if c.reward > 0.0 { peak / c.reward } else { 0.0 };
+        for step in &mut c.steps {
+            step.1 = ((step.1 * scale) * 1e4).round() / 1e4;
+        }
+        c.p_a = p_a;
+        c.reward = peak;
+    }
+}
+
 /// `map` with only its `n` most populous places: the generators take the
 /// destinations from the places in the sector, so this makes them the
 /// paper's fixed set (`mission.destination_pool = "map"`).
@@ -220,9 +276,14 @@ pub fn believe(
         }
     };
     let mut mission = generate(map, &mcfg)?;
+    if cfg.mission.reward == RewardSource::Belief {
+        reward_from_belief(&mut mission);
+    }
     let plane = mission.map.projection;
     let start = plane.forward(req.start.lat, req.start.lon);
-    if !shift(&mut mission, req.delay, start) {
+    // A mission begun at the plan's start needs no shift in time.
+    let delay = req.delay - mcfg.since_loss;
+    if !shift(&mut mission, delay, start) {
         return Err(ObserverError::NothingActive);
     }
     // The mission as trees, no text round trip; checked before planning.
@@ -261,6 +322,7 @@ pub fn believe(
                     entry: mission.waypoints[c.entry].name.to_ascii_lowercase(),
                     exit: mission.waypoints[c.exit].name.to_ascii_lowercase(),
                     window: c.active,
+                    reward: c.reward,
                     battery: c.battery,
                     confusion: c.confusion,
                 },
@@ -404,4 +466,81 @@ pub fn fixed_patterns(lkp: Point, bearing_deg: f64, cfg: &SimConfig) -> Vec<Vec<
         spiral.exit(),
     );
     vec![spiral.path, mower.path]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::MissionStart;
+
+    fn request(delay: f64) -> Request {
+        let lkp = MissionConfig::new(Vehicle::Uav).lkp;
+        Request {
+            platform: Platform::Uav,
+            distribution: Distribution::MonteCarlo,
+            lkp,
+            bearing_deg: 70.0,
+            seed: 3,
+            delay,
+            start: lkp,
+            strong_wind: false,
+        }
+    }
+
+    #[test]
+    fn the_first_checkpoint_is_the_plans_start() {
+        let map = generators::map::scotland().expect("map");
+        let mut cfg = SimConfig::builtin();
+        cfg.mission.particles = 300;
+        let to_world = Projection::new(55.9, -3.9);
+        let req = request(210.0);
+        assert_eq!(cfg.mission.mission_start, MissionStart::Plan);
+        let plan = believe(&map, &req, &cfg, &to_world).expect("belief");
+        let times = &plan.mission.marginals.as_ref().expect("mcs").times;
+        // The checkpoints after the LKP: the plan's start, then every 150 s.
+        assert_eq!(times[0], 210.0);
+        assert_eq!(times[1], 360.0);
+        assert!(plan.patterns.values().all(|p| p.window.0 >= 0.0));
+        cfg.mission.mission_start = MissionStart::Lkp;
+        let lkp = believe(&map, &req, &cfg, &to_world).expect("belief");
+        let times = &lkp.mission.marginals.as_ref().expect("mcs").times;
+        assert_eq!(times[0], 0.0);
+        // Both are dispatched in plan time: every window opens at 0 or later.
+        assert!(lkp.patterns.values().all(|p| p.window.0 >= 0.0));
+        // The checkpoint-0 pattern: at the LKP for "lkp", ahead of it for "plan".
+        let first = |b: &Belief| {
+            b.mission
+                .candidates
+                .iter()
+                .find(|c| c.checkpoint == Some(0))
+                .map(|c| c.shape.centre.dist(b.mission.lkp))
+        };
+        assert!(first(&lkp).unwrap_or(0.0) < 1000.0, "{:?}", first(&lkp));
+        assert!(first(&plan).is_some_and(|d| d > first(&lkp).unwrap_or(0.0)));
+    }
+
+    #[test]
+    fn a_belief_reward_is_the_particle_share_under_the_pattern() {
+        let map = generators::map::scotland().expect("map");
+        let mut cfg = SimConfig::builtin();
+        cfg.mission.particles = 300;
+        cfg.mission.reward = RewardSource::Belief;
+        let to_world = Projection::new(55.9, -3.9);
+        let b = believe(&map, &request(210.0), &cfg, &to_world).expect("belief");
+        let c = &b.mission.candidates;
+        let top = c.iter().map(|c| c.p_a).fold(0.0, f64::max);
+        assert!((top - 1.0).abs() < 1e-12, "{top}");
+        for c in c {
+            assert!((0.0..=1.0).contains(&c.p_a));
+            let highest = c.steps.iter().map(|s| s.1).fold(0.0, f64::max);
+            assert!(
+                (highest - c.reward).abs() < 2e-4,
+                "{}: {:?} {}",
+                c.name,
+                c.steps,
+                c.reward
+            );
+            assert!((c.reward - c.p_d * c.p_a).abs() < 1e-4);
+        }
+    }
 }
