@@ -90,6 +90,10 @@ pub struct PlanArgs {
     /// rounds (`planner::search::aspire`).
     #[arg(long)]
     pub no_aspiration: bool,
+    /// Improve the makespan with weighted A* rounds only, without the
+    /// rounds ordered by makespan (`planner::search::makespan`).
+    #[arg(long)]
+    pub no_makespan_rounds: bool,
 }
 
 /// `--first-search` values.
@@ -127,6 +131,7 @@ pub fn run(args: PlanArgs) -> anyhow::Result<ExitCode> {
             threads: args.threads,
             post: !args.no_post,
             aspiration: !args.no_aspiration,
+            makespan_rounds: !args.no_makespan_rounds,
             ..SearchOptions::default()
         },
         // One run, then exit: large tables are left to the OS, not freed

@@ -43,11 +43,12 @@ use super::ehc;
 use super::engine::{Bound, Engine, NoPlan, Node, SearchStats};
 use super::extend;
 use super::limits::LimitHit;
+use super::makespan;
 use super::plan::Plan;
 use super::reward_bound::RewardBound;
 use super::successor::Successors;
 use super::{Outcome, SearchOptions};
-use crate::heuristic::Trpg;
+use crate::heuristic::{Relaxation, Trpg};
 use serde::Serialize;
 use std::time::{Duration, Instant};
 
@@ -206,6 +207,7 @@ pub(crate) fn run(
     let mut climbs = 0u32;
     let mut climbs_stuck = false;
     let mut complete_budget = aspire::FIRST_BUDGET;
+    let mut makespan_rounds = 0u32;
     let stop = loop {
         if first_only {
             break Stop::First;
@@ -218,6 +220,37 @@ pub(crate) fn run(
         }
         result.rounds += 1;
         let bound = criterion.relaxed_bound(best);
+        if opts.makespan_rounds && criterion.makespan_prune(best).is_some_and(|p| p.timed) {
+            // Rounds alternate between helpful actions only and all
+            // successors; the budget doubles after each pair.
+            let helpful = makespan_rounds.is_multiple_of(2);
+            let budget = makespan::FIRST_BUDGET.saturating_mul(1 << (makespan_rounds / 2).min(30));
+            makespan_rounds += 1;
+            let before = trpg.relaxation();
+            trpg.set_bound(None);
+            trpg.set_relaxation(Relaxation::Timed);
+            let mut engine = Engine::new(succ, trpg, opts.limits.clone());
+            engine.monotone = monotone.clone();
+            engine.bound = Some(Bound::new(criterion.clone(), best).with_reward(reward.clone()));
+            let ended = makespan_round(&mut engine, &criterion, helpful, budget, &mut |plan| {
+                incumbent = record(plan, &mut result);
+                incumbent
+            });
+            stats.absorb(&engine.stats);
+            let lossy = engine.lossy;
+            if opts.exit_after && matches!(ended, Err(NoPlan::Limit(_))) {
+                std::mem::forget(engine);
+            }
+            trpg.set_relaxation(before);
+            match ended {
+                Ok(_) => continue,
+                Err(NoPlan::Limit(hit)) => break Stop::Limit(hit),
+                // Helpful actions only prove nothing.
+                Err(NoPlan::Exhausted) if helpful => continue,
+                Err(NoPlan::Exhausted) if lossy => break Stop::Exhausted,
+                Err(NoPlan::Exhausted) => break Stop::Optimal,
+            }
+        }
         if bound.is_some() && opts.aspiration {
             attempts += 1;
             let complete = attempts.is_multiple_of(aspire::COMPLETE_EVERY);
@@ -309,6 +342,25 @@ pub(crate) fn run(
     result.stats = stats;
     result.elapsed = t0.elapsed();
     result
+}
+
+/// One makespan round from the initial state ([`makespan`]).
+fn makespan_round(
+    engine: &mut Engine<'_, '_>,
+    criterion: &Criterion,
+    helpful: bool,
+    budget: u64,
+    record: &mut dyn FnMut(Plan) -> Option<f64>,
+) -> Result<makespan::RoundEnd, NoPlan> {
+    let init = engine.succ.initial();
+    if let Some(plan) = engine.goal(&init) {
+        record(plan);
+        return Ok(makespan::RoundEnd::Budget);
+    }
+    let Some(est) = engine.evaluate(&init)? else {
+        return Err(NoPlan::Exhausted);
+    };
+    makespan::round(engine, criterion, Node { state: init, est }, helpful, budget, record)
 }
 
 /// One aspiration round from the initial state ([`aspire`]).

@@ -34,6 +34,7 @@ pub mod eval;
 pub mod extend;
 pub mod interference;
 pub mod lazy;
+pub mod makespan;
 pub use crate::limits;
 pub mod open_list;
 pub mod plan;
@@ -101,6 +102,10 @@ pub struct SearchOptions {
     /// Improvement rounds for metrics aim well beyond the incumbent and
     /// continue after each improvement ([`aspire`]).
     pub aspiration: bool,
+    /// For costs `a + b·makespan` (`b > 0`), every other improvement round
+    /// is best-first search by makespan under the timed relaxation
+    /// ([`makespan`]).
+    pub makespan_rounds: bool,
     /// Prune states dominated in a monotone metric variable
     /// ([`dominance`], [`closed`]).
     pub dominance: bool,
@@ -143,6 +148,7 @@ impl Default for SearchOptions {
             til_deadlines: false,
             relaxation: Relaxation::Auto,
             aspiration: true,
+            makespan_rounds: true,
             dominance: true,
             reward_bound: true,
             threads: 1,
