@@ -221,18 +221,28 @@ pub(crate) fn run(
         result.rounds += 1;
         let bound = criterion.relaxed_bound(best);
         if opts.makespan_rounds && criterion.makespan_prune(best).is_some_and(|p| p.timed) {
-            // Rounds alternate between helpful actions only and all
-            // successors; the budget doubles after each pair.
-            let helpful = makespan_rounds.is_multiple_of(2);
-            let budget = makespan::FIRST_BUDGET.saturating_mul(1 << (makespan_rounds / 2).min(30));
+            // A cycle of three rounds under one budget, doubling after each
+            // cycle: greedy by makespan on helpful actions, weighted A*
+            // (steps and relaxed plan length, the task's relaxation), greedy
+            // by makespan on all successors.
+            let turn = makespan_rounds % 3;
+            let budget = makespan::FIRST_BUDGET.saturating_mul(1 << (makespan_rounds / 3).min(30));
             makespan_rounds += 1;
+            let (order, helpful) = match turn {
+                0 => (makespan::Order::Makespan, true),
+                1 => (makespan::Order::Weighted(WEIGHT_STEPS[weight_step]), false),
+                _ => (makespan::Order::Makespan, false),
+            };
             let before = trpg.relaxation();
             trpg.set_bound(None);
-            trpg.set_relaxation(Relaxation::Timed);
+            if order == makespan::Order::Makespan {
+                trpg.set_relaxation(Relaxation::Timed);
+            }
             let mut engine = Engine::new(succ, trpg, opts.limits.clone());
             engine.monotone = monotone.clone();
             engine.bound = Some(Bound::new(criterion.clone(), best).with_reward(reward.clone()));
-            let ended = makespan_round(&mut engine, &criterion, helpful, budget, &mut |plan| {
+            let plans_before = result.plans.len();
+            let ended = makespan_round(&mut engine, &criterion, order, helpful, budget, &mut |plan| {
                 incumbent = record(plan, &mut result);
                 incumbent
             });
@@ -242,6 +252,9 @@ pub(crate) fn run(
                 std::mem::forget(engine);
             }
             trpg.set_relaxation(before);
+            if turn == 1 && result.plans.len() > plans_before && weight_step + 1 < WEIGHT_STEPS.len() {
+                weight_step += 1;
+            }
             match ended {
                 Ok(_) => continue,
                 Err(NoPlan::Limit(hit)) => break Stop::Limit(hit),
@@ -348,6 +361,7 @@ pub(crate) fn run(
 fn makespan_round(
     engine: &mut Engine<'_, '_>,
     criterion: &Criterion,
+    order: makespan::Order,
     helpful: bool,
     budget: u64,
     record: &mut dyn FnMut(Plan) -> Option<f64>,
@@ -360,7 +374,7 @@ fn makespan_round(
     let Some(est) = engine.evaluate(&init)? else {
         return Err(NoPlan::Exhausted);
     };
-    makespan::round(engine, criterion, Node { state: init, est }, helpful, budget, record)
+    makespan::round(engine, criterion, Node { state: init, est }, order, helpful, budget, record)
 }
 
 /// One aspiration round from the initial state ([`aspire`]).

@@ -70,9 +70,28 @@ const MS_TICKS: u64 = 10;
 /// at [`MS_TICKS`]); later ones tie.
 const MS_SLOTS: u64 = 1 << 23;
 
-/// The round's ordering key of `n`: the relaxed plan length, ties by the
-/// makespan estimate (see the module docs).
-fn key(n: &Node) -> u64 {
+/// How a round orders its open list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// The relaxed plan length, ties by the makespan estimate (the module docs).
+    Makespan,
+    /// Weighted A*: `steps + w·h`, ties by `h` (as [`super::astar`]).
+    Weighted(u64),
+}
+
+/// The ordering key of `n` under `order`.
+fn key(n: &Node, order: Order) -> (u64, u64) {
+    match order {
+        Order::Makespan => (makespan_key(n), 0),
+        Order::Weighted(w) => (
+            (n.state.steps as u64).saturating_add(w.saturating_mul(u64::from(n.est.h))),
+            u64::from(n.est.h),
+        ),
+    }
+}
+
+/// The relaxed plan length, ties by the makespan estimate.
+fn makespan_key(n: &Node) -> u64 {
     let lower = lower_bound(&n.state).max(0) as u64;
     let relaxed = n
         .est
@@ -90,6 +109,7 @@ pub fn round(
     engine: &mut Engine<'_, '_>,
     criterion: &Criterion,
     start: Node,
+    order: Order,
     helpful: bool,
     budget: u64,
     record: &mut dyn FnMut(Plan) -> Option<f64>,
@@ -99,7 +119,8 @@ pub fn round(
     closed.insert(&start.state);
     let mut open = OpenList::default();
     let mut stored = start.state.bytes();
-    open.push(key(&start), 0, start);
+    let (primary, secondary) = key(&start, order);
+    open.push(primary, secondary, start);
     while let Some(node) = open.pop() {
         stored = stored.saturating_sub(node.state.bytes());
         if let Some(hit) = engine.limit(stored + closed.bytes()) {
@@ -125,7 +146,8 @@ pub fn round(
             };
             let child = Node { state: next, est };
             stored += child.state.bytes();
-            open.push(key(&child), 0, child);
+            let (primary, secondary) = key(&child, order);
+            open.push(primary, secondary, child);
         }
     }
     Err(NoPlan::Exhausted)
