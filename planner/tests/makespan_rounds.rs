@@ -48,7 +48,11 @@ fn best_makespan(problem_text: &str, makespan_rounds: bool) -> f64 {
         &opts,
         &mut |_| {},
     );
-    assert!(matches!(out.status, Status::Solved { .. }), "{:?}", out.status);
+    assert!(
+        matches!(out.status, Status::Solved { .. }),
+        "{:?}",
+        out.status
+    );
     let d = pddl::parse::parse_domain(DOMAIN, pddl::FileId(0)).expect("domain");
     let p = pddl::parse::parse_problem(problem_text, pddl::FileId(1)).expect("problem");
     for found in &out.plans {

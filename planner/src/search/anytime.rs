@@ -20,6 +20,15 @@
 //! space: then no better plan exists, unless duplicate pruning (which
 //! ignores temporal constraints) may have hidden one, which the result says.
 //!
+//! For costs `a + b·makespan` (`b > 0`: no metric, `minimize (total-time)`)
+//! with a durative action and [`SearchOptions::makespan_rounds`] on (the
+//! default), the rounds are [`makespan`]'s instead, in cycles of three under
+//! one evaluation budget that doubles after each cycle: greedy search by
+//! relaxed plan length and makespan estimate under the timed relaxation on
+//! helpful actions, weighted A* (the weight steps down after each round that
+//! improves), the greedy search on all successors. Each continues after its
+//! improvements. Measured in `benchmarks/results/quality.md`.
+//!
 //! Every plan is post-processed ([`crate::post`]), extended at its end
 //! with more rewarding actions where the reward bound's sequence allows
 //! ([`super::extend`]), and its ends are tried later, after richer
@@ -242,17 +251,27 @@ pub(crate) fn run(
             engine.monotone = monotone.clone();
             engine.bound = Some(Bound::new(criterion.clone(), best).with_reward(reward.clone()));
             let plans_before = result.plans.len();
-            let ended = makespan_round(&mut engine, &criterion, order, helpful, budget, &mut |plan| {
-                incumbent = record(plan, &mut result);
-                incumbent
-            });
+            let ended = makespan_round(
+                &mut engine,
+                &criterion,
+                order,
+                helpful,
+                budget,
+                &mut |plan| {
+                    incumbent = record(plan, &mut result);
+                    incumbent
+                },
+            );
             stats.absorb(&engine.stats);
             let lossy = engine.lossy;
             if opts.exit_after && matches!(ended, Err(NoPlan::Limit(_))) {
                 std::mem::forget(engine);
             }
             trpg.set_relaxation(before);
-            if turn == 1 && result.plans.len() > plans_before && weight_step + 1 < WEIGHT_STEPS.len() {
+            if turn == 1
+                && result.plans.len() > plans_before
+                && weight_step + 1 < WEIGHT_STEPS.len()
+            {
                 weight_step += 1;
             }
             match ended {
@@ -374,7 +393,15 @@ fn makespan_round(
     let Some(est) = engine.evaluate(&init)? else {
         return Err(NoPlan::Exhausted);
     };
-    makespan::round(engine, criterion, Node { state: init, est }, order, helpful, budget, record)
+    makespan::round(
+        engine,
+        criterion,
+        Node { state: init, est },
+        order,
+        helpful,
+        budget,
+        record,
+    )
 }
 
 /// One aspiration round from the initial state ([`aspire`]).

@@ -18,20 +18,20 @@
 //! one satellite or another), the one that keeps the schedule short comes
 //! first: adding a step to an idle resource does not move the estimate,
 //! loading a busy one does, so the search spreads work over parallel
-//! resources. Rounds alternate between helpful actions only (the caller
-//! says which) and all successors.
+//! resources. The same round also runs as budgeted weighted A*
+//! ([`Order::Weighted`], `steps + w·h`), which measured better on
+//! trucks-time; [`super::anytime`] cycles through the orders.
 //!
 //! (Measured, satellite time p07 at 10 s: ordering by the makespan estimate
 //! first, A* style, found no plan; the counting relaxation's `h` with the
 //! state's lower bound as the tie-break reached 210, the timed one 78.)
 //!
-//! A round does
-//! not stop at its first improvement: each plan found is recorded (the
-//! caller post-processes it), its cost becomes the bound, states it beats
-//! are dropped as they leave the open list, and the search goes on. It ends
-//! at a limit, at its evaluation budget, or when its space is exhausted
-//! (then, without lossy duplicate pruning, the last plan is optimal among
-//! the schedules the search builds).
+//! A round does not stop at its first improvement: each plan found is
+//! recorded (the caller post-processes it), its cost becomes the bound,
+//! states it beats are dropped as they leave the open list, and the search
+//! goes on. It ends at a limit, at its evaluation budget, or when its space
+//! is exhausted (with all successors and without lossy duplicate pruning,
+//! the last plan is then optimal among the schedules the search builds).
 
 use super::criterion::Criterion;
 use super::engine::{Bound, Engine, NoPlan, Node};
