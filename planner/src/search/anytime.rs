@@ -20,6 +20,15 @@
 //! space: then no better plan exists, unless duplicate pruning (which
 //! ignores temporal constraints) may have hidden one, which the result says.
 //!
+//! For costs `a + b·makespan` (`b > 0`: no metric, `minimize (total-time)`)
+//! with a durative action and [`SearchOptions::makespan_rounds`] on (the
+//! default), the rounds are [`makespan`]'s instead, in cycles of three under
+//! one evaluation budget that doubles after each cycle: greedy search by
+//! relaxed plan length and makespan estimate under the timed relaxation on
+//! helpful actions, weighted A* (the weight steps down after each round that
+//! improves), the greedy search on all successors. Each continues after its
+//! improvements. Measured in `benchmarks/results/quality.md`.
+//!
 //! Every plan is post-processed ([`crate::post`]), extended at its end
 //! with more rewarding actions where the reward bound's sequence allows
 //! ([`super::extend`]), and its ends are tried later, after richer
@@ -43,11 +52,12 @@ use super::ehc;
 use super::engine::{Bound, Engine, NoPlan, Node, SearchStats};
 use super::extend;
 use super::limits::LimitHit;
+use super::makespan;
 use super::plan::Plan;
 use super::reward_bound::RewardBound;
 use super::successor::Successors;
 use super::{Outcome, SearchOptions};
-use crate::heuristic::Trpg;
+use crate::heuristic::{Relaxation, Trpg};
 use serde::Serialize;
 use std::time::{Duration, Instant};
 
@@ -206,6 +216,7 @@ pub(crate) fn run(
     let mut climbs = 0u32;
     let mut climbs_stuck = false;
     let mut complete_budget = aspire::FIRST_BUDGET;
+    let mut makespan_rounds = 0u32;
     let stop = loop {
         if first_only {
             break Stop::First;
@@ -218,6 +229,60 @@ pub(crate) fn run(
         }
         result.rounds += 1;
         let bound = criterion.relaxed_bound(best);
+        if opts.makespan_rounds && criterion.makespan_prune(best).is_some_and(|p| p.timed) {
+            // A cycle of three rounds under one budget, doubling after each
+            // cycle: greedy by makespan on helpful actions, weighted A*
+            // (steps and relaxed plan length, the task's relaxation), greedy
+            // by makespan on all successors.
+            let turn = makespan_rounds % 3;
+            let budget = makespan::FIRST_BUDGET.saturating_mul(1 << (makespan_rounds / 3).min(30));
+            makespan_rounds += 1;
+            let (order, helpful) = match turn {
+                0 => (makespan::Order::Makespan, true),
+                1 => (makespan::Order::Weighted(WEIGHT_STEPS[weight_step]), false),
+                _ => (makespan::Order::Makespan, false),
+            };
+            let before = trpg.relaxation();
+            trpg.set_bound(None);
+            if order == makespan::Order::Makespan {
+                trpg.set_relaxation(Relaxation::Timed);
+            }
+            let mut engine = Engine::new(succ, trpg, opts.limits.clone());
+            engine.monotone = monotone.clone();
+            engine.bound = Some(Bound::new(criterion.clone(), best).with_reward(reward.clone()));
+            let plans_before = result.plans.len();
+            let ended = makespan_round(
+                &mut engine,
+                &criterion,
+                order,
+                helpful,
+                budget,
+                &mut |plan| {
+                    incumbent = record(plan, &mut result);
+                    incumbent
+                },
+            );
+            stats.absorb(&engine.stats);
+            let lossy = engine.lossy;
+            if opts.exit_after && matches!(ended, Err(NoPlan::Limit(_))) {
+                std::mem::forget(engine);
+            }
+            trpg.set_relaxation(before);
+            if turn == 1
+                && result.plans.len() > plans_before
+                && weight_step + 1 < WEIGHT_STEPS.len()
+            {
+                weight_step += 1;
+            }
+            match ended {
+                Ok(_) => continue,
+                Err(NoPlan::Limit(hit)) => break Stop::Limit(hit),
+                // Helpful actions only prove nothing.
+                Err(NoPlan::Exhausted) if helpful => continue,
+                Err(NoPlan::Exhausted) if lossy => break Stop::Exhausted,
+                Err(NoPlan::Exhausted) => break Stop::Optimal,
+            }
+        }
         if bound.is_some() && opts.aspiration {
             attempts += 1;
             let complete = attempts.is_multiple_of(aspire::COMPLETE_EVERY);
@@ -309,6 +374,34 @@ pub(crate) fn run(
     result.stats = stats;
     result.elapsed = t0.elapsed();
     result
+}
+
+/// One makespan round from the initial state ([`makespan`]).
+fn makespan_round(
+    engine: &mut Engine<'_, '_>,
+    criterion: &Criterion,
+    order: makespan::Order,
+    helpful: bool,
+    budget: u64,
+    record: &mut dyn FnMut(Plan) -> Option<f64>,
+) -> Result<makespan::RoundEnd, NoPlan> {
+    let init = engine.succ.initial();
+    if let Some(plan) = engine.goal(&init) {
+        record(plan);
+        return Ok(makespan::RoundEnd::Budget);
+    }
+    let Some(est) = engine.evaluate(&init)? else {
+        return Err(NoPlan::Exhausted);
+    };
+    makespan::round(
+        engine,
+        criterion,
+        Node { state: init, est },
+        order,
+        helpful,
+        budget,
+        record,
+    )
 }
 
 /// One aspiration round from the initial state ([`aspire`]).
