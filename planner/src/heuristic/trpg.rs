@@ -14,7 +14,9 @@
 
 mod deadline;
 mod deadlock;
+mod repeat;
 mod resources;
+mod settled;
 mod timed;
 
 use super::interval::{apply_op, eval_interval, Interval};
@@ -217,6 +219,9 @@ pub struct Trpg<'t> {
     end_conflicts: deadlock::EndConflicts,
     /// Resource accounting in the relaxed plan is on ([`Trpg::use_resource_accounting`]).
     resource_accounting: bool,
+    /// Which conditions read each numeric variable (the timed graph's
+    /// [`settled`] variables), built at its first use.
+    numeric_readers: std::sync::OnceLock<settled::NumericReaders>,
     /// The buffers of the last evaluation, reused by the next: a large
     /// task's graph takes tens of megabytes, and fresh pages for each
     /// evaluation cost more than filling them.
@@ -365,6 +370,7 @@ impl<'t> Trpg<'t> {
             guarded_vars: 0,
             resource_accounting: true,
             end_conflicts: deadlock::EndConflicts::new(task),
+            numeric_readers: Default::default(),
             spare: Default::default(),
         };
         let mut next_pseudo = n_facts as u32;

@@ -26,15 +26,15 @@
 //! facts true in the state are free even when the graph makes them
 //! available late, so the count measures the same thing in both graphs.
 
-use super::{
-    add_increments, refill, Built, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS,
-};
-use crate::heuristic::interval::{apply_op, eval_interval, Interval};
+use super::repeat::Repeats;
+use super::settled::NumericReaders;
+use super::{refill, Built, Now, Origin, RelaxedAction, Spare, Trpg, INF, MAX_LAYERS};
+use crate::heuristic::interval::Interval;
 use crate::heuristic::view::holds;
 use crate::limits::{LimitHit, Watch};
 use crate::schedule::{Ticks, EPSILON, TICKS_PER_UNIT};
 use crate::step::Snap;
-use crate::task::{ActionId, AssignOp, FactId};
+use crate::task::{ActionId, FactId};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -104,6 +104,10 @@ fn schedule(heap: &mut Agenda, pending: &mut usize, due: &mut [Ticks], t: Ticks,
 
 const STATE: u32 = u32::MAX;
 
+fn earliest(slot: &mut Option<Ticks>, t: Ticks) {
+    *slot = Some(slot.map_or(t, |x| x.min(t)));
+}
+
 impl Trpg<'_> {
     /// The earliest a relaxed action may fire: an event's fixed time.
     fn not_before(&self, a: &RelaxedAction) -> Ticks {
@@ -141,7 +145,7 @@ impl Trpg<'_> {
     }
 
     /// True when a fact precondition of `a` is gone for good at `time`.
-    fn expired(&self, s: &Now<'_>, i: usize, time: Ticks) -> bool {
+    pub(super) fn expired(&self, s: &Now<'_>, i: usize, time: Ticks) -> bool {
         let d = &self.deadlines;
         let a = &self.actions[i];
         self.has_deadline.get(i) == Some(&true)
@@ -275,7 +279,11 @@ impl Trpg<'_> {
         };
         let mut min_cache: Vec<Option<Ticks>> = vec![None; self.task.actions.len()];
         // Reached actions with numeric effects and the time they apply next.
-        let mut numeric_active: Vec<(usize, Ticks)> = Vec::new();
+        let mut repeats = Repeats::default();
+        if let Some(values) = g.vars.first() {
+            let readers = (self.numeric_readers).get_or_init(|| NumericReaders::new(self));
+            readers.settled(self, values, &dur, &mut repeats.settled);
+        }
         let order = &mut spare.order;
         order.reset(self.actions.len());
         let mut reached_facts: Vec<(u32, bool)> = Vec::new();
@@ -289,6 +297,8 @@ impl Trpg<'_> {
         let mut checked = 0usize;
         let mut vars_moved = true;
         let mut now: Ticks = 0;
+        let mut cur: Vec<Option<Interval>> = Vec::new();
+        let mut newly: Vec<usize> = Vec::new();
         loop {
             if watch.poll().is_some() {
                 return Err(stopped());
@@ -324,9 +334,13 @@ impl Trpg<'_> {
             if numeric_only >= MAX_LAYERS {
                 return Ok(Built::Capped);
             }
-            let cur = g.vars.last().cloned().unwrap_or_default();
-            let mut newly = Vec::new();
-            for i in std::mem::take(&mut ready) {
+            // The values of the last layer, in buffers kept across layers.
+            match g.vars.last() {
+                Some(last) => cur.clone_from(last),
+                None => cur.clear(),
+            }
+            newly.clear();
+            for i in ready.drain(..) {
                 let at = self.not_before(&self.actions[i]);
                 if at > now {
                     heap.push(at, Due::Action(i as u32));
@@ -402,111 +416,47 @@ impl Trpg<'_> {
                     }
                 }
                 if self.has_num_effects[i] {
-                    numeric_active.push((i, now));
+                    repeats.push(self, i, now, delay);
                 }
             }
             // Numeric effects of the reached actions due now, summed.
             let mut next = cur.clone();
-            let mut inc_hi = vec![0.0f64; cur.len()];
-            let mut inc_lo = vec![0.0f64; cur.len()];
-            // The next time a durative snap's / an instantaneous action's
-            // numeric effects are due again.
-            let mut durative_tick: Option<Ticks> = None;
-            let mut instant_tick: Option<Ticks> = None;
-            let earliest = |slot: &mut Option<Ticks>, t: Ticks| {
-                *slot = Some(slot.map_or(t, |x| x.min(t)));
-            };
-            let mut retrying = false;
-            let mut keep = Vec::with_capacity(numeric_active.len());
-            for &(i, at) in &numeric_active {
-                let a = &self.actions[i];
-                let period = self.period(s, a, &mut min_cache);
-                let slot = if period > EPSILON {
-                    &mut durative_tick
-                } else {
-                    &mut instant_tick
-                };
-                if at > now {
-                    earliest(slot, at);
-                    keep.push((i, at));
-                    continue;
-                }
-                if self.expired(s, i, now) {
-                    continue;
-                }
-                // An application that adds nothing (a gain read while it is
-                // still 0) does not use up the action's period.
-                let mut counted = false;
-                for e in &a.effects {
-                    let Some(value) = eval_interval(&e.expr, &cur, dur(a)) else {
-                        continue;
-                    };
-                    let vi = e.var.index();
-                    let Some(old) = cur.get(vi).copied() else {
-                        continue;
-                    };
-                    match e.op {
-                        AssignOp::Increase | AssignOp::Decrease => {
-                            let v = if e.op == AssignOp::Increase {
-                                value
-                            } else {
-                                Interval {
-                                    lo: -value.hi,
-                                    hi: -value.lo,
-                                }
-                            };
-                            if old.is_some() {
-                                inc_hi[vi] += v.hi.max(0.0);
-                                inc_lo[vi] += v.lo.min(0.0);
-                                counted |= v.hi > 0.0 || v.lo < 0.0;
-                            }
-                        }
-                        _ => {
-                            counted = true;
-                            if let Some(r) = apply_op(e.op, old, value) {
-                                next[vi] = Some(next[vi].map_or(r, |x| x.hull(r)));
-                            }
-                        }
-                    }
-                }
-                if !counted && !matches!(a.origin, Origin::Event(_)) {
-                    retrying = true;
-                    keep.push((i, now));
-                    continue;
-                }
-                // A timed event happens once.
-                if matches!(a.origin, Origin::Event(_)) {
-                    continue;
-                }
-                let again = now.saturating_add(period);
-                earliest(slot, again);
-                keep.push((i, again));
+            let applied = repeats.apply(self, s, now, &cur, &mut next, &dur);
+            let progress =
+                applied.changed && self.numeric_progress(s, &checklist, &cur, &next, &dur);
+            // The next layer: the next fact or event, a repetition that
+            // needs a layer of its own, and, while numeric conditions move,
+            // one ε on (the repetitions of instantaneous effects).
+            let mut upcoming = heap.next_time();
+            if let Some(t) = applied.forced_next {
+                earliest(&mut upcoming, t);
             }
-            numeric_active = keep;
-            let changed = add_increments(&mut next, &cur, &inc_lo, &inc_hi);
-            let progress = changed && self.numeric_progress(s, &checklist, &cur, &next, &dur);
+            if progress || (applied.changed && applied.retrying) {
+                earliest(&mut upcoming, now + EPSILON);
+            }
+            if progress {
+                if let Some(t) = applied.instant_next {
+                    earliest(&mut upcoming, t);
+                }
+            }
+            // A lazy durative repetition gets a layer only when it comes
+            // before the next one and would move a pending condition.
+            let mut wanted = false;
+            if let Some(t) = applied.lazy_next {
+                if upcoming.is_none_or(|u| t < u)
+                    && repeats.would_progress(self, s, &checklist, &next, &dur)
+                {
+                    earliest(&mut upcoming, t);
+                    wanted = true;
+                }
+            }
             // Nothing more can appear: no fact or event pending, and numeric
             // effects that move no pending condition.
-            if pending == 0 && !fired && !progress {
+            if pending == 0 && !fired && !progress && !wanted {
                 return Ok(Built::Unreachable);
             }
             if !fired && reached_facts.is_empty() {
                 numeric_only += 1;
-            }
-            // The next layer: the next fact or event, the next durative
-            // gain, and, while numeric conditions move, one ε on (the
-            // repetitions of instantaneous effects).
-            let mut upcoming = heap.next_time();
-            if let Some(t) = durative_tick {
-                earliest(&mut upcoming, t);
-            }
-            if progress || (changed && retrying) {
-                earliest(&mut upcoming, now + EPSILON);
-            }
-            if progress {
-                if let Some(t) = instant_tick {
-                    earliest(&mut upcoming, t);
-                }
             }
             let Some(upcoming) = upcoming else {
                 return Ok(Built::Unreachable);
