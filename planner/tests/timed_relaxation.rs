@@ -69,3 +69,71 @@ fn a_numeric_goal_reached_only_by_repeated_durative_effects_is_no_dead_end() {
         "{timed:?}"
     );
 }
+
+/// A shortcut that deletes, for good, a fact the last step needs (the
+/// UMTS-flaw trap): the relaxed plan through it is shorter than any real
+/// plan, so the estimate must not use it.
+const FLAW: &str = "(define (domain flaw)
+  (:requirements :strips :durative-actions)
+  (:predicates (ready) (mid1) (mid2) (got) (done))
+  (:durative-action step1 :parameters () :duration (= ?duration 1)
+    :condition (at start (ready)) :effect (at end (mid1)))
+  (:durative-action step2 :parameters () :duration (= ?duration 1)
+    :condition (at start (mid1)) :effect (at end (mid2)))
+  (:durative-action step3 :parameters () :duration (= ?duration 1)
+    :condition (at start (mid2)) :effect (at end (got)))
+  (:durative-action flaw :parameters () :duration (= ?duration 1)
+    :condition (at start (ready))
+    :effect (and (at start (not (ready))) (at end (got))))
+  (:durative-action finish :parameters () :duration (= ?duration 1)
+    :condition (and (at start (got)) (at start (ready)))
+    :effect (at end (done))))";
+
+#[test]
+fn a_shortcut_that_deletes_what_the_goal_needs_for_good_is_not_counted() {
+    let problem = "(define (problem p) (:domain flaw)
+      (:init (ready)) (:goal (done)))";
+    let (d, p, task) = task_of(FLAW, problem);
+    for relaxation in [Relaxation::Counting, Relaxation::Timed] {
+        // step1..3 and finish, two snaps each; through the flaw it was 4.
+        let h = initial(&task, relaxation).map(|(h, _)| h);
+        assert_eq!(h, Some(8), "{relaxation:?}");
+    }
+    let mut opts = planner::search::SearchOptions::default();
+    opts.limits.deadline = Some(std::time::Instant::now() + std::time::Duration::from_secs(20));
+    let outcome = planner::search::solve(&task, &opts)
+        .expect("supported")
+        .outcome;
+    let planner::search::Outcome::Solved(plan) = outcome else {
+        panic!("no plan: {outcome:?}");
+    };
+    let text = planner::search::print_ipc(&plan);
+    let plans = pddl::parse::parse_plans(&text, pddl::FileId(2)).expect("plan parses");
+    let rep = validator::validate_plan(&d, &p, &plans[0], &validator::Options::default())
+        .expect("validates");
+    assert!(rep.is_valid(), "invalid plan\n{text}\n{rep:?}");
+    assert!(!text.contains("(flaw)"), "{text}");
+}
+
+/// When the goal needs the deleter after all, the estimate keeps it (the
+/// second graph is unreachable): no dead end is made of it.
+#[test]
+fn a_needed_irreversible_delete_is_still_counted() {
+    let domain = "(define (domain need)
+  (:requirements :strips)
+  (:predicates (ready) (got) (done))
+  (:action flaw :parameters () :precondition (ready)
+    :effect (and (not (ready)) (got)))
+  (:action finish :parameters () :precondition (and (got) (ready))
+    :effect (done)))";
+    let problem = "(define (problem p) (:domain need)
+      (:init (ready)) (:goal (done)))";
+    let (_, _, task) = task_of(domain, problem);
+    for relaxation in [Relaxation::Counting, Relaxation::Timed] {
+        assert_eq!(
+            initial(&task, relaxation).map(|(h, _)| h),
+            Some(2),
+            "{relaxation:?}"
+        );
+    }
+}

@@ -14,6 +14,7 @@
 
 mod deadline;
 mod deadlock;
+mod irreversible;
 mod repeat;
 mod resources;
 mod settled;
@@ -222,6 +223,9 @@ pub struct Trpg<'t> {
     /// Which conditions read each numeric variable (the timed graph's
     /// [`settled`] variables), built at its first use.
     numeric_readers: std::sync::OnceLock<settled::NumericReaders>,
+    /// The facts each relaxed action deletes for good ([`irreversible`]),
+    /// built at the first evaluation.
+    irreversible: std::sync::OnceLock<irreversible::Irreversible>,
     /// The buffers of the last evaluation, reused by the next: a large
     /// task's graph takes tens of megabytes, and fresh pages for each
     /// evaluation cost more than filling them.
@@ -236,6 +240,8 @@ pub(super) struct Now<'a> {
     /// Sorted by action.
     pub(super) open: Vec<OpenStep>,
     pub(super) view: &'a dyn StateView,
+    /// Relaxed actions left out of the graph ([`irreversible`]).
+    pub(super) left_out: Vec<usize>,
 }
 
 #[derive(Debug, Default)]
@@ -371,6 +377,7 @@ impl<'t> Trpg<'t> {
             resource_accounting: true,
             end_conflicts: deadlock::EndConflicts::new(task),
             numeric_readers: Default::default(),
+            irreversible: Default::default(),
             spare: Default::default(),
         };
         let mut next_pseudo = n_facts as u32;
@@ -652,12 +659,13 @@ impl<'t> Trpg<'t> {
         let mut open = std::mem::take(&mut spare.open);
         open.clear();
         view.open_steps(&mut open);
-        let now = Now {
+        let mut now = Now {
             facts: view.fact_words(),
             values: view.values(),
             next_event: view.next_event(),
             open,
             view,
+            left_out: Vec::new(),
         };
         let s = &now;
         if self.end_conflicts.may_deadlock(s.open.len())
@@ -681,8 +689,22 @@ impl<'t> Trpg<'t> {
         let result = match built {
             Ok(Built::Reached(g)) => {
                 let e = self.extract(s, &g, &mut spare);
+                let irreversible = self
+                    .irreversible
+                    .get_or_init(|| irreversible::Irreversible::new(self));
+                let left_out = irreversible.conflicts(self, s, &g, &spare.chosen);
                 spare.graph = Some(g);
-                Ok(Some(e))
+                if left_out.is_empty() {
+                    Ok(Some(e))
+                } else {
+                    let again = Now { left_out, ..now };
+                    let e = self.estimate_without(&again, watch, &mut spare, e);
+                    now = Now {
+                        left_out: Vec::new(),
+                        ..again
+                    };
+                    e
+                }
             }
             Ok(Built::Unreachable) => Ok(None),
             Ok(Built::Capped) => Ok(Some(Estimate {
@@ -695,6 +717,29 @@ impl<'t> Trpg<'t> {
         spare.open = now.open;
         *self.spare.lock().unwrap_or_else(|e| e.into_inner()) = spare;
         result
+    }
+
+    /// The estimate of `s` with its left-out actions ([`irreversible`]):
+    /// `first` (the estimate with them) when the goal needs them.
+    fn estimate_without(
+        &self,
+        s: &Now<'_>,
+        watch: &Watch,
+        spare: &mut Spare,
+        first: Estimate,
+    ) -> Result<Option<Estimate>, LimitHit> {
+        let built = match self.relaxation {
+            Relaxation::Timed => self.build_timed(s, watch, spare)?,
+            _ => self.build(s, watch, spare)?,
+        };
+        Ok(Some(match built {
+            Built::Reached(g) => {
+                let e = self.extract(s, &g, spare);
+                spare.graph = Some(g);
+                e
+            }
+            _ => first,
+        }))
     }
 
     /// False for events already applied and starts of open actions.
@@ -762,6 +807,11 @@ impl<'t> Trpg<'t> {
                 if let Some(c) = count.get_mut(i) {
                     *c = u32::MAX;
                 }
+            }
+        }
+        for &i in &s.left_out {
+            if let Some(c) = count.get_mut(i) {
+                *c = u32::MAX;
             }
         }
     }
