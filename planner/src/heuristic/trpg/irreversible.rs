@@ -72,7 +72,8 @@ impl Irreversible {
             return out;
         }
         let in_plan = |i: usize| chosen.get(i).is_some_and(|&c| c > 0);
-        let mut seen = vec![false; t.actions.len()];
+        // Allocated at the first candidate pair; reset entry by entry.
+        let mut seen: Vec<bool> = Vec::new();
         let mut stack = Vec::new();
         for (d, &count) in chosen.iter().enumerate() {
             if count == 0 {
@@ -105,27 +106,35 @@ impl Irreversible {
 
 /// True when relaxed action `target` is on the support chain of `from` in
 /// the relaxed plan: an achiever of one of its conditions, of theirs, and so
-/// on (facts true in the state need no achiever).
+/// on (facts true in the state need no achiever). `seen` is all false
+/// before and after (or empty: then sized here).
+#[allow(clippy::ptr_arg)] // resized at its first use
 fn supported_through(
     t: &Trpg<'_>,
     g: &Graph,
     in_plan: &dyn Fn(usize) -> bool,
     from: usize,
     target: usize,
-    seen: &mut [bool],
+    seen: &mut Vec<bool>,
     stack: &mut Vec<usize>,
 ) -> bool {
-    seen.iter_mut().for_each(|x| *x = false);
+    if seen.is_empty() {
+        seen.resize(t.actions.len(), false);
+    }
+    let mut visited = Vec::new();
     stack.clear();
     stack.push(from);
+    let mut found = false;
     while let Some(x) = stack.pop() {
         if x == target {
-            return true;
+            found = true;
+            break;
         }
         if seen.get(x).copied().unwrap_or(true) {
             continue;
         }
         seen[x] = true;
+        visited.push(x);
         let a = &t.actions[x];
         let free_pos = |f: u32| g.timed && g.now_pos.get(f as usize) == Some(&true);
         let free_neg = |f: u32| g.timed && g.now_neg.get(f as usize) == Some(&true);
@@ -153,5 +162,8 @@ fn supported_through(
             stack.push(p);
         }
     }
-    false
+    for x in visited {
+        seen[x] = false;
+    }
+    found
 }
