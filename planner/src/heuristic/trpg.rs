@@ -75,6 +75,11 @@ enum Built {
     Capped,
 }
 
+/// [`Trpg::skip`]: the relaxed action is always reached.
+const KEEP: u32 = u32::MAX;
+/// [`Trpg::skip`]: the relaxed action may be left out (not a start).
+const SKIP_PLAIN: u32 = u32::MAX - 1;
+
 /// The estimate of a state whose graph was capped ([`Built::Capped`]):
 /// kept, but behind every state with a real estimate.
 const CAPPED_H: u32 = 100_000;
@@ -198,6 +203,22 @@ pub struct Trpg<'t> {
     dels: FlatLists,
     /// The relaxed action has numeric effects.
     has_num_effects: Vec<bool>,
+    /// Whether the counting graph may leave the relaxed action out once
+    /// nothing it (or, for a start, its end) adds or deletes is new
+    /// ([`Trpg::useful_effects`]): [`KEEP`], [`SKIP_PLAIN`], or for a start
+    /// its start fact.
+    skip: Vec<u32>,
+    /// Per skippable relaxed action: how many facts (and negations some
+    /// condition reads) it, or for a start its end, makes true; once all
+    /// are reached it is left out ([`Trpg::useful_effects`]).
+    useful_base: Vec<u32>,
+    /// The skippable relaxed actions making each fact true (each negation).
+    by_useful_pos: FlatLists,
+    by_useful_neg: FlatLists,
+    /// Skippable relaxed actions that make nothing true that anything reads.
+    never_useful: Vec<usize>,
+    /// Relaxed actions without fact preconditions, increasing.
+    unconditioned: Vec<usize>,
     /// The relaxed action has a fact precondition with a deadline
     /// ([`deadline::Deadlines::has`]): only those can expire.
     has_deadline: Vec<bool>,
@@ -242,6 +263,24 @@ struct Spare {
     chosen: Vec<u32>,
     fact_done: Vec<bool>,
     neg_done: Vec<bool>,
+    durations: Vec<Interval>,
+    useful_left: Vec<u32>,
+}
+
+/// One more fact (or negation) reached that `owners` make true: an owner
+/// with none left to make true is never reached (`count` at `u32::MAX`).
+#[inline]
+fn useful_reached(owners: &[u32], left: &mut [u32], count: &mut [u32]) {
+    for &i in owners {
+        if let Some(l) = left.get_mut(i as usize) {
+            *l = l.saturating_sub(1);
+            if *l == 0 {
+                if let Some(c) = count.get_mut(i as usize) {
+                    *c = u32::MAX;
+                }
+            }
+        }
+    }
 }
 
 /// Clears `v` and fills it with `n` copies of `value`, keeping its allocation.
@@ -357,6 +396,12 @@ impl<'t> Trpg<'t> {
             adds: FlatLists::default(),
             dels: FlatLists::default(),
             has_num_effects: Vec::new(),
+            skip: Vec::new(),
+            useful_base: Vec::new(),
+            by_useful_pos: FlatLists::default(),
+            by_useful_neg: FlatLists::default(),
+            never_useful: Vec::new(),
+            unconditioned: Vec::new(),
             has_deadline: Vec::new(),
             fixed_duration: Vec::new(),
             relaxation: Relaxation::Auto.for_task(task),
@@ -500,6 +545,11 @@ impl<'t> Trpg<'t> {
         t.adds = FlatLists::new(t.actions.iter().map(|a| a.add.as_slice()));
         t.dels = FlatLists::new(t.actions.iter().map(|a| a.del.as_slice()));
         t.has_num_effects = t.actions.iter().map(|a| !a.effects.is_empty()).collect();
+        t.unconditioned = (0..t.actions.len())
+            .filter(|&i| t.base_count[i] == 0)
+            .collect();
+        t.skip = t.skippable_actions();
+        t.useful_effects();
         t.guards = t.actions.iter().map(resources::guards_of).collect();
         t.producers = t.producer_lists();
         // Continuous change is accounted by its own relaxation
@@ -596,6 +646,115 @@ impl<'t> Trpg<'t> {
             });
         }
         idx
+    }
+
+    /// Which relaxed actions the counting graph may leave out when they
+    /// bring nothing new (see [`Trpg::skip`]): instantaneous actions,
+    /// axioms, events and starts without numeric effects or conditional
+    /// effects of their own; a start only when nothing that needs it (its
+    /// end and the end's conditional effects) has numeric effects. Ends
+    /// and conditional effects are always kept: extraction chooses an open
+    /// action's end and a conditional effect's parent directly.
+    fn skippable_actions(&self) -> Vec<u32> {
+        let mut has_children = vec![false; self.actions.len()];
+        for a in &self.actions {
+            if let Some(c) = a.parent.and_then(|p| has_children.get_mut(p)) {
+                *c = true;
+            }
+        }
+        (self.actions.iter().enumerate())
+            .map(|(i, a)| {
+                if !a.effects.is_empty() || a.parent.is_some() || has_children[i] {
+                    return KEEP;
+                }
+                match a.origin {
+                    Origin::Snap(Snap::End(_)) => KEEP,
+                    Origin::Snap(Snap::Start(id)) => match self.started.get(id.index()) {
+                        Some(Some(p))
+                            if (self.by_pos.get(*p as usize).iter())
+                                .all(|&d| self.actions[d as usize].effects.is_empty()) =>
+                        {
+                            *p
+                        }
+                        _ => KEEP,
+                    },
+                    Origin::Snap(Snap::Instant(_) | Snap::Event) => SKIP_PLAIN,
+                    Origin::Axiom | Origin::Event(_) => SKIP_PLAIN,
+                }
+            })
+            .collect()
+    }
+
+    /// Fills [`Trpg::useful_base`] and the lists behind it: for each
+    /// skippable relaxed action, the facts it adds and the facts it
+    /// deletes that some condition reads negated (no other negation is
+    /// ever looked at), and for a start those of everything that needs its
+    /// start fact (its end and the end's conditional effects).
+    fn useful_effects(&mut self) {
+        let neg_read = self.negations_read();
+        let n = self.actions.len();
+        let mut pos_lists: Vec<Vec<u32>> = vec![Vec::new(); n];
+        let mut neg_lists: Vec<Vec<u32>> = vec![Vec::new(); n];
+        for i in 0..n {
+            let skip = self.skip[i];
+            if skip == KEEP {
+                continue;
+            }
+            let mut owners = vec![i as u32];
+            if skip != SKIP_PLAIN {
+                owners.extend_from_slice(self.by_pos.get(skip as usize));
+            }
+            for &d in &owners {
+                let d = d as usize;
+                pos_lists[i]
+                    .extend((self.adds.get(d).iter()).filter(|&&f| (f as usize) < self.n_facts));
+                neg_lists[i].extend(
+                    (self.dels.get(d).iter()).filter(|&&f| neg_read.get(f as usize) == Some(&true)),
+                );
+            }
+            for l in [&mut pos_lists[i], &mut neg_lists[i]] {
+                l.sort_unstable();
+                l.dedup();
+            }
+        }
+        self.useful_base = (0..n)
+            .map(|i| (pos_lists[i].len() + neg_lists[i].len()) as u32)
+            .collect();
+        self.never_useful = (0..n)
+            .filter(|&i| self.skip[i] != KEEP && self.useful_base[i] == 0)
+            .collect();
+        self.by_useful_pos = FlatLists::inverse(self.n_facts, pos_lists.iter().map(Vec::as_slice));
+        self.by_useful_neg = FlatLists::inverse(self.n_facts, neg_lists.iter().map(Vec::as_slice));
+    }
+
+    /// Per fact: some condition (of a relaxed action or the goal) reads it
+    /// negated.
+    fn negations_read(&self) -> Vec<bool> {
+        let mut read = vec![false; self.n_facts];
+        let mut mark = |f: usize| {
+            if let Some(r) = read.get_mut(f) {
+                *r = true;
+            }
+        };
+        for f in 0..self.n_facts {
+            if !self.by_neg.get(f).is_empty() {
+                mark(f);
+            }
+        }
+        let goal = &self.task.goal;
+        goal.neg.iter().for_each(|f| mark(f.index()));
+        let mut formulas: Vec<&Formula> = goal.complex.iter().collect();
+        for a in &self.actions {
+            formulas.extend(a.complex.iter().map(|c| c.as_ref()));
+        }
+        while let Some(f) = formulas.pop() {
+            match f {
+                Formula::NotFact(p) => mark(p.index()),
+                Formula::And(parts) | Formula::Or(parts) => formulas.extend(parts.iter()),
+                _ => {}
+            }
+        }
+        read
     }
 
     /// Leaves out relaxed actions that come too late for a fact a timed
@@ -707,17 +866,21 @@ impl<'t> Trpg<'t> {
     /// The `?duration` interval of every action whose expressions read it
     /// (a point at 0 for the others), in state `s`.
     fn durations(&self, s: &Now<'_>) -> Vec<Interval> {
-        self.uses_duration
-            .iter()
-            .enumerate()
-            .map(|(i, &u)| {
-                if u {
-                    self.duration_of(s, Some(ActionId(i as u32)))
-                } else {
-                    Interval::point(0.0)
-                }
-            })
-            .collect()
+        let mut out = Vec::new();
+        self.durations_into(s, &mut out);
+        out
+    }
+
+    /// [`Trpg::durations`] into `out`, keeping its allocation.
+    fn durations_into(&self, s: &Now<'_>, out: &mut Vec<Interval>) {
+        out.clear();
+        out.extend(self.uses_duration.iter().enumerate().map(|(i, &u)| {
+            if u {
+                self.duration_of(s, Some(ActionId(i as u32)))
+            } else {
+                Interval::point(0.0)
+            }
+        }));
     }
 
     fn duration_of(&self, s: &Now<'_>, a: Option<ActionId>) -> Interval {
@@ -761,6 +924,21 @@ impl<'t> Trpg<'t> {
     }
 
     fn build(&self, s: &Now<'_>, watch: &Watch, spare: &mut Spare) -> Result<Built, LimitHit> {
+        let mut durations = std::mem::take(&mut spare.durations);
+        self.durations_into(s, &mut durations);
+        let built = self.build_with(s, watch, spare, &durations);
+        spare.durations = durations;
+        built
+    }
+
+    /// [`Trpg::build`] with the state's `?duration` intervals.
+    fn build_with(
+        &self,
+        s: &Now<'_>,
+        watch: &Watch,
+        spare: &mut Spare,
+        durations: &[Interval],
+    ) -> Result<Built, LimitHit> {
         let stopped = || watch.hit().unwrap_or(LimitHit::Time);
         let n = self.n_all();
         let mut g = spare.graph.take().unwrap_or_default();
@@ -785,20 +963,38 @@ impl<'t> Trpg<'t> {
                 g.neg_layer[f] = 0;
             }
         }
-        for (i, p) in self.started.iter().enumerate() {
-            if let Some(p) = p {
-                let open = s.open.iter().any(|o| o.action.index() == i);
-                if open {
-                    g.fact_layer[*p as usize] = 0;
-                } else {
-                    g.neg_layer[*p as usize] = 0;
-                }
+        // The start facts (every index from `n_facts` on): false but for
+        // the open actions'.
+        if let Some(pseudo) = g.neg_layer.get_mut(self.n_facts..) {
+            pseudo.fill(0);
+        }
+        for o in &s.open {
+            if let Some(Some(p)) = self.started.get(o.action.index()) {
+                g.fact_layer[*p as usize] = 0;
+                g.neg_layer[*p as usize] = INF;
             }
         }
         let count = &mut spare.count;
         count.clear();
         count.extend_from_slice(&self.base_count);
         self.mark_dead(s, count);
+        // Skippable actions whose effects are all reached are left out:
+        // they cannot be the first achiever of anything, so leaving them
+        // out changes no estimate, only the work.
+        let left = &mut spare.useful_left;
+        left.clear();
+        left.extend_from_slice(&self.useful_base);
+        for &i in &self.never_useful {
+            count[i] = u32::MAX;
+        }
+        for f in 0..self.n_facts {
+            if g.fact_layer[f] == 0 {
+                useful_reached(self.by_useful_pos.get(f), left, count);
+            }
+            if g.neg_layer[f] == 0 {
+                useful_reached(self.by_useful_neg.get(f), left, count);
+            }
+        }
         let late = self.too_late(s);
         for (i, &is_late) in late.iter().enumerate() {
             if is_late {
@@ -815,7 +1011,12 @@ impl<'t> Trpg<'t> {
         let mut reached_facts: Vec<(u32, bool)> = Vec::new();
         // Only facts some action reads count down anything (most of a large
         // task's facts are the pseudo facts of starts, false and unread).
-        for f in 0..g.fact_layer.len() {
+        // Of the start facts only the open actions' are read (no condition
+        // reads a start fact negated).
+        let open_starts = (s.open.iter())
+            .filter_map(|o| self.started.get(o.action.index()).copied().flatten())
+            .map(|p| p as usize);
+        for f in (0..self.n_facts).chain(open_starts) {
             if g.fact_layer[f] == 0 && !self.by_pos.get(f).is_empty() {
                 reached_facts.push((f as u32, true));
             }
@@ -823,7 +1024,8 @@ impl<'t> Trpg<'t> {
                 reached_facts.push((f as u32, false));
             }
         }
-        for (i, &c) in count.iter().enumerate() {
+        for &i in &self.unconditioned {
+            let c = count[i];
             if c == 0 {
                 if self.needs_check[i] {
                     checklist.push(i);
@@ -833,7 +1035,6 @@ impl<'t> Trpg<'t> {
             }
         }
         self.release(&reached_facts, count, &mut ready, &mut checklist, watch)?;
-        let durations = self.durations(s);
         let dur = |a: &RelaxedAction| {
             a.action
                 .and_then(|id| durations.get(id.index()).copied())
@@ -866,12 +1067,23 @@ impl<'t> Trpg<'t> {
                     true
                 }
             });
+            // `newly` before skipping decides the layer's bookkeeping, so
+            // that skipping changes nothing but the work.
+            let newly_any = !newly.is_empty();
+            let skipped = |i: usize, left: &[u32]| {
+                self.skip.get(i).is_some_and(|&k| k != KEEP) && left.get(i) == Some(&0)
+            };
+            newly.retain(|&i| !skipped(i, left));
             order.sort(&mut newly);
-            let mut changed = !newly.is_empty();
+            let mut changed = newly_any;
             reached_facts.clear();
             for &i in &newly {
                 if watch.tick() {
                     return Err(stopped());
+                }
+                // An earlier action of this layer may have reached the rest.
+                if skipped(i, left) {
+                    continue;
                 }
                 g.action_layer[i] = layer;
                 for &f in self.adds.get(i) {
@@ -880,6 +1092,7 @@ impl<'t> Trpg<'t> {
                             *l = layer + 1;
                             g.fact_achiever[f as usize] = i;
                             reached_facts.push((f, true));
+                            useful_reached(self.by_useful_pos.get(f as usize), left, count);
                         }
                     }
                 }
@@ -889,6 +1102,7 @@ impl<'t> Trpg<'t> {
                             *l = layer + 1;
                             g.neg_achiever[f as usize] = i;
                             reached_facts.push((f, false));
+                            useful_reached(self.by_useful_neg.get(f as usize), left, count);
                         }
                     }
                 }
@@ -941,7 +1155,7 @@ impl<'t> Trpg<'t> {
             }
             // A layer where only unbounded numeric growth happens and nothing
             // new becomes applicable: stop once no pending condition moves.
-            if newly.is_empty() && !fact_change {
+            if !newly_any && !fact_change {
                 if !self.numeric_progress(s, &checklist, &cur, &next, &dur) {
                     return Ok(Built::Unreachable);
                 }

@@ -26,6 +26,7 @@
 //! a concurrent schedule. Where the task requires concurrency the
 //! compressed space has no plan, and exhausting it proves nothing.
 
+use super::closed::Closed;
 use super::engine::{Engine, NoPlan, Node};
 use super::open_list::OpenList;
 use super::plan::Plan;
@@ -122,6 +123,139 @@ fn successor(
     }
 }
 
+/// A lazy greedy best-first search that can stop after a number of
+/// evaluated states and resume where it stopped ([`LazyGreedy::run`]).
+pub struct LazyGreedy {
+    compressed: bool,
+    closed: Closed,
+    queue: DualQueue<Pending>,
+    best_h: u32,
+    /// Bytes of the states and pending entries the search keeps.
+    stored: usize,
+    snaps: Vec<Snap>,
+    /// The state entered last, not yet expanded.
+    current: Option<Node>,
+}
+
+impl LazyGreedy {
+    /// The search from `start` (with durative actions compressed to
+    /// single steps when `compressed`: see the module docs).
+    pub fn new(engine: &mut Engine<'_, '_>, start: Node, compressed: bool) -> LazyGreedy {
+        if compressed {
+            // Plans that need overlapping actions are outside the space.
+            engine.lossy = true;
+        }
+        let mut closed = engine.closed();
+        closed.insert(&start.state);
+        LazyGreedy {
+            compressed,
+            closed,
+            queue: DualQueue::new(),
+            best_h: start.est.h,
+            stored: 0,
+            snaps: Vec::new(),
+            current: Some(start),
+        }
+    }
+
+    /// Bytes the search keeps (states, pending entries, duplicate detection).
+    pub fn bytes(&self) -> usize {
+        self.stored + self.closed.bytes()
+    }
+
+    /// Searches until a plan, the end of the space or a limit
+    /// (`Some(outcome)`), or until the engine has evaluated `until` states
+    /// in all (`None`: call again to go on). `other_bytes` are stored by
+    /// other searches sharing the memory limit.
+    pub fn run(
+        &mut self,
+        engine: &mut Engine<'_, '_>,
+        until: u64,
+        other_bytes: usize,
+    ) -> Option<Result<Plan, NoPlan>> {
+        loop {
+            if let Some(current) = self.current.take() {
+                if let Err(hit) = self.expand(engine, current) {
+                    return Some(Err(NoPlan::Limit(hit)));
+                }
+            }
+            // Take pending successors until one is new, consistent and alive.
+            let next = loop {
+                if let Some(hit) = engine.limit(self.bytes() + other_bytes) {
+                    return Some(Err(NoPlan::Limit(hit)));
+                }
+                if engine.stats.evaluated >= until {
+                    return None;
+                }
+                let Some(item) = self.queue.pop() else {
+                    return Some(Err(NoPlan::Exhausted));
+                };
+                if let Some(hit) = engine.watch().poll() {
+                    return Some(Err(NoPlan::Limit(hit)));
+                }
+                let Some(next) = successor(engine, &item.parent.state, item.snap, self.compressed)
+                else {
+                    engine.stats.inconsistent += 1;
+                    continue;
+                };
+                drop(item);
+                engine.stats.generated += 1;
+                if !self.closed.insert(&next) {
+                    engine.stats.duplicates += 1;
+                    engine.note_duplicate();
+                    continue;
+                }
+                if let Some(goal) = engine.goal(&next) {
+                    return Some(Ok(goal));
+                }
+                let est = match engine.evaluate(&next) {
+                    Ok(Some(est)) => est,
+                    Ok(None) => continue,
+                    Err(hit) => return Some(Err(NoPlan::Limit(hit))),
+                };
+                if est.h < self.best_h {
+                    self.best_h = est.h;
+                    self.queue.boost();
+                }
+                break Node { state: next, est };
+            };
+            self.current = Some(next);
+        }
+    }
+
+    /// Queues the applicable snaps of `current` under its h.
+    fn expand(
+        &mut self,
+        engine: &mut Engine<'_, '_>,
+        mut current: Node,
+    ) -> Result<(), crate::limits::LimitHit> {
+        engine.stats.expanded += 1;
+        self.snaps.clear();
+        engine
+            .succ
+            .applicable_watched(&current.state, &mut self.snaps, engine.watch())?;
+        self.stored += current.state.bytes() + self.snaps.len() * PENDING_BYTES;
+        let h = current.est.h;
+        let helpful = std::mem::take(&mut current.est.helpful);
+        let parent = Rc::new(Expanded {
+            state: current.state,
+        });
+        for &snap in &self.snaps {
+            let preferred =
+                matches!(snap, Snap::End(_) | Snap::Event) || helpful.binary_search(&snap).is_ok();
+            self.queue.push(
+                h,
+                preferred,
+                Pending {
+                    parent: Rc::clone(&parent),
+                    snap,
+                },
+            );
+        }
+        Ok(())
+    }
+}
+
 /// Runs lazy greedy best-first search from `start` (with durative actions
 /// compressed to single steps when `compressed`: see the module docs).
 /// It gives up, as if exhausted but with `engine.lossy` set, once the
@@ -132,81 +266,13 @@ pub fn lazy_greedy(
     compressed: bool,
     max_evaluated: u64,
 ) -> Result<Plan, NoPlan> {
-    if compressed {
-        // Plans that need overlapping actions are outside the space.
-        engine.lossy = true;
-    }
-    let mut closed = engine.closed();
-    closed.insert(&start.state);
-    let mut queue = DualQueue::new();
-    let mut best_h = start.est.h;
-    let mut stored = 0usize;
-    let mut snaps = Vec::new();
-    let mut current = start;
-    loop {
-        // Expand `current`: queue its applicable snaps under its h.
-        engine.stats.expanded += 1;
-        snaps.clear();
-        engine
-            .succ
-            .applicable_watched(&current.state, &mut snaps, engine.watch())?;
-        stored += current.state.bytes() + snaps.len() * PENDING_BYTES;
-        let h = current.est.h;
-        let helpful = std::mem::take(&mut current.est.helpful);
-        let parent = Rc::new(Expanded {
-            state: current.state,
-        });
-        for &snap in &snaps {
-            let preferred =
-                matches!(snap, Snap::End(_) | Snap::Event) || helpful.binary_search(&snap).is_ok();
-            queue.push(
-                h,
-                preferred,
-                Pending {
-                    parent: Rc::clone(&parent),
-                    snap,
-                },
-            );
+    let mut search = LazyGreedy::new(engine, start, compressed);
+    match search.run(engine, max_evaluated, 0) {
+        Some(outcome) => outcome,
+        None => {
+            engine.lossy = true;
+            Err(NoPlan::Exhausted)
         }
-        drop(parent);
-        // Take pending successors until one is new, consistent and alive.
-        current = loop {
-            if let Some(hit) = engine.limit(stored + closed.bytes()) {
-                return Err(NoPlan::Limit(hit));
-            }
-            if engine.stats.evaluated >= max_evaluated {
-                engine.lossy = true;
-                return Err(NoPlan::Exhausted);
-            }
-            let Some(item) = queue.pop() else {
-                return Err(NoPlan::Exhausted);
-            };
-            if let Some(hit) = engine.watch().poll() {
-                return Err(NoPlan::Limit(hit));
-            }
-            let Some(next) = successor(engine, &item.parent.state, item.snap, compressed) else {
-                engine.stats.inconsistent += 1;
-                continue;
-            };
-            drop(item);
-            engine.stats.generated += 1;
-            if !closed.insert(&next) {
-                engine.stats.duplicates += 1;
-                engine.note_duplicate();
-                continue;
-            }
-            if let Some(goal) = engine.goal(&next) {
-                return Ok(goal);
-            }
-            let Some(est) = engine.evaluate(&next)? else {
-                continue;
-            };
-            if est.h < best_h {
-                best_h = est.h;
-                queue.boost();
-            }
-            break Node { state: next, est };
-        };
     }
 }
 

@@ -23,6 +23,7 @@ pub mod aspire;
 pub mod astar;
 pub mod axioms;
 pub mod bitset;
+pub mod candidates;
 pub mod closed;
 pub mod continuous;
 pub mod criterion;
@@ -33,6 +34,7 @@ pub mod engine;
 pub mod eval;
 pub mod extend;
 pub mod interference;
+pub mod interleave;
 pub mod lazy;
 pub use crate::limits;
 pub mod open_list;
@@ -69,16 +71,11 @@ pub enum FirstSearch {
     /// The same search with every durative action compressed to one step
     /// (its end right after its start; the plan is deordered afterwards),
     /// then, when that space holds no plan (the task needs concurrency),
-    /// the uncompressed lazy search; both within [`COMPRESSED_BUDGET`]
-    /// evaluated states, after which EHC (when on) and weighted A* run as
-    /// for `EhcThenAstar`.
+    /// the uncompressed lazy search; after its first
+    /// [`interleave::SOLO_BUDGET`] evaluated states it takes turns with
+    /// weighted A* ([`interleave`]; EHC is not used).
     Compressed,
 }
-
-/// Evaluated states the lazy searches of [`FirstSearch::Compressed`] may
-/// use before the eager searches take over (a count, not a time, so a run
-/// that ends before its limit is deterministic).
-pub const COMPRESSED_BUDGET: u64 = 3_000;
 
 /// How to search.
 #[derive(Clone, Debug)]
@@ -333,22 +330,9 @@ fn first_plan(engine: &mut Engine<'_, '_>, opts: &SearchOptions) -> Outcome {
             return ended(engine, found);
         }
         FirstSearch::Compressed => {
-            // The lazy searches share a budget of evaluated states; then
-            // weighted A* (below, without EHC when `ehc` is off) takes over.
-            let budget = engine.stats.evaluated.saturating_add(COMPRESSED_BUDGET);
-            for compressed in [true, false] {
-                let start = Node {
-                    state: init.clone(),
-                    est: est.clone(),
-                };
-                match lazy::lazy_greedy(engine, start, compressed, budget) {
-                    Ok(plan) => return Outcome::Solved(plan),
-                    Err(NoPlan::Limit(hit)) => return Outcome::Limit(hit),
-                    Err(NoPlan::Exhausted) => {}
-                }
-            }
-            // What the lazy searches pruned says nothing about the next one.
-            engine.lossy = engine.succ.continuous.is_some();
+            let start = Node { state: init, est };
+            let found = interleave::lazy_and_eager(engine, start, opts.weight);
+            return ended(engine, found);
         }
     }
     if opts.ehc {

@@ -4,18 +4,20 @@
 //! Member 0 runs the options as given. Member 1 is a different algorithm
 //! for the first plan: lazy greedy best-first search with preferred
 //! operators over durative actions compressed to single steps, falling
-//! back to the uncompressed lazy search when the task needs concurrency,
-//! and to weighted A* after [`super::COMPRESSED_BUDGET`] evaluated states
-//! ([`super::lazy`], [`FirstSearch::Compressed`]); it also switches on the
-//! TIL deadlines of the relaxation, and its improvement rounds use
-//! weighted A* without hill-climbing. Member 2 is the previous second
-//! member (weighted A* with TIL deadlines); further members vary the
-//! weight (3, 10, 2, ...) on top of member 0's options.
+//! back to the uncompressed lazy search when the task needs concurrency;
+//! after [`super::interleave::SOLO_BUDGET`] evaluated states it takes
+//! turns with weighted A* ([`super::interleave`], [`FirstSearch::Compressed`]);
+//! it also switches on the TIL deadlines of the relaxation, and its
+//! improvement rounds use weighted A* without hill-climbing. Member 2 is
+//! weighted A* with TIL deadlines; further members vary the weight
+//! (3, 10, 2, ...) on top of member 0's options.
 //!
-//! Measured (benchmarks/results/coverage.md, "Portfolio member"): the
-//! compressed lazy search solves depots problems that both eager
-//! searches miss (a step per action instead of per snap action, one
-//! evaluation per state entered instead of one per sibling).
+//! Measured (benchmarks/results/coverage.md, "Portfolio member" and
+//! "Interleaved lazy and eager search"): the compressed lazy search solves
+//! depots problems that both eager searches miss (a step per action
+//! instead of per snap action, one evaluation per state entered instead of
+//! one per sibling), and weighted A* without hill-climbing solves parking
+//! problems the lazy search misses; in turns member 1 gets both.
 //!
 //! Determinism: the members share nothing (no incumbent bound), so each
 //! member's sequence of plans depends only on the task, its configuration

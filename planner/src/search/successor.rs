@@ -10,6 +10,7 @@
 
 use super::axioms::apply_axioms;
 use super::bitset::FactSet;
+use super::candidates::Candidates;
 use super::continuous::{ContinuousModel, StepInfo};
 use super::eval::{eval_expr, Touch, View};
 use super::limits::{LimitHit, Watch};
@@ -50,6 +51,8 @@ pub struct Successors<'t> {
     /// Per action, what a durative start needs of the state beyond its own
     /// conditions ([`StartFilter`]).
     start_filter: Vec<StartFilter>,
+    /// The actions that may apply, by the facts they need ([`Candidates`]).
+    candidates: Candidates,
 }
 
 /// Facts a durative action's start can be ruled out by without applying
@@ -101,15 +104,26 @@ impl<'t> Successors<'t> {
     pub fn new(table: SnapTable<'t>) -> Successors<'t> {
         let continuous = ContinuousModel::new(table.task).ok().flatten();
         let task = table.task;
-        let start_filter = task
+        let start_filter: Vec<StartFilter> = task
             .actions
             .iter()
             .map(|a| StartFilter::new(task, a))
             .collect();
+        let candidates = Candidates::new(task.facts.len(), task.actions.len(), |i| {
+            let Some(a) = task.actions.get(i) else {
+                return Vec::new();
+            };
+            let mut needs = a.start_cond.pos.to_vec();
+            if let (true, Some(f)) = (a.durative, start_filter.get(i)) {
+                needs.extend_from_slice(&f.pos);
+            }
+            needs
+        });
         Successors {
             table,
             continuous,
             start_filter,
+            candidates,
         }
     }
 
@@ -194,10 +208,20 @@ impl<'t> Successors<'t> {
             v.dedup();
             v
         };
-        for (i, a) in task.actions.iter().enumerate() {
+        let mut picked = Vec::new();
+        let indices: Box<dyn Iterator<Item = usize>> =
+            if self.candidates.collect(&s.facts, &mut picked) {
+                Box::new(picked.iter().map(|&i| i as usize))
+            } else {
+                Box::new(0..task.actions.len())
+            };
+        for i in indices {
             if watch.tick() {
                 return Err(watch.hit().unwrap_or(LimitHit::Time));
             }
+            let Some(a) = task.actions.get(i) else {
+                continue;
+            };
             let id = ActionId(i as u32);
             if a.durative {
                 if s.open.iter().any(|o| o.action == id) {
