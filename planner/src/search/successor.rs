@@ -208,6 +208,10 @@ impl<'t> Successors<'t> {
             v.dedup();
             v
         };
+        // The candidates may be too few for a tick to read the clock.
+        if let Some(hit) = watch.poll() {
+            return Err(hit);
+        }
         let mut picked = Vec::new();
         let indices: Box<dyn Iterator<Item = usize>> =
             if self.candidates.collect(&s.facts, &mut picked) {
