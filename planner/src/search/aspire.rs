@@ -32,7 +32,7 @@
 //! `benchmarks/results/planner.md` (UAV section).
 
 use super::criterion::Criterion;
-use super::engine::{Bound, Engine, NoPlan, Node};
+use super::engine::{Engine, NoPlan, Node};
 use super::open_list::OpenList;
 use super::plan::Plan;
 
@@ -146,8 +146,7 @@ fn adopt(
     let Some(cost) = cost else {
         return Some(RoundEnd::Reached);
     };
-    let reward = engine.bound.as_ref().and_then(|b| b.reward.clone());
-    engine.bound = Some(Bound::new(criterion.clone(), cost).with_reward(reward));
+    engine.tighten(criterion, cost);
     (!criterion.improves(aspired, cost)).then_some(RoundEnd::Reached)
 }
 

@@ -8,7 +8,7 @@ use super::limits::{LimitHit, Limits, Watch};
 use super::plan::Plan;
 use super::reward_bound::RewardBound;
 use super::state::{trace_iter, State, StepKind};
-use super::successor::{action_makespan, Snap, Successors};
+use super::successor::{Snap, Successors};
 use crate::heuristic::{Estimate, Trpg};
 use crate::schedule::to_units;
 use serde::Serialize;
@@ -155,8 +155,15 @@ impl<'a, 't> Engine<'a, 't> {
         }
     }
 
+    /// A recorded plan's `cost` becomes the bound to beat (keeping the
+    /// reward bound).
+    pub(super) fn tighten(&mut self, criterion: &Criterion, cost: f64) {
+        let reward = self.bound.as_ref().and_then(|b| b.reward.clone());
+        self.bound = Some(Bound::new(criterion.clone(), cost).with_reward(reward));
+    }
+
     /// True when the bound's makespan test shows `s` cannot beat the incumbent.
-    fn beaten(&self, s: &State) -> bool {
+    pub(super) fn beaten(&self, s: &State) -> bool {
         if let Some(b) = &self.bound {
             if (b.reward.as_ref()).is_some_and(|r| r.prunes(s, &b.criterion, b.incumbent)) {
                 return true;
@@ -166,13 +173,7 @@ impl<'a, 't> Engine<'a, 't> {
             return false;
         };
         let lower = if prune.timed {
-            let opened = s
-                .open
-                .iter()
-                .map(|o| s.stn.earliest(o.start_node).saturating_add(o.lo))
-                .max()
-                .unwrap_or(0);
-            to_units(action_makespan(s).max(opened))
+            to_units(super::makespan::lower_bound(s))
         } else {
             trace_iter(&s.trace)
                 .filter(|n| !matches!(n.kind, StepKind::Event(_)))

@@ -34,12 +34,12 @@
 //! the last plan is then optimal among the schedules the search builds).
 
 use super::criterion::Criterion;
-use super::engine::{Bound, Engine, NoPlan, Node};
+use super::engine::{Engine, NoPlan, Node};
 use super::open_list::OpenList;
 use super::plan::Plan;
 use super::state::State;
 use super::successor::action_makespan;
-use crate::schedule::{to_units, Ticks, TICKS_PER_UNIT};
+use crate::schedule::{Ticks, TICKS_PER_UNIT};
 
 /// The evaluation budget of the first makespan round; it doubles each time.
 pub const FIRST_BUDGET: u64 = 8000;
@@ -129,15 +129,14 @@ pub fn round(
         if engine.stats.evaluated >= budget {
             return Ok(RoundEnd::Budget);
         }
-        if beaten(engine, &node.state) {
+        if engine.beaten(&node.state) {
             engine.stats.pruned_by_bound += 1;
             continue;
         }
         for (_, next) in engine.expand(&node, helpful, &mut closed)? {
             if let Some(plan) = engine.goal(&next) {
                 if let Some(cost) = record(plan) {
-                    let reward = engine.bound.as_ref().and_then(|b| b.reward.clone());
-                    engine.bound = Some(Bound::new(criterion.clone(), cost).with_reward(reward));
+                    engine.tighten(criterion, cost);
                 }
                 continue;
             }
@@ -151,14 +150,4 @@ pub fn round(
         }
     }
     Err(NoPlan::Exhausted)
-}
-
-/// True when the engine's (possibly tightened) bound prunes `s` by its
-/// makespan lower bound.
-fn beaten(engine: &Engine<'_, '_>, s: &State) -> bool {
-    let Some(prune) = (engine.bound.as_ref()).and_then(|b| b.criterion.makespan_prune(b.incumbent))
-    else {
-        return false;
-    };
-    prune.timed && prune.prunes(to_units(lower_bound(s)))
 }
